@@ -1,0 +1,45 @@
+//! The `refocus-hdl` command line: one file per subcommand.
+
+pub mod clocks;
+pub mod generate;
+pub mod refocus;
+pub mod render;
+pub mod simulate;
+pub mod tradeoff;
+
+use clap::{Parser, Subcommand};
+
+/// FPGA hardware generator for real-time refocusing of plenoptic video.
+#[derive(Parser, Debug)]
+#[command(name = "refocus-hdl", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Refocus a raw micro-image PNG/TIFF with the software reference.
+    Refocus(refocus::Args),
+    /// Render a TOML scene into a raw micro-image frame (and its ground truth).
+    Render(render::Args),
+    /// Generate Verilog, testbenches, constraints and ISE scripts.
+    Generate(generate::Args),
+    /// Print the Spartan-6 clock plan for a pixel clock.
+    Clocks(clocks::Args),
+    /// Measure what accuracy costs in time and logic.
+    Tradeoff(tradeoff::Args),
+    /// Run a scene end to end through the engines it lists.
+    Simulate(simulate::Args),
+}
+
+pub fn run(cli: Cli) -> crate::Result<()> {
+    match cli.command {
+        Command::Refocus(a) => refocus::run(a),
+        Command::Render(a) => render::run(a),
+        Command::Generate(a) => generate::run(a),
+        Command::Clocks(a) => clocks::run(a),
+        Command::Tradeoff(a) => tradeoff::run(a),
+        Command::Simulate(a) => simulate::run(a),
+    }
+}

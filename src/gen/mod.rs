@@ -1,0 +1,1 @@
+//! Generated files: Verilog export, testbenches, constraints, ISE build scripts.

@@ -1,0 +1,1 @@
+//! PNG/TIFF in and out, converted to and from [`crate::reference::Frame`].

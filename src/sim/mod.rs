@@ -1,0 +1,1 @@
+//! External tools: Verilator and Icarus runs of exported Verilog, Yosys synthesis.
