@@ -1,1 +1,4 @@
 //! Generated files: Verilog export, testbenches, constraints, ISE build scripts.
+
+pub mod core;
+pub mod verilog;

@@ -21,7 +21,7 @@ pub fn check_geometry(width: usize, height: usize, m: usize) -> Result<()> {
             "m = {m} is out of range: micro images must be {M_MIN}..={M_MAX} pixels wide"
         )));
     }
-    if width == 0 || height == 0 || width % m != 0 || height % m != 0 {
+    if width == 0 || height == 0 || !width.is_multiple_of(m) || !height.is_multiple_of(m) {
         return Err(Error::input(format!(
             "image is {width} x {height}, which is not a whole number of {m} x {m} micro images"
         )));

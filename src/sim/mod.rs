@@ -1,1 +1,7 @@
-//! External tools: Verilator and Icarus runs of exported Verilog, Yosys synthesis.
+//! Running the cores: rust-hdl's simulator, exported Verilog in Verilator and
+//! Icarus, and Yosys synthesis.
+
+pub mod rusthdl;
+pub mod stimulus;
+pub mod tools;
+pub mod verilog_sim;

@@ -1,0 +1,257 @@
+//! `refocus_core`: the SPEC §4 streaming core — input registers, the shared
+//! horizontal and vertical control, and one [`Channel`] per colour channel.
+
+use super::channel::Channel;
+use super::hfir::{HCtl, H_PIPE};
+use super::lut_rom::WORD;
+use super::plan::{HPlan, VPlan};
+use super::vfir::{VCtl, V_PIPE};
+use crate::error::{Error, Result};
+use crate::reference::refocus::{M_MAX, M_MIN};
+use crate::reference::Model;
+use rust_hdl::prelude::*;
+
+/// Generation-time parameters of a core.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CoreConfig {
+    pub m: usize,
+    /// `n_s × n_t` micro lenses.
+    pub lenses: (usize, usize),
+    /// 1 (mono) or 3 (RGB).
+    pub channels: usize,
+    /// Shifts `a'` selectable at run time through `shift_sel` (one: no `shift_sel`).
+    pub shifts: Vec<i64>,
+    pub model: Model,
+}
+
+impl CoreConfig {
+    /// The paper's configuration: m = 6, 190 × 120 lenses, RGB, shift 4, lut F = 4.
+    pub fn paper() -> Self {
+        CoreConfig {
+            m: 6,
+            lenses: (190, 120),
+            channels: 3,
+            shifts: vec![4],
+            model: Model::Lut { frac_bits: 4 },
+        }
+    }
+    pub fn width(&self) -> usize {
+        self.m * self.lenses.0
+    }
+    pub fn height(&self) -> usize {
+        self.m * self.lenses.1
+    }
+
+    /// Checks every parameter; the error says which and why.
+    pub fn validate(&self) -> Result<()> {
+        if !(M_MIN..=M_MAX).contains(&self.m) {
+            return Err(Error::usage(format!(
+                "m = {} is out of range {M_MIN}..={M_MAX}",
+                self.m
+            )));
+        }
+        if self.channels != 1 && self.channels != 3 {
+            return Err(Error::usage(format!(
+                "channels = {} (must be 1 or 3)",
+                self.channels
+            )));
+        }
+        if self.lenses.0 == 0 || self.lenses.1 == 0 {
+            return Err(Error::usage("lens counts must be at least 1"));
+        }
+        if self.shifts.is_empty() || self.shifts.len() > 16 {
+            return Err(Error::usage(format!(
+                "{} shifts given: a core selects among 1..=16",
+                self.shifts.len()
+            )));
+        }
+        match self.model {
+            Model::Float => {
+                return Err(Error::usage(
+                    "the float model is the accuracy yardstick and is never synthesised: use exact or lut",
+                ))
+            }
+            Model::Lut { frac_bits } if frac_bits > Model::MAX_FRAC_BITS => {
+                return Err(Error::usage(format!(
+                    "frac-bits = {frac_bits} is out of range 0..={}",
+                    Model::MAX_FRAC_BITS
+                )))
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+}
+
+/// The core's fixed timing, derived from its plan.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct CoreTiming {
+    /// Horizontal lead (steps).
+    pub dh: usize,
+    /// Vertical lead (rows).
+    pub dv: usize,
+    /// Least idle cycles between the last pixel of a line and the next line.
+    pub min_line_idle: usize,
+    /// Least idle, in input line periods, after a frame's last pixel.
+    pub min_frame_idle_lines: usize,
+    /// Cycles from input pixel `(x, y + dv)` to output pixel `(x, y)`.
+    pub pixel_latency: usize,
+}
+
+impl CoreTiming {
+    /// Cycles from input pixel `(x, y)` to output pixel `(x, y)` for a regular
+    /// input with `line_period` cycles per line.
+    pub fn latency_cycles(&self, line_period: usize) -> usize {
+        self.dv * line_period + self.pixel_latency
+    }
+    /// Least idle cycles after a frame's last pixel for that line period.
+    pub fn min_frame_idle(&self, line_period: usize) -> usize {
+        self.min_frame_idle_lines * line_period
+    }
+}
+
+/// Plans and timing for a configuration, without building the hardware.
+pub fn plan(cfg: &CoreConfig) -> Result<(HPlan, VPlan, CoreTiming)> {
+    cfg.validate()?;
+    let hp = HPlan::new(cfg.m, cfg.lenses.0, &cfg.shifts)?;
+    let vp = VPlan::new(cfg.m, cfg.lenses.1, cfg.width(), &cfg.shifts)?;
+    if cfg.width() + hp.dh > 4095 || cfg.height() + vp.dv > 4095 {
+        return Err(Error::DoesNotFit(format!(
+            "{} x {} plus the filter leads ({} columns, {} rows) exceeds the 12-bit counters",
+            cfg.width(),
+            cfg.height(),
+            hp.dh,
+            vp.dv
+        )));
+    }
+    let timing = CoreTiming {
+        dh: hp.dh,
+        dv: vp.dv,
+        min_line_idle: hp.dh,
+        min_frame_idle_lines: vp.dv,
+        pixel_latency: 1 + hp.dh + H_PIPE + V_PIPE,
+    };
+    Ok((hp, vp, timing))
+}
+
+/// The refocusing core; `DW = 8·C` is the pixel bus width.
+#[derive(LogicBlock)]
+pub struct RefocusCore<const DW: usize> {
+    pub clock: Signal<In, Clock>,
+    pub reset: Signal<In, Bit>,
+    pub in_valid: Signal<In, Bit>,
+    pub in_sof: Signal<In, Bit>,
+    pub in_data: Signal<In, Bits<DW>>,
+    pub shift_sel: Signal<In, Bits<4>>,
+    pub out_valid: Signal<Out, Bit>,
+    pub out_sof: Signal<Out, Bit>,
+    pub out_data: Signal<Out, Bits<DW>>,
+    iv: DFF<Bit>,
+    isof: DFF<Bit>,
+    idata: DFF<Bits<WORD>>,
+    hctl: HCtl,
+    vctl: VCtl,
+    chan: Vec<Channel>,
+    cat: Signal<Local, Bits<WORD>>,
+    c_off: Vec<Constant<Bits<8>>>,
+    c_last: Vec<Constant<Bit>>,
+    _nch: usize,
+    _timing: CoreTiming,
+}
+
+impl<const DW: usize> RefocusCore<DW> {
+    pub fn new(cfg: &CoreConfig) -> Result<Self> {
+        assert_eq!(DW, 8 * cfg.channels, "bus width must be 8 x channels");
+        let (hp, vp, timing) = plan(cfg)?;
+        let c = cfg.channels;
+        Ok(RefocusCore {
+            clock: Default::default(),
+            reset: Default::default(),
+            in_valid: Default::default(),
+            in_sof: Default::default(),
+            in_data: Default::default(),
+            shift_sel: Default::default(),
+            out_valid: Default::default(),
+            out_sof: Default::default(),
+            out_data: Default::default(),
+            iv: Default::default(),
+            isof: Default::default(),
+            idata: Default::default(),
+            hctl: HCtl::new(&hp),
+            vctl: VCtl::new(&vp),
+            chan: (0..c)
+                .map(|_| Channel::new(&hp, &vp, cfg.model))
+                .collect::<Result<_>>()?,
+            // Channel 0 (R) is the top byte of the bus.
+            cat: Default::default(),
+            c_off: (0..c)
+                .map(|i| Constant::new(((8 * (c - 1 - i)) as u64).into()))
+                .collect(),
+            c_last: (0..c).map(|i| Constant::new(i == c - 1)).collect(),
+            _nch: c,
+            _timing: timing,
+        })
+    }
+    pub fn timing(&self) -> &CoreTiming {
+        &self._timing
+    }
+    /// Cycles from input pixel `(x, y)` to output pixel `(x, y)` at `line_period`.
+    pub fn latency_cycles(&self, line_period: usize) -> usize {
+        self._timing.latency_cycles(line_period)
+    }
+}
+
+impl<const DW: usize> Logic for RefocusCore<DW> {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(self, clock, iv, isof, idata);
+        self.iv.d.next = self.in_valid.val() & !self.reset.val();
+        self.isof.d.next = self.in_sof.val();
+        self.idata.d.next = bit_cast::<WORD, DW>(self.in_data.val());
+        self.hctl.clock.next = self.clock.val();
+        self.hctl.reset.next = self.reset.val();
+        self.hctl.in_valid.next = self.iv.q.val();
+        self.hctl.in_sof.next = self.isof.q.val();
+        self.hctl.shift_sel.next = self.shift_sel.val();
+        self.vctl.clock.next = self.clock.val();
+        self.vctl.reset.next = self.reset.val();
+        self.vctl.hv.next = self.hctl.out_valid.val();
+        self.vctl.hsof.next = self.hctl.out_sof.val();
+        self.vctl.hsel.next = self.hctl.sel.val();
+        self.cat.next = 0.into();
+        for c in 0..self._nch {
+            self.chan[c].clock.next = self.clock.val();
+            self.chan[c].data_in.next = self
+                .idata
+                .q
+                .val()
+                .get_bits::<8>(self.c_off[c].val().index());
+            self.chan[c].h_step.next = self.hctl.step.val();
+            self.chan[c].h_first.next = self.hctl.first.val();
+            self.chan[c].h_sel.next = self.hctl.sel.val();
+            self.chan[c].h_u.next = self.hctl.u.val();
+            self.chan[c].h_s.next = self.hctl.s.val();
+            self.chan[c].v_step.next = self.vctl.step.val();
+            self.chan[c].v_we.next = self.vctl.we.val();
+            self.chan[c].v_kcol.next = self.vctl.kcol.val();
+            self.chan[c].v_vrow.next = self.vctl.vrow.val();
+            self.chan[c].v_row_done.next = self.vctl.row_done.val();
+            self.chan[c].v_advance.next = self.vctl.advance.val();
+            self.chan[c].v_nphase.next = self.vctl.nphase.val();
+            self.chan[c].v_nlens.next = self.vctl.nlens.val();
+            self.chan[c].v_frame_start.next = self.vctl.frame_start.val();
+            self.chan[c].v_frame_reset.next = self.vctl.frame_reset.val();
+            self.chan[c].v_sel.next = self.vctl.sel.val();
+            if self.c_last[c].val() {
+                self.cat.next = self.chan[c].cat_out.val();
+            }
+        }
+        self.chan[0].cat_in.next = 0.into();
+        for c in 1..self._nch {
+            self.chan[c].cat_in.next = self.chan[c - 1].cat_out.val();
+        }
+        self.out_data.next = bit_cast::<DW, WORD>(self.cat.val());
+        self.out_valid.next = self.vctl.out_valid.val();
+        self.out_sof.next = self.vctl.out_sof.val();
+    }
+}

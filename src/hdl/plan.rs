@@ -1,0 +1,377 @@
+//! The generation-time schedule of the refocusing core: where each FIR tap reads,
+//! when its hold register loads, how deep the delay line and the row banks are.
+//!
+//! Everything the RustHDL blocks need as constants is computed here in plain Rust,
+//! and [`HPlan::simulate_sources`] / [`VPlan::simulate_sources`] replay the
+//! schedule in software so a unit test can prove it reproduces SPEC §2's
+//! `src(k, i)` for every output position, edge lens and shift.
+//!
+//! ## Horizontal (one tap `i` per view)
+//! For output column `k`, tap `i` needs sensor column `src(k, i)`; for fixed `i`
+//! that column only changes where `(k + i·a')` crosses a multiple of `m` (the
+//! nearest-neighbour upsampling). So each tap is a *hold register* that loads
+//! from a fixed delay-line position at its phase `k ≡ −i·a' (mod m)` — the
+//! paper's per-phase switch — and keeps its value otherwise. Edge lenses are
+//! replicated by not loading past the last lens, and by a line-start load that
+//! picks the clamped lens for `k = 0`.
+
+use crate::error::{Error, Result};
+use crate::reference::shift::{floor_div, src_index};
+
+/// Per-tap constants of one shift for a hold-register FIR stage.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct TapPlan {
+    /// Output phase (`k mod m`) at which the tap loads a new lens.
+    pub phase: usize,
+    /// Load only when the output lens counter is in `lo..=hi` (empty if `lo > hi`).
+    pub lo: usize,
+    pub hi: usize,
+    /// Lens index reached at a load event, minus the output lens counter.
+    pub lens_offset: i64,
+    /// Lead of the loaded source over the output position at a load event.
+    pub lead_event: i64,
+    /// Source of output position 0 (clamped).
+    pub src0: usize,
+}
+
+/// Sentinel for "never loads" (`lo > hi`).
+pub const NEVER: usize = 4095;
+
+fn tap_plans(m: usize, shift: i64, lenses: usize) -> Vec<TapPlan> {
+    (0..m)
+        .map(|i| {
+            let ia = i as i64 * shift;
+            let phase = (-ia).rem_euclid(m as i64) as usize;
+            let lens_offset = floor_div(phase as i64 + ia, m as i64);
+            let lo = (1 - lens_offset).max(0);
+            let hi = lenses as i64 - 1 - lens_offset;
+            let (lo, hi) = if hi < lo || hi < 0 {
+                (NEVER, 0)
+            } else {
+                (lo as usize, hi as usize)
+            };
+            TapPlan {
+                phase,
+                lo,
+                hi,
+                lens_offset,
+                lead_event: (m as i64 - 1 - i as i64) + ia,
+                src0: src_index(0, i, m, shift, lenses),
+            }
+        })
+        .collect()
+}
+
+/// Horizontal stage plan for all generated shifts.
+#[derive(Clone, Debug)]
+pub struct HPlan {
+    pub m: usize,
+    pub lenses: usize,
+    pub shifts: Vec<i64>,
+    /// Steps from an input column to the output column of the same index.
+    pub dh: usize,
+    /// Delay-line registers.
+    pub depth: usize,
+    /// `[shift][tap]` constants.
+    pub taps: Vec<Vec<TapPlan>>,
+    /// `[shift][tap]` delay-line position loaded at a phase event.
+    pub pos_event: Vec<Vec<usize>>,
+    /// `[shift][tap]` delay-line position loaded at line start (`k = 0`).
+    pub pos_start: Vec<Vec<usize>>,
+}
+
+impl HPlan {
+    pub fn new(m: usize, lenses: usize, shifts: &[i64]) -> Result<Self> {
+        let taps: Vec<Vec<TapPlan>> = shifts.iter().map(|&a| tap_plans(m, a, lenses)).collect();
+        // The hold register loads one step before its output needs it, from the
+        // registered delay line, so every lead needs one more step.
+        let mut lead = 0i64;
+        for t in taps.iter().flatten() {
+            if t.lo <= t.hi {
+                lead = lead.max(t.lead_event);
+            }
+            lead = lead.max(t.src0 as i64);
+        }
+        let dh = (lead + 1) as usize;
+        let pos_event: Vec<Vec<usize>> = taps
+            .iter()
+            .map(|ts| {
+                ts.iter()
+                    .map(|t| {
+                        if t.lo <= t.hi {
+                            (dh as i64 - 1 - t.lead_event) as usize
+                        } else {
+                            0
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let pos_start: Vec<Vec<usize>> = taps
+            .iter()
+            .map(|ts| ts.iter().map(|t| dh - 1 - t.src0).collect())
+            .collect();
+        let depth = 1 + pos_event
+            .iter()
+            .chain(pos_start.iter())
+            .flatten()
+            .copied()
+            .max()
+            .unwrap_or(0);
+        if depth > MAX_DELAY {
+            return Err(Error::DoesNotFit(format!(
+                "horizontal delay line of {depth} products exceeds the {MAX_DELAY} the generator allows \
+                 (shift too large for m = {m})"
+            )));
+        }
+        Ok(HPlan {
+            m,
+            lenses,
+            shifts: shifts.to_vec(),
+            dh,
+            depth,
+            taps,
+            pos_event,
+            pos_start,
+        })
+    }
+
+    /// Replays the hold-register schedule: which sensor column each tap holds
+    /// for every output column, as the hardware will (a second model of `src`).
+    pub fn simulate_sources(&self, shift_index: usize) -> Vec<Vec<usize>> {
+        let (m, n) = (self.m, self.lenses);
+        let w = m * n;
+        let mut hold = vec![usize::MAX; m];
+        let mut out = Vec::with_capacity(w);
+        // Step t shifts in column t; line[j] (registered) holds column t − 1 − j.
+        for t in 0..w + self.dh {
+            if t >= self.dh {
+                let k = t - self.dh;
+                let (u, s) = (k % m, k / m);
+                for (i, tp) in self.taps[shift_index].iter().enumerate() {
+                    let col = |pos: usize| (t as i64 - 1 - pos as i64) as usize;
+                    if k == 0 {
+                        hold[i] = col(self.pos_start[shift_index][i]);
+                    } else if u == tp.phase && s >= tp.lo && s <= tp.hi {
+                        hold[i] = col(self.pos_event[shift_index][i]);
+                    }
+                }
+                out.push(hold.clone());
+            }
+        }
+        out
+    }
+}
+
+/// Upper bound on the horizontal delay line (registers per channel).
+pub const MAX_DELAY: usize = 1024;
+
+/// Vertical stage plan: row banks (one per view) in block RAM.
+///
+/// Rows of view `v = y mod m` are only ever read by tap `g = m − 1 − v`, so each
+/// tap owns one bank holding the last `slots[g]` rows of its view, written in
+/// lens order into a circular buffer of rows. Tap `g` reads its current lens'
+/// slot; it advances one slot at each of its phase events (same rule as the
+/// horizontal taps).
+#[derive(Clone, Debug)]
+pub struct VPlan {
+    pub m: usize,
+    pub lenses: usize,
+    pub width: usize,
+    pub shifts: Vec<i64>,
+    /// Rows from an input row to the output row of the same index.
+    pub dv: usize,
+    /// `[tap]` rows held by each bank.
+    pub slots: Vec<usize>,
+    /// `[shift][tap]` constants.
+    pub taps: Vec<Vec<TapPlan>>,
+}
+
+impl VPlan {
+    pub fn new(m: usize, lenses: usize, width: usize, shifts: &[i64]) -> Result<Self> {
+        let h = m * lenses;
+        let taps: Vec<Vec<TapPlan>> = shifts.iter().map(|&a| tap_plans(m, a, lenses)).collect();
+        let mut lead = 0i64;
+        for &a in shifts {
+            for r in 0..h {
+                for g in 0..m {
+                    lead = lead.max(src_index(r, g, m, a, lenses) as i64 - r as i64);
+                }
+            }
+        }
+        // Strictly past rows only: the row being written is never read.
+        let dv = (lead + 1) as usize;
+        let mut slots = vec![1usize; m];
+        for &a in shifts {
+            let mut last_use = vec![None::<usize>; h];
+            for r in 0..h {
+                for g in 0..m {
+                    let s = src_index(r, g, m, a, lenses);
+                    last_use[s] = Some(last_use[s].map_or(r, |x: usize| x.max(r)));
+                }
+            }
+            for (row, lu) in last_use.iter().enumerate() {
+                if let Some(r) = lu {
+                    let g = m - 1 - row % m;
+                    // Row `row` is overwritten by row `row + m·slots` at row time
+                    // `row + m·slots`; its last read is at row time `r + dv`.
+                    let need = (r + dv - row) / m + 1;
+                    slots[g] = slots[g].max(need);
+                }
+            }
+        }
+        if slots.iter().any(|&s| s * width > MAX_BANK_WORDS) {
+            return Err(Error::DoesNotFit(format!(
+                "a row bank would need {} words, more than the {MAX_BANK_WORDS} a 16-bit address reaches",
+                slots.iter().max().unwrap() * width
+            )));
+        }
+        Ok(VPlan {
+            m,
+            lenses,
+            width,
+            shifts: shifts.to_vec(),
+            dv,
+            slots,
+            taps,
+        })
+    }
+
+    /// Slot of tap `g`'s lens at output row 0.
+    pub fn slot0(&self, shift_index: usize, g: usize) -> usize {
+        (self.taps[shift_index][g].src0 / self.m) % self.slots[g]
+    }
+
+    /// Replays the bank schedule: for every output row and tap, the sensor row
+    /// the hardware reads (checking that the slot still holds it).
+    pub fn simulate_sources(
+        &self,
+        shift_index: usize,
+    ) -> std::result::Result<Vec<Vec<usize>>, String> {
+        let (m, n) = (self.m, self.lenses);
+        let h = m * n;
+        // bank[g][slot] = sensor row stored there.
+        let mut bank: Vec<Vec<Option<usize>>> = self.slots.iter().map(|&s| vec![None; s]).collect();
+        let mut wslot = vec![0usize; m];
+        let mut rslot: Vec<usize> = (0..m).map(|g| self.slot0(shift_index, g)).collect();
+        let mut out = Vec::with_capacity(h);
+        for rho in 0..h + self.dv {
+            // Reads happen during row time `rho` for output row `rho − dv` ...
+            if rho >= self.dv {
+                let r = rho - self.dv;
+                if r > 0 {
+                    let (u, s) = (r % m, r / m);
+                    for (g, tp) in self.taps[shift_index].iter().enumerate() {
+                        if u == tp.phase && s >= tp.lo && s <= tp.hi {
+                            rslot[g] = (rslot[g] + 1) % self.slots[g];
+                        }
+                    }
+                }
+                let mut rows = Vec::with_capacity(m);
+                for g in 0..m {
+                    match bank[g][rslot[g]] {
+                        Some(row) => rows.push(row),
+                        None => return Err(format!("row {r} tap {g}: empty slot")),
+                    }
+                }
+                out.push(rows);
+            }
+            // ... and the input row `rho` is written at the same row time (read first).
+            if rho < h {
+                let g = m - 1 - rho % m;
+                bank[g][wslot[g]] = Some(rho);
+                wslot[g] = (wslot[g] + 1) % self.slots[g];
+            }
+        }
+        Ok(out)
+    }
+
+    /// Words (rows × width) per bank.
+    pub fn bank_words(&self) -> Vec<usize> {
+        self.slots.iter().map(|&s| s * self.width).collect()
+    }
+}
+
+/// Largest bank a 16-bit address reaches.
+pub const MAX_BANK_WORDS: usize = 1 << 16;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn horizontal_schedule_reproduces_src() {
+        for m in 2..=9 {
+            for n in [1usize, 2, 3, 5, 8] {
+                let shifts: Vec<i64> = (-2 * m as i64..=2 * m as i64).collect();
+                let plan = HPlan::new(m, n, &shifts).unwrap();
+                for (si, &a) in shifts.iter().enumerate() {
+                    let got = plan.simulate_sources(si);
+                    for (k, taps) in got.iter().enumerate() {
+                        for (i, &c) in taps.iter().enumerate() {
+                            assert_eq!(
+                                c,
+                                src_index(k, i, m, a, n),
+                                "m={m} n={n} a={a} k={k} i={i}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn vertical_schedule_reproduces_srcv() {
+        for m in 2..=9 {
+            for n in [1usize, 2, 3, 5, 8] {
+                let shifts: Vec<i64> = (-2 * m as i64..=2 * m as i64).collect();
+                for &a in &shifts {
+                    // Single-shift plans (the tightest banks) and the shared plan.
+                    let plan = VPlan::new(m, n, 4, &[a]).unwrap();
+                    let got = plan.simulate_sources(0).unwrap();
+                    for (r, taps) in got.iter().enumerate() {
+                        for (g, &row) in taps.iter().enumerate() {
+                            assert_eq!(
+                                row,
+                                src_index(r, g, m, a, n),
+                                "m={m} n={n} a={a} r={r} g={g}"
+                            );
+                        }
+                    }
+                }
+                let plan = VPlan::new(m, n, 4, &shifts).unwrap();
+                for (si, &a) in shifts.iter().enumerate() {
+                    let got = plan.simulate_sources(si).unwrap();
+                    for (r, taps) in got.iter().enumerate() {
+                        for (g, &row) in taps.iter().enumerate() {
+                            assert_eq!(row, src_index(r, g, m, a, n));
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn paper_default_plan() {
+        let h = HPlan::new(6, 190, &[4]).unwrap();
+        let v = VPlan::new(6, 120, 1140, &[4]).unwrap();
+        assert!(h.dh <= 32 && v.dv <= 29, "dh={} dv={}", h.dh, v.dv);
+    }
+}
+#[cfg(test)]
+mod print {
+    #[test]
+    #[ignore]
+    fn show() {
+        for a in [-12i64, -6, -4, 0, 1, 4, 6, 8, 12] {
+            let h = super::HPlan::new(6, 190, &[a]).unwrap();
+            let v = super::VPlan::new(6, 120, 1140, &[a]).unwrap();
+            println!(
+                "a={a} dh={} depth={} dv={} slots={:?}",
+                h.dh, h.depth, v.dv, v.slots
+            );
+        }
+    }
+}

@@ -1,0 +1,485 @@
+//! Vertical FIR: shift and integrate down each column (paper §3.1.2).
+//!
+//! The horizontal stage's lines are stored in block RAM, no off-chip memory.
+//! Rows of view `v` are only ever read by tap `g = m − 1 − v`, so each tap owns a
+//! bank: a circular buffer of its view's most recent rows (`plan.slots[g]` of
+//! them). Tap `g` reads its current lens' row at the column being produced and
+//! advances one row slot at each of its phase events — the same hold rule as
+//! the horizontal taps, one line at a time. Reads are strictly of past rows, so
+//! a bank never reads the row it is writing. The `m` words go through the LUT
+//! ROMs (`lut`) or straight (`exact`), a pipelined adder tree, and the final
+//! rounding: the LUT stage, or the exact division by `m²`.
+//!
+//! At the end of a frame the stage replays `dv` flush rows on its own, paced at
+//! the measured input line period, so the output stays raster-regular.
+//!
+//! Blocks: [`VCtl`] (row and column counters, flush), [`VTap`] (one bank's write
+//! and read row bases), [`VChan`] (one colour channel's banks and datapath).
+
+use super::divider::{ExactDiv, Reciprocal};
+use super::hfir::{stage_rounding, TREE};
+use super::lut_rom::{lut_rom, WORD};
+use super::plan::VPlan;
+use super::row_ram::RowRam;
+use crate::error::Result;
+use crate::reference::Model;
+use rust_hdl::prelude::*;
+
+/// Cycles from a step to the stage output: RAM read, ROM, 4 tree levels, 2 rounding.
+pub const V_PIPE: usize = 8;
+
+/// Row and column control of the vertical stage, shared by every channel.
+#[derive(LogicBlock)]
+pub struct VCtl {
+    pub clock: Signal<In, Clock>,
+    pub reset: Signal<In, Bit>,
+    /// Horizontal stage output.
+    pub hv: Signal<In, Bit>,
+    pub hsof: Signal<In, Bit>,
+    pub hsel: Signal<In, Bits<4>>,
+    pub step: Signal<Out, Bit>,
+    /// This step writes its input into the banks (not a flush row).
+    pub we: Signal<Out, Bit>,
+    pub kcol: Signal<Out, Bits<16>>,
+    pub vrow: Signal<Out, Bits<5>>,
+    pub row_done: Signal<Out, Bit>,
+    /// This step ends output row `r`: taps advance for row `r + 1`.
+    pub advance: Signal<Out, Bit>,
+    pub nphase: Signal<Out, Bits<5>>,
+    pub nlens: Signal<Out, Bits<12>>,
+    pub frame_start: Signal<Out, Bit>,
+    pub frame_reset: Signal<Out, Bit>,
+    pub sel: Signal<Out, Bits<4>>,
+    pub out_valid: Signal<Out, Bit>,
+    pub out_sof: Signal<Out, Bit>,
+    armed: DFF<Bit>,
+    flushing: DFF<Bit>,
+    fl_active: DFF<Bit>,
+    rkcol: DFF<Bits<16>>,
+    rho: DFF<Bits<12>>,
+    rvrow: DFF<Bits<5>>,
+    rphase: DFF<Bits<5>>,
+    rlens: DFF<Bits<12>>,
+    cyc: DFF<Bits<16>>,
+    period: DFF<Bits<16>>,
+    rsel: DFF<Bits<4>>,
+    vpipe: Vec<DFF<Bit>>,
+    spipe: Vec<DFF<Bit>>,
+    in_step: Signal<Local, Bit>,
+    flush_go: Signal<Local, Bit>,
+    c_w1: Constant<Bits<16>>,
+    c_h1: Constant<Bits<12>>,
+    c_dv: Constant<Bits<12>>,
+    c_end: Constant<Bits<12>>,
+    c_m1: Constant<Bits<5>>,
+}
+
+impl VCtl {
+    pub fn new(plan: &VPlan) -> Self {
+        let h = plan.m * plan.lenses;
+        let pipe = || (0..V_PIPE).map(|_| DFF::default()).collect::<Vec<_>>();
+        VCtl {
+            clock: Default::default(),
+            reset: Default::default(),
+            hv: Default::default(),
+            hsof: Default::default(),
+            hsel: Default::default(),
+            step: Default::default(),
+            we: Default::default(),
+            kcol: Default::default(),
+            vrow: Default::default(),
+            row_done: Default::default(),
+            advance: Default::default(),
+            nphase: Default::default(),
+            nlens: Default::default(),
+            frame_start: Default::default(),
+            frame_reset: Default::default(),
+            sel: Default::default(),
+            out_valid: Default::default(),
+            out_sof: Default::default(),
+            armed: Default::default(),
+            flushing: Default::default(),
+            fl_active: Default::default(),
+            rkcol: Default::default(),
+            rho: Default::default(),
+            rvrow: Default::default(),
+            rphase: Default::default(),
+            rlens: Default::default(),
+            cyc: Default::default(),
+            period: Default::default(),
+            rsel: Default::default(),
+            vpipe: pipe(),
+            spipe: pipe(),
+            in_step: Default::default(),
+            flush_go: Default::default(),
+            c_w1: Constant::new(((plan.width - 1) as u64).into()),
+            c_h1: Constant::new(((h - 1) as u64).into()),
+            c_dv: Constant::new((plan.dv as u64).into()),
+            c_end: Constant::new(((h + plan.dv - 1) as u64).into()),
+            c_m1: Constant::new(((plan.m - 1) as u64).into()),
+        }
+    }
+}
+
+impl Logic for VCtl {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(
+            self, clock, armed, flushing, fl_active, rkcol, rho, rvrow, rphase, rlens, cyc, period,
+            rsel
+        );
+        for i in 0..V_PIPE {
+            self.vpipe[i].clock.next = self.clock.val();
+            self.spipe[i].clock.next = self.clock.val();
+        }
+        for i in 1..V_PIPE {
+            self.vpipe[i].d.next = self.vpipe[i - 1].q.val();
+            self.spipe[i].d.next = self.spipe[i - 1].q.val();
+        }
+        self.vpipe[0].d.next = false;
+        self.spipe[0].d.next = false;
+        self.frame_start.next = self.hv.val() & self.hsof.val() & !self.armed.q.val();
+        self.in_step.next =
+            self.hv.val() & (self.armed.q.val() | self.frame_start.val()) & !self.flushing.q.val();
+        // Flush rows start one measured line period after the previous row.
+        self.flush_go.next = self.flushing.q.val()
+            & !self.fl_active.q.val()
+            & (self.cyc.q.val() == self.period.q.val());
+        self.step.next = self.in_step.val() | self.fl_active.q.val() | self.flush_go.val();
+        self.we.next = self.in_step.val();
+        self.kcol.next = self.rkcol.q.val();
+        self.vrow.next = self.rvrow.q.val();
+        self.sel.next = self.rsel.q.val();
+        self.row_done.next = self.step.val() & (self.rkcol.q.val() == self.c_w1.val());
+        self.advance.next = self.row_done.val() & (self.rho.q.val() >= self.c_dv.val());
+        if self.rphase.q.val() == self.c_m1.val() {
+            self.nphase.next = 0.into();
+            self.nlens.next = self.rlens.q.val() + 1;
+        } else {
+            self.nphase.next = self.rphase.q.val() + 1;
+            self.nlens.next = self.rlens.q.val();
+        }
+        self.frame_reset.next = false;
+        // Line period, measured between the starts of input rows.
+        if self.cyc.q.val() != 0xFFFF {
+            self.cyc.d.next = self.cyc.q.val() + 1;
+        }
+        if self.step.val() & (self.rkcol.q.val() == 0) {
+            self.cyc.d.next = 1.into();
+            if self.in_step.val() & (self.rho.q.val() != 0) {
+                self.period.d.next = self.cyc.q.val();
+            }
+        }
+        if self.frame_start.val() {
+            self.armed.d.next = true;
+            self.rsel.d.next = self.hsel.val();
+        }
+        if self.flush_go.val() {
+            self.fl_active.d.next = true;
+        }
+        if self.step.val() {
+            self.rkcol.d.next = self.rkcol.q.val() + 1;
+            if self.rho.q.val() >= self.c_dv.val() {
+                self.vpipe[0].d.next = true;
+                self.spipe[0].d.next =
+                    (self.rho.q.val() == self.c_dv.val()) & (self.rkcol.q.val() == 0);
+            }
+        }
+        if self.row_done.val() {
+            self.rkcol.d.next = 0.into();
+            self.fl_active.d.next = false;
+            self.rho.d.next = self.rho.q.val() + 1;
+            if self.rvrow.q.val() == self.c_m1.val() {
+                self.rvrow.d.next = 0.into();
+            } else {
+                self.rvrow.d.next = self.rvrow.q.val() + 1;
+            }
+            if self.advance.val() {
+                self.rphase.d.next = self.nphase.val();
+                self.rlens.d.next = self.nlens.val();
+            }
+            if self.rho.q.val() == self.c_h1.val() {
+                self.flushing.d.next = true;
+            }
+            if self.rho.q.val() == self.c_end.val() {
+                self.frame_reset.next = true;
+            }
+        }
+        if self.reset.val() {
+            self.frame_reset.next = true;
+            for i in 0..V_PIPE {
+                self.vpipe[i].d.next = false;
+                self.spipe[i].d.next = false;
+            }
+        }
+        if self.frame_reset.val() {
+            self.armed.d.next = false;
+            self.flushing.d.next = false;
+            self.fl_active.d.next = false;
+            self.rkcol.d.next = 0.into();
+            self.rho.d.next = 0.into();
+            self.rvrow.d.next = 0.into();
+            self.rphase.d.next = 0.into();
+            self.rlens.d.next = 0.into();
+        }
+        self.out_valid.next = self.vpipe[7].q.val();
+        self.out_sof.next = self.spipe[7].q.val();
+    }
+}
+
+/// One bank's row bases: where its view's next row is written, and which row
+/// slot the tap reads for the current output row.
+#[derive(LogicBlock)]
+pub struct VTap {
+    pub clock: Signal<In, Clock>,
+    pub step: Signal<In, Bit>,
+    pub we: Signal<In, Bit>,
+    pub vrow: Signal<In, Bits<5>>,
+    pub row_done: Signal<In, Bit>,
+    pub advance: Signal<In, Bit>,
+    pub nphase: Signal<In, Bits<5>>,
+    pub nlens: Signal<In, Bits<12>>,
+    pub frame_start: Signal<In, Bit>,
+    pub frame_reset: Signal<In, Bit>,
+    pub sel: Signal<In, Bits<4>>,
+    pub sel_in: Signal<In, Bits<4>>,
+    pub wen: Signal<Out, Bit>,
+    pub wbase: Signal<Out, Bits<16>>,
+    pub rbase: Signal<Out, Bits<16>>,
+    rw: DFF<Bits<16>>,
+    rr: DFF<Bits<16>>,
+    c_view: Constant<Bits<5>>,
+    c_w: Constant<Bits<16>>,
+    c_wrap: Constant<Bits<16>>,
+    c_base0: Vec<Constant<Bits<16>>>,
+    c_phase: Vec<Constant<Bits<5>>>,
+    c_lo: Vec<Constant<Bits<12>>>,
+    c_hi: Vec<Constant<Bits<12>>>,
+    _nshift: usize,
+}
+
+impl VTap {
+    pub fn new(plan: &VPlan, g: usize) -> Self {
+        let n = plan.shifts.len();
+        let w = plan.width;
+        VTap {
+            clock: Default::default(),
+            step: Default::default(),
+            we: Default::default(),
+            vrow: Default::default(),
+            row_done: Default::default(),
+            advance: Default::default(),
+            nphase: Default::default(),
+            nlens: Default::default(),
+            frame_start: Default::default(),
+            frame_reset: Default::default(),
+            sel: Default::default(),
+            sel_in: Default::default(),
+            wen: Default::default(),
+            wbase: Default::default(),
+            rbase: Default::default(),
+            rw: Default::default(),
+            rr: Default::default(),
+            c_view: Constant::new(((plan.m - 1 - g) as u64).into()),
+            c_w: Constant::new((w as u64).into()),
+            c_wrap: Constant::new((((plan.slots[g] - 1) * w) as u64).into()),
+            c_base0: (0..n)
+                .map(|q| Constant::new(((plan.slot0(q, g) * w) as u64).into()))
+                .collect(),
+            c_phase: (0..n)
+                .map(|q| Constant::new((plan.taps[q][g].phase as u64).into()))
+                .collect(),
+            c_lo: (0..n)
+                .map(|q| Constant::new((plan.taps[q][g].lo as u64).into()))
+                .collect(),
+            c_hi: (0..n)
+                .map(|q| Constant::new((plan.taps[q][g].hi as u64).into()))
+                .collect(),
+            _nshift: n,
+        }
+    }
+}
+
+impl Logic for VTap {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(self, clock, rw, rr);
+        self.wen.next = self.we.val() & (self.vrow.val() == self.c_view.val());
+        self.wbase.next = self.rw.q.val();
+        self.rbase.next = self.rr.q.val();
+        if self.wen.val() & self.row_done.val() {
+            if self.rw.q.val() == self.c_wrap.val() {
+                self.rw.d.next = 0.into();
+            } else {
+                self.rw.d.next = self.rw.q.val() + self.c_w.val();
+            }
+        }
+        for q in 0..self._nshift {
+            if (self.sel.val().index() == q)
+                & self.advance.val()
+                & (self.nphase.val() == self.c_phase[q].val())
+                & (self.nlens.val() >= self.c_lo[q].val())
+                & (self.nlens.val() <= self.c_hi[q].val())
+            {
+                if self.rr.q.val() == self.c_wrap.val() {
+                    self.rr.d.next = 0.into();
+                } else {
+                    self.rr.d.next = self.rr.q.val() + self.c_w.val();
+                }
+            }
+            if self.frame_start.val() & (self.sel_in.val().index() == q) {
+                self.rr.d.next = self.c_base0[q].val();
+            }
+        }
+        if self.frame_reset.val() {
+            self.rw.d.next = 0.into();
+        }
+    }
+}
+
+/// One channel of the vertical stage: banks, ROMs, adder tree, final rounding.
+#[derive(LogicBlock)]
+pub struct VChan {
+    pub clock: Signal<In, Clock>,
+    pub step: Signal<In, Bit>,
+    pub we: Signal<In, Bit>,
+    pub kcol: Signal<In, Bits<16>>,
+    pub vrow: Signal<In, Bits<5>>,
+    pub row_done: Signal<In, Bit>,
+    pub advance: Signal<In, Bit>,
+    pub nphase: Signal<In, Bits<5>>,
+    pub nlens: Signal<In, Bits<12>>,
+    pub frame_start: Signal<In, Bit>,
+    pub frame_reset: Signal<In, Bit>,
+    pub sel: Signal<In, Bits<4>>,
+    pub sel_in: Signal<In, Bits<4>>,
+    pub data_in: Signal<In, Bits<WORD>>,
+    pub data_out: Signal<Out, Bits<WORD>>,
+    taps: Vec<VTap>,
+    banks: Vec<RowRam>,
+    roms: Vec<ROM<Bits<WORD>, 8>>,
+    prod: Vec<DFF<Bits<WORD>>>,
+    l1: Vec<DFF<Bits<WORD>>>,
+    l2: Vec<DFF<Bits<WORD>>>,
+    l3: Vec<DFF<Bits<WORD>>>,
+    l4: DFF<Bits<WORD>>,
+    rounded: Signal<Local, Bits<WORD>>,
+    lut1: DFF<Bits<WORD>>,
+    lut2: DFF<Bits<WORD>>,
+    div: ExactDiv,
+    c_round: Constant<Bits<WORD>>,
+    c_fbits: Constant<Bits<WORD>>,
+    c_exact: Constant<Bit>,
+    _m: usize,
+}
+
+impl VChan {
+    pub fn new(plan: &VPlan, model: Model) -> Result<Self> {
+        let (round, fbits, _) = stage_rounding(model);
+        let exact = matches!(model, Model::Exact);
+        // Stored word: the 8-bit LUT stage output, or the exact 12-bit row sum.
+        let bits = if exact { 12 } else { 8 };
+        let regs = |n: usize| (0..n).map(|_| DFF::default()).collect::<Vec<_>>();
+        Ok(VChan {
+            clock: Default::default(),
+            step: Default::default(),
+            we: Default::default(),
+            kcol: Default::default(),
+            vrow: Default::default(),
+            row_done: Default::default(),
+            advance: Default::default(),
+            nphase: Default::default(),
+            nlens: Default::default(),
+            frame_start: Default::default(),
+            frame_reset: Default::default(),
+            sel: Default::default(),
+            sel_in: Default::default(),
+            data_in: Default::default(),
+            data_out: Default::default(),
+            taps: (0..plan.m).map(|g| VTap::new(plan, g)).collect(),
+            banks: plan
+                .bank_words()
+                .iter()
+                .map(|&d| RowRam::new(d, bits))
+                .collect(),
+            roms: (0..plan.m).map(|_| lut_rom(plan.m, model)).collect(),
+            prod: regs(TREE),
+            l1: regs(8),
+            l2: regs(4),
+            l3: regs(2),
+            l4: Default::default(),
+            rounded: Default::default(),
+            lut1: Default::default(),
+            lut2: Default::default(),
+            div: ExactDiv::new(Reciprocal::new(plan.m)?),
+            c_round: Constant::new(round.into()),
+            c_fbits: Constant::new(fbits.into()),
+            c_exact: Constant::new(exact),
+            _m: plan.m,
+        })
+    }
+}
+
+impl Logic for VChan {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(self, clock, l4, lut1, lut2);
+        self.div.clock.next = self.clock.val();
+        for g in 0..self._m {
+            self.taps[g].clock.next = self.clock.val();
+            self.taps[g].step.next = self.step.val();
+            self.taps[g].we.next = self.we.val();
+            self.taps[g].vrow.next = self.vrow.val();
+            self.taps[g].row_done.next = self.row_done.val();
+            self.taps[g].advance.next = self.advance.val();
+            self.taps[g].nphase.next = self.nphase.val();
+            self.taps[g].nlens.next = self.nlens.val();
+            self.taps[g].frame_start.next = self.frame_start.val();
+            self.taps[g].frame_reset.next = self.frame_reset.val();
+            self.taps[g].sel.next = self.sel.val();
+            self.taps[g].sel_in.next = self.sel_in.val();
+            self.banks[g].clock.next = self.clock.val();
+            self.banks[g].write_enable.next = self.taps[g].wen.val();
+            self.banks[g].write_address.next = self.taps[g].wbase.val() + self.kcol.val();
+            self.banks[g].write_data.next = self.data_in.val();
+            self.banks[g].read_address.next = self.taps[g].rbase.val() + self.kcol.val();
+            self.roms[g].address.next = self.banks[g].read_data.val().get_bits::<8>(0);
+        }
+        for i in 0..TREE {
+            self.prod[i].clock.next = self.clock.val();
+            self.prod[i].d.next = self.prod[i].q.val();
+        }
+        for g in 0..self._m {
+            if self.c_exact.val() {
+                self.prod[g].d.next = self.banks[g].read_data.val();
+            } else {
+                self.prod[g].d.next = self.roms[g].data.val();
+            }
+        }
+        for i in 0..8 {
+            self.l1[i].clock.next = self.clock.val();
+            self.l1[i].d.next = self.prod[2 * i].q.val() + self.prod[2 * i + 1].q.val();
+        }
+        for i in 0..4 {
+            self.l2[i].clock.next = self.clock.val();
+            self.l2[i].d.next = self.l1[2 * i].q.val() + self.l1[2 * i + 1].q.val();
+        }
+        for i in 0..2 {
+            self.l3[i].clock.next = self.clock.val();
+            self.l3[i].d.next = self.l2[2 * i].q.val() + self.l2[2 * i + 1].q.val();
+        }
+        self.l4.d.next = self.l3[0].q.val() + self.l3[1].q.val();
+        self.rounded.next = (self.l4.q.val() + self.c_round.val()) >> self.c_fbits.val();
+        self.lut1.d.next = self.rounded.val();
+        if self.rounded.val() > 255 {
+            self.lut1.d.next = 255.into();
+        }
+        self.lut2.d.next = self.lut1.q.val();
+        self.div.sum.next = self.l4.q.val();
+        if self.c_exact.val() {
+            self.data_out.next = self.div.quotient.val();
+        } else {
+            self.data_out.next = self.lut2.q.val();
+        }
+    }
+}
