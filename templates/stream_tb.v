@@ -51,7 +51,7 @@ module stream_tb;
       #5 clock = 1'b1;
       #1;
       if (out_valid) begin
-        $fwrite(fout, "%0d %h\n", out_sof, out_data);
+        $fwrite(fout, "%0d %0d %h\n", cycles, out_sof, out_data);
         outs = outs + 1;
       end
       #4 clock = 1'b0;

@@ -1,91 +1,74 @@
-//! The RustHDL core in rust-hdl's simulator against the software reference.
+//! The RustHDL core in rust-hdl's own simulator against the software
+//! reference, bit for bit, on small frames.
 
-use refocus_hdl::hdl::core::{plan, CoreConfig, RefocusCore};
-use refocus_hdl::reference::{refocus, Frame, Model};
-use refocus_hdl::sim::rusthdl::run_core;
-use refocus_hdl::sim::stimulus::{assemble, build, first_mismatch, StreamTiming};
-use rust_hdl::prelude::*;
+mod common;
+use common::*;
+use refocus_hdl::hdl::core::CoreConfig;
+use refocus_hdl::sim::engine::Engine;
 
-fn noise_frame(w: usize, h: usize, c: usize, seed: u32) -> Frame {
-    let mut s = seed.wrapping_mul(2654435761).wrapping_add(1);
-    Frame::from_fn(w, h, c, |_, _, _| {
-        s ^= s << 13;
-        s ^= s >> 17;
-        s ^= s << 5;
-        (s >> 24) as u8
-    })
-}
-
-fn check<const DW: usize>(cfg: &CoreConfig, frames: &[Frame], sels: &[u8]) {
-    let (_, _, timing) = plan(cfg).unwrap();
-    let t = StreamTiming::tight(
-        cfg.width(),
-        cfg.height(),
-        timing.min_line_idle,
-        timing.min_frame_idle_lines,
-    );
-    let stim = build(frames, sels, &t);
-    let mut core = RefocusCore::<DW>::new(cfg).unwrap();
-    core.connect_all();
-    let drain = timing.latency_cycles(t.line_period) + t.line_period * 2;
-    let out = run_core(&mut core, &stim, drain).unwrap();
-    let got = assemble(&out, cfg.width(), cfg.height(), cfg.channels).unwrap();
-    let expected: Vec<Frame> = frames
-        .iter()
-        .zip(sels)
-        .map(|(f, &s)| refocus(f, cfg.m, cfg.shifts[s as usize], cfg.model).unwrap())
-        .collect();
-    if let Some(msg) = first_mismatch(&expected, &got, "rusthdl") {
-        panic!("{cfg:?}: {msg}");
-    }
-}
-
+/// m ∈ 2..=8, every shift −2m..=2m (one single-shift core each), all models.
 #[test]
-fn small_rgb_lut() {
-    let cfg = CoreConfig {
-        m: 3,
-        lenses: (4, 3),
-        channels: 3,
-        shifts: vec![1],
-        model: Model::Lut { frac_bits: 4 },
-    };
-    let f = vec![noise_frame(12, 9, 3, 1), noise_frame(12, 9, 3, 2)];
-    check::<24>(&cfg, &f, &[0, 0]);
-}
-
-#[test]
-fn sweep_m_shift_model() {
-    let mut n = 0;
+fn sweep_single_shift_cores() {
     for m in 2..=8usize {
-        let lenses = (3 + m % 3, 2 + m % 2);
-        for model in [
-            Model::Exact,
-            Model::Lut { frac_bits: 0 },
-            Model::Lut { frac_bits: 4 },
-            Model::Lut { frac_bits: 8 },
-        ] {
+        for (mi, model) in MODELS.iter().enumerate() {
             for a in -2 * m as i64..=2 * m as i64 {
-                let ch = if (a + m as i64) % 2 == 0 { 3 } else { 1 };
+                let channels = if (a + mi as i64) % 2 == 0 { 3 } else { 1 };
                 let cfg = CoreConfig {
                     m,
-                    lenses,
-                    channels: ch,
+                    lenses: small_lenses(m),
+                    channels,
                     shifts: vec![a],
-                    model,
+                    model: *model,
                 };
-                let (w, h) = (cfg.width(), cfg.height());
-                let f = vec![
-                    noise_frame(w, h, ch, a as u32 + 7 * m as u32),
-                    noise_frame(w, h, ch, 99),
-                ];
-                if ch == 3 {
-                    check::<24>(&cfg, &f, &[0, 0]);
-                } else {
-                    check::<8>(&cfg, &f, &[0, 0]);
-                }
-                n += 1;
+                let job = frames_job(&cfg, (m * 100 + mi * 10) as u32 + a.unsigned_abs() as u32);
+                run(Engine::RustHdl, &cfg, &job, &format!("m{m}_{mi}_{a}"));
             }
         }
     }
-    assert!(n > 300);
+}
+
+/// The same shift range through run-time `shift_sel`, one frame per shift.
+#[test]
+fn sweep_multi_shift_cores() {
+    for m in 2..=8usize {
+        for (mi, model) in MODELS.iter().enumerate() {
+            for (gi, shifts) in shift_groups(m).into_iter().enumerate() {
+                let cfg = CoreConfig {
+                    m,
+                    lenses: small_lenses(m),
+                    channels: 3,
+                    shifts,
+                    model: *model,
+                };
+                let job = frames_job(&cfg, (m + mi + gi) as u32);
+                run(
+                    Engine::RustHdl,
+                    &cfg,
+                    &job,
+                    &format!("multi_m{m}_{mi}_{gi}"),
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn special_configurations() {
+    for (name, cfg) in special_configs() {
+        run(Engine::RustHdl, &cfg, &frames_job(&cfg, 5), name);
+    }
+}
+
+#[test]
+fn irregular_idle_gaps() {
+    for (name, cfg) in special_configs().into_iter().take(4) {
+        run(Engine::RustHdl, &cfg, &irregular_job(&cfg, 9), name);
+    }
+}
+
+#[test]
+fn reset_in_mid_frame() {
+    for (name, cfg) in special_configs().into_iter().take(4) {
+        run(Engine::RustHdl, &cfg, &reset_job(&cfg, 3), name);
+    }
 }

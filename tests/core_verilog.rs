@@ -1,99 +1,58 @@
 //! The exported Verilog of the core in Icarus and Verilator, against the
-//! software reference (the rust-hdl simulation alone proves nothing about the
-//! Verilog: RUST-HDL-NOTES pitfall 1).
+//! software reference, bit for bit (the rust-hdl simulation alone proves
+//! nothing about the Verilog: RUST-HDL-NOTES pitfall 1). Shift sweeps run as
+//! multi-shift cores switching `shift_sel` every frame, so one build covers
+//! many shifts; the special cases run as their own cores.
 
-use refocus_hdl::gen::core::{core_verilog, CORE_TOP};
+mod common;
+use common::*;
 use refocus_hdl::hdl::core::CoreConfig;
-use refocus_hdl::reference::{refocus, Frame, Model};
-use refocus_hdl::sim::stimulus::{assemble, build, first_mismatch, StreamTiming};
-use refocus_hdl::sim::tools::require;
-use refocus_hdl::sim::verilog_sim::{run_stream, Dut, Simulator};
-use std::path::PathBuf;
+use refocus_hdl::reference::Model;
+use refocus_hdl::sim::engine::Engine;
 
-fn noise_frame(w: usize, h: usize, c: usize, seed: u32) -> Frame {
-    let mut s = seed.wrapping_mul(2654435761).wrapping_add(1);
-    Frame::from_fn(w, h, c, |_, _, _| {
-        s ^= s << 13;
-        s ^= s >> 17;
-        s ^= s << 5;
-        (s >> 24) as u8
-    })
-}
-
-fn dir(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join("core_verilog")
-        .join(name)
-}
-
-/// Runs every shift of `cfg` (one frame each, then one more of the first) in `sim`.
-fn check(sim: Simulator, cfg: &CoreConfig, name: &str) {
-    if !require(sim.tool()).unwrap() {
-        return;
+fn sweep(engine: Engine) {
+    for m in 2..=8usize {
+        let mut models = vec![Model::Exact, Model::Lut { frac_bits: 4 }];
+        if m == 3 || m == 6 {
+            models.extend([Model::Lut { frac_bits: 0 }, Model::Lut { frac_bits: 8 }]);
+        }
+        for (mi, model) in models.into_iter().enumerate() {
+            for (gi, shifts) in shift_groups(m).into_iter().enumerate() {
+                let channels = if (m + mi) % 2 == 0 { 3 } else { 1 };
+                let cfg = CoreConfig { m, lenses: small_lenses(m), channels, shifts, model };
+                let job = frames_job(&cfg, (m * 7 + mi * 3 + gi) as u32);
+                run(engine, &cfg, &job, &format!("sweep_m{m}_{mi}_{gi}"));
+            }
+        }
     }
-    let (v, t) = core_verilog(cfg).unwrap();
-    let st = StreamTiming::tight(
-        cfg.width(),
-        cfg.height(),
-        t.min_line_idle,
-        t.min_frame_idle_lines,
-    );
-    let n = cfg.shifts.len();
-    let frames: Vec<Frame> = (0..=n)
-        .map(|i| {
-            noise_frame(
-                cfg.width(),
-                cfg.height(),
-                cfg.channels,
-                i as u32 * 31 + cfg.m as u32,
-            )
-        })
-        .collect();
-    let sels: Vec<u8> = (0..=n).map(|i| (i % n) as u8).collect();
-    let stim = build(&frames, &sels, &st);
-    let drain = t.latency_cycles(st.line_period) + 2 * st.line_period;
-    let out = run_stream(
-        sim,
-        &dir(name),
-        &v,
-        CORE_TOP,
-        8 * cfg.channels,
-        n > 1,
-        &stim,
-        drain,
-    )
-    .unwrap();
-    let got = assemble(&out, cfg.width(), cfg.height(), cfg.channels).unwrap();
-    let expected: Vec<Frame> = frames
-        .iter()
-        .zip(&sels)
-        .map(|(f, &s)| refocus(f, cfg.m, cfg.shifts[s as usize], cfg.model).unwrap())
-        .collect();
-    if let Some(msg) = first_mismatch(&expected, &got, sim.tool()) {
-        panic!("{name}: {msg}");
+}
+
+fn specials(engine: Engine) {
+    for (name, cfg) in special_configs() {
+        run(engine, &cfg, &frames_job(&cfg, 11), name);
+    }
+    for (name, cfg) in special_configs().into_iter().take(2) {
+        run(engine, &cfg, &irregular_job(&cfg, 4), &format!("{name}_irregular"));
+        run(engine, &cfg, &reset_job(&cfg, 8), &format!("{name}_reset"));
     }
 }
 
 #[test]
-fn icarus_small_multishift() {
-    let cfg = CoreConfig {
-        m: 3,
-        lenses: (4, 3),
-        channels: 3,
-        shifts: vec![-3, -1, 0, 1, 2, 3, 6],
-        model: Model::Lut { frac_bits: 4 },
-    };
-    check(Simulator::Icarus, &cfg, "icarus_small");
+fn icarus_shift_sweep() {
+    sweep(Engine::Icarus);
 }
 
 #[test]
-fn verilator_small_multishift() {
-    let cfg = CoreConfig {
-        m: 3,
-        lenses: (4, 3),
-        channels: 3,
-        shifts: vec![-3, -1, 0, 1, 2, 3, 6],
-        model: Model::Lut { frac_bits: 4 },
-    };
-    check(Simulator::Verilator, &cfg, "verilator_small");
+fn verilator_shift_sweep() {
+    sweep(Engine::Verilator);
+}
+
+#[test]
+fn icarus_special_cases() {
+    specials(Engine::Icarus);
+}
+
+#[test]
+fn verilator_special_cases() {
+    specials(Engine::Verilator);
 }

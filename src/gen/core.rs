@@ -50,7 +50,7 @@ pub fn header(cfg: &CoreConfig, t: &CoreTiming) -> Vec<String> {
             t.dv, t.pixel_latency
         ),
         format!(
-            "least idle: {} cycles after each line; {} line periods after each frame's last pixel",
+            "least idle: {} cycles after each line; {} x (the last line's period) after each frame's last pixel",
             t.min_line_idle, t.min_frame_idle_lines
         ),
         "ports: clock, reset (sync, active high), in_valid, in_sof, in_data[8C-1:0] (R in the top byte),".to_string(),

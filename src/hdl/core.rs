@@ -92,7 +92,9 @@ pub struct CoreTiming {
     pub dv: usize,
     /// Least idle cycles between the last pixel of a line and the next line.
     pub min_line_idle: usize,
-    /// Least idle, in input line periods, after a frame's last pixel.
+    /// Least idle after a frame's last pixel, in periods of that frame's last
+    /// line (start of the line before it to its own start): the stage flushes
+    /// its last rows at that pace.
     pub min_frame_idle_lines: usize,
     /// Cycles from input pixel `(x, y + dv)` to output pixel `(x, y)`.
     pub pixel_latency: usize,

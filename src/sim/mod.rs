@@ -1,6 +1,7 @@
 //! Running the cores: rust-hdl's simulator, exported Verilog in Verilator and
 //! Icarus, and Yosys synthesis.
 
+pub mod engine;
 pub mod rusthdl;
 pub mod stimulus;
 pub mod tools;

@@ -14,7 +14,11 @@ pub fn run_core<const DW: usize>(
 ) -> Result<Vec<OutPixel>> {
     let mut out = Vec::new();
     let idle = InCycle::default();
-    for c in stim.iter().chain(std::iter::repeat_n(&idle, drain)) {
+    for (cycle, c) in stim
+        .iter()
+        .chain(std::iter::repeat_n(&idle, drain))
+        .enumerate()
+    {
         core.reset.next = c.reset;
         core.in_valid.next = c.valid;
         core.in_sof.next = c.sof;
@@ -26,6 +30,7 @@ pub fn run_core<const DW: usize>(
         settle(core)?;
         if core.out_valid.val() {
             out.push(OutPixel {
+                cycle,
                 sof: core.out_sof.val(),
                 data: core.out_data.val().to_u64() as u32,
             });

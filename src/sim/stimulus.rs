@@ -28,6 +28,8 @@ impl InCycle {
 /// One clock cycle of the core's outputs (only valid ones are kept).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct OutPixel {
+    /// Clock cycle (index into the stimulus) at which it came out.
+    pub cycle: usize,
     pub sof: bool,
     pub data: u32,
 }
@@ -71,6 +73,51 @@ impl StreamTiming {
     }
 }
 
+/// A frame cut short by a reset: `reset_after` pixels of `frame` are sent,
+/// then `reset` is held for two cycles. Returns the cycle where output
+/// becomes meaningful again (after the reset).
+pub fn push_aborted_frame(
+    v: &mut Vec<InCycle>,
+    frame: &Frame,
+    sel: u8,
+    reset_after: usize,
+    t: &StreamTiming,
+) -> usize {
+    let mut sent = 0;
+    'outer: for y in 0..frame.height {
+        for x in 0..frame.width {
+            if sent == reset_after {
+                break 'outer;
+            }
+            v.push(InCycle {
+                reset: false,
+                valid: true,
+                sof: x == 0 && y == 0,
+                sel,
+                data: frame.packed(x, y),
+            });
+            sent += 1;
+        }
+        v.extend(std::iter::repeat_n(
+            InCycle {
+                sel,
+                ..Default::default()
+            },
+            t.line_period - frame.width,
+        ));
+    }
+    v.extend(std::iter::repeat_n(
+        InCycle {
+            reset: true,
+            ..Default::default()
+        },
+        2,
+    ));
+    let from = v.len();
+    v.extend(std::iter::repeat_n(InCycle::default(), t.lead_in));
+    from
+}
+
 /// Lays frames out cycle by cycle; `sels[i]` is frame `i`'s shift index.
 pub fn build(frames: &[Frame], sels: &[u8], t: &StreamTiming) -> Vec<InCycle> {
     let mut v = vec![
@@ -81,6 +128,12 @@ pub fn build(frames: &[Frame], sels: &[u8], t: &StreamTiming) -> Vec<InCycle> {
         2
     ];
     v.extend(std::iter::repeat_n(InCycle::default(), t.lead_in));
+    append(&mut v, frames, sels, t);
+    v
+}
+
+/// Appends frames to a stimulus (see [`build`]).
+pub fn append(v: &mut Vec<InCycle>, frames: &[Frame], sels: &[u8], t: &StreamTiming) {
     let mut line = 0usize;
     for (fi, f) in frames.iter().enumerate() {
         let sel = sels.get(fi).copied().unwrap_or(0);
@@ -113,7 +166,6 @@ pub fn build(frames: &[Frame], sels: &[u8], t: &StreamTiming) -> Vec<InCycle> {
             blank,
         ));
     }
-    v
 }
 
 /// Cuts the output stream into frames at each `sof`; pixels before the first

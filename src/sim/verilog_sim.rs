@@ -138,10 +138,12 @@ fn parse_outputs(text: &str, who: &str) -> Result<Vec<OutPixel>> {
         .enumerate()
         .map(|(i, l)| {
             let mut it = l.split_whitespace();
+            let cycle = it.next().and_then(|c| c.parse::<usize>().ok());
             let sof = it.next();
             let data = it.next().and_then(|d| u32::from_str_radix(d, 16).ok());
-            match (sof, data) {
-                (Some(s), Some(d)) => Ok(OutPixel {
+            match (cycle, sof, data) {
+                (Some(cycle), Some(s), Some(d)) => Ok(OutPixel {
+                    cycle,
                     sof: s == "1",
                     data: d,
                 }),
