@@ -1,11 +1,13 @@
 //! The software reference every core is checked against, bit for bit.
 
+pub mod bound;
 pub mod frame;
 pub mod lut;
 pub mod model;
 pub mod refocus;
 pub mod shift;
 
+pub use bound::{exact_error_bound, lut_error_bound};
 pub use frame::Frame;
 pub use model::{Model, ModelKind};
-pub use refocus::{refocus, refocus_float, refocus_sums};
+pub use refocus::{check_geometry, check_model, hstage_lut, refocus, refocus_float, refocus_sums};

@@ -3,6 +3,14 @@
 //! Separable like the hardware: a horizontal pass over every row, then a vertical
 //! pass over the horizontal result. For `exact` the intermediate sums stay exact;
 //! for `lut` each pass is the 8-bit LUT stage.
+//!
+//! Speed: the source rule of SPEC §2 does not depend on the row, so the `m` source
+//! columns of every output column are computed once per frame as sample offsets
+//! (`index tables`); each row is then a gather-add over that table, and the vertical
+//! pass adds whole rows. Nothing is allocated per pixel or per row; the `1/m²`
+//! division of `exact` is a table (`rdiv(S, m²)` for every reachable `S`), and the
+//! `lut` stages first map each sample through `L` once (each sample is read by `m`
+//! outputs). No threads.
 
 use super::frame::Frame;
 use super::lut::{lut_stage, lut_table, rdiv};
@@ -21,7 +29,7 @@ pub fn check_geometry(width: usize, height: usize, m: usize) -> Result<()> {
             "m = {m} is out of range: micro images must be {M_MIN}..={M_MAX} pixels wide"
         )));
     }
-    if width == 0 || height == 0 || width % m != 0 || height % m != 0 {
+    if width == 0 || height == 0 || !width.is_multiple_of(m) || !height.is_multiple_of(m) {
         return Err(Error::input(format!(
             "image is {width} x {height}, which is not a whole number of {m} x {m} micro images"
         )));
@@ -42,6 +50,20 @@ pub fn check_model(model: Model) -> Result<()> {
     Ok(())
 }
 
+fn check_frame(frame: &Frame, m: usize) -> Result<()> {
+    check_geometry(frame.width, frame.height, m)?;
+    if frame.channels == 0 || frame.data.len() != frame.width * frame.height * frame.channels {
+        return Err(Error::input(format!(
+            "frame data has {} bytes, expected {} x {} x {}",
+            frame.data.len(),
+            frame.width,
+            frame.height,
+            frame.channels
+        )));
+    }
+    Ok(())
+}
+
 /// `S / m²` as real numbers, one `f64` per sample (same layout as `Frame::data`).
 pub fn refocus_float(frame: &Frame, m: usize, shift: i64) -> Result<Vec<f64>> {
     let sums = refocus_sums(frame, m, shift)?;
@@ -51,40 +73,20 @@ pub fn refocus_float(frame: &Frame, m: usize, shift: i64) -> Result<Vec<f64>> {
 
 /// The exact double sums `S[r][k]` (SPEC §2) for every sample.
 pub fn refocus_sums(frame: &Frame, m: usize, shift: i64) -> Result<Vec<u32>> {
-    check_geometry(frame.width, frame.height, m)?;
-    let (w, h, c) = (frame.width, frame.height, frame.channels);
-    let hsrc = src_table(m, shift, w / m);
-    let vsrc = src_table(m, shift, h / m);
-    // Horizontal pass: exact sums of m samples (≤ 16·255, fits u16).
-    let mut hs = vec![0u16; w * h * c];
-    for y in 0..h {
-        let row = &frame.data[y * w * c..(y + 1) * w * c];
-        let out = &mut hs[y * w * c..(y + 1) * w * c];
-        for k in 0..w {
-            for &s in &hsrc[k * m..(k + 1) * m] {
-                for ch in 0..c {
-                    out[k * c + ch] += row[s * c + ch] as u16;
-                }
-            }
+    check_frame(frame, m)?;
+    let n = frame.width * frame.channels;
+    let mut out = vec![0u32; n * frame.height];
+    exact_rows(frame, m, shift, |y, row| {
+        for (o, &s) in out[y * n..(y + 1) * n].iter_mut().zip(row) {
+            *o = s as u32;
         }
-    }
-    // Vertical pass: whole rows at a time.
-    let mut out = vec![0u32; w * h * c];
-    for y in 0..h {
-        let o = &mut out[y * w * c..(y + 1) * w * c];
-        for &s in &vsrc[y * m..(y + 1) * m] {
-            let r = &hs[s * w * c..(s + 1) * w * c];
-            for (a, &b) in o.iter_mut().zip(r) {
-                *a += b as u32;
-            }
-        }
-    }
+    });
     Ok(out)
 }
 
 /// Refocuses `frame` at shift `a'` under `model`; `float` is rounded half up to 8 bits.
 pub fn refocus(frame: &Frame, m: usize, shift: i64, model: Model) -> Result<Frame> {
-    check_geometry(frame.width, frame.height, m)?;
+    check_frame(frame, m)?;
     check_model(model)?;
     let data = match model {
         Model::Float => refocus_float(frame, m, shift)?
@@ -93,10 +95,16 @@ pub fn refocus(frame: &Frame, m: usize, shift: i64, model: Model) -> Result<Fram
             .collect(),
         Model::Exact => {
             let d = (m * m) as u64;
-            refocus_sums(frame, m, shift)?
-                .into_iter()
-                .map(|s| rdiv(s as u64, d) as u8)
-                .collect()
+            // rdiv(S, m²) for every S in 0..=255·m² (≤ 65 281 bytes).
+            let div: Vec<u8> = (0..=255 * d).map(|s| rdiv(s, d) as u8).collect();
+            let n = frame.width * frame.channels;
+            let mut out = vec![0u8; n * frame.height];
+            exact_rows(frame, m, shift, |y, row| {
+                for (o, &s) in out[y * n..(y + 1) * n].iter_mut().zip(row) {
+                    *o = div[s as usize];
+                }
+            });
+            out
         }
         Model::Lut { frac_bits } => refocus_lut(frame, m, shift, frac_bits),
     };
@@ -108,49 +116,169 @@ pub fn refocus(frame: &Frame, m: usize, shift: i64, model: Model) -> Result<Fram
     })
 }
 
-/// The horizontal LUT stage alone (what the hardware's first FIR outputs).
-pub fn hstage_lut(frame: &Frame, m: usize, shift: i64, frac_bits: u32) -> Frame {
-    let (w, h, c) = (frame.width, frame.height, frame.channels);
-    let lut = lut_table(m, frac_bits);
-    let hsrc = src_table(m, shift, w / m);
-    let mut hs = vec![0u8; w * h * c];
-    for y in 0..h {
-        let row = &frame.data[y * w * c..(y + 1) * w * c];
-        for k in 0..w {
-            for ch in 0..c {
-                let sum: u32 = hsrc[k * m..(k + 1) * m]
-                    .iter()
-                    .map(|&s| lut[row[s * c + ch] as usize])
-                    .sum();
-                hs[(y * w + k) * c + ch] = lut_stage(sum, frac_bits);
+/// Sample offsets (source column × channels) of the `m` sources of every output
+/// column, flattened `[k][i]`.
+fn offsets(m: usize, shift: i64, lenses: usize, scale: usize) -> Vec<u32> {
+    src_table(m, shift, lenses)
+        .into_iter()
+        .map(|s| (s * scale) as u32)
+        .collect()
+}
+
+/// One row of the horizontal pass: `out[k·C + ch] = Σ_i row[off[k·m + i] + ch]`.
+/// `C` and `M` are compile-time for the common cases so the inner loops unroll.
+#[inline(always)]
+fn hrow_fixed<T, A, const C: usize, const M: usize>(row: &[T], off: &[u32], out: &mut [A])
+where
+    T: Copy,
+    A: Copy + Default + std::ops::AddAssign + From<T>,
+{
+    for (o, srcs) in out.chunks_exact_mut(C).zip(off.chunks_exact(M)) {
+        let mut acc = [A::default(); C];
+        for &s in srcs {
+            let p = &row[s as usize..s as usize + C];
+            for ch in 0..C {
+                acc[ch] += A::from(p[ch]);
             }
         }
-    }
-    Frame {
-        width: w,
-        height: h,
-        channels: c,
-        data: hs,
+        o.copy_from_slice(&acc);
     }
 }
 
-fn refocus_lut(frame: &Frame, m: usize, shift: i64, frac_bits: u32) -> Vec<u8> {
-    let (w, h, c) = (frame.width, frame.height, frame.channels);
-    let lut = lut_table(m, frac_bits);
-    let hs = hstage_lut(frame, m, shift, frac_bits);
-    let vsrc = src_table(m, shift, h / m);
-    let mut out = vec![0u8; w * h * c];
-    let mut acc = vec![0u32; w * c];
-    for y in 0..h {
-        acc.iter_mut().for_each(|a| *a = 0);
-        for &s in &vsrc[y * m..(y + 1) * m] {
-            let r = &hs.data[s * w * c..(s + 1) * w * c];
-            for (a, &b) in acc.iter_mut().zip(r) {
-                *a += lut[b as usize];
+fn hrow_dyn<T, A>(row: &[T], off: &[u32], m: usize, c: usize, out: &mut [A])
+where
+    T: Copy,
+    A: Copy + Default + std::ops::AddAssign + From<T>,
+{
+    for (o, srcs) in out.chunks_exact_mut(c).zip(off.chunks_exact(m)) {
+        o.iter_mut().for_each(|a| *a = A::default());
+        for &s in srcs {
+            let p = &row[s as usize..s as usize + c];
+            for (a, &v) in o.iter_mut().zip(p) {
+                *a += A::from(v);
             }
         }
-        for (o, &a) in out[y * w * c..(y + 1) * w * c].iter_mut().zip(&acc) {
-            *o = lut_stage(a, frac_bits);
+    }
+}
+
+/// Dispatches a row of the horizontal pass to a specialised loop.
+fn hrow<T, A>(row: &[T], off: &[u32], m: usize, c: usize, out: &mut [A])
+where
+    T: Copy,
+    A: Copy + Default + std::ops::AddAssign + From<T>,
+{
+    macro_rules! dispatch {
+        ($($mm:literal)*) => {
+            match (c, m) {
+                $( (1, $mm) => hrow_fixed::<T, A, 1, $mm>(row, off, out),
+                   (3, $mm) => hrow_fixed::<T, A, 3, $mm>(row, off, out), )*
+                _ => hrow_dyn(row, off, m, c, out),
+            }
+        };
+    }
+    dispatch!(2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
+}
+
+/// Exact sums `S` (≤ 255·16² = 65 280, so `u16` holds them), one output row at a
+/// time: `sink(y, row)` is called for `y = 0..h` in order.
+fn exact_rows(frame: &Frame, m: usize, shift: i64, mut sink: impl FnMut(usize, &[u16])) {
+    let (w, h, c) = (frame.width, frame.height, frame.channels);
+    let n = w * c;
+    let hoff = offsets(m, shift, w / m, c);
+    let vsrc = src_table(m, shift, h / m);
+    // Horizontal pass: exact sums of m samples (≤ 16·255, fits u16).
+    let mut hs = vec![0u16; n * h];
+    for (row, out) in frame.data.chunks_exact(n).zip(hs.chunks_exact_mut(n)) {
+        hrow(row, &hoff, m, c, out);
+    }
+    // Vertical pass: whole rows at a time.
+    let mut acc = vec![0u16; n];
+    for (y, srcs) in vsrc.chunks_exact(m).enumerate() {
+        acc.copy_from_slice(&hs[srcs[0] * n..(srcs[0] + 1) * n]);
+        for &s in &srcs[1..] {
+            for (a, &b) in acc.iter_mut().zip(&hs[s * n..(s + 1) * n]) {
+                *a += b;
+            }
+        }
+        sink(y, &acc);
+    }
+}
+
+/// Accumulator for the LUT stages: `u16` when `m · L[255]` fits, else `u32`.
+trait Acc: Copy + Default + std::ops::AddAssign + From<Self> + Into<u32> + TryFrom<u32> {}
+impl Acc for u16 {}
+impl Acc for u32 {}
+
+fn lut_fits_u16(m: usize, frac_bits: u32) -> bool {
+    m as u64 * lut_table(m, frac_bits)[255] as u64 <= u16::MAX as u64
+}
+
+fn lut_as<A: Acc>(m: usize, frac_bits: u32) -> [A; 256] {
+    lut_table(m, frac_bits).map(|v| A::try_from(v).unwrap_or_default())
+}
+
+/// The horizontal LUT stage alone (what the hardware's first FIR outputs).
+pub fn hstage_lut(frame: &Frame, m: usize, shift: i64, frac_bits: u32) -> Frame {
+    let data = if lut_fits_u16(m, frac_bits) {
+        hstage_lut_in::<u16>(frame, m, shift, frac_bits)
+    } else {
+        hstage_lut_in::<u32>(frame, m, shift, frac_bits)
+    };
+    Frame {
+        width: frame.width,
+        height: frame.height,
+        channels: frame.channels,
+        data,
+    }
+}
+
+fn hstage_lut_in<A: Acc>(frame: &Frame, m: usize, shift: i64, frac_bits: u32) -> Vec<u8> {
+    let (w, h, c) = (frame.width, frame.height, frame.channels);
+    let n = w * c;
+    let lut = lut_as::<A>(m, frac_bits);
+    let hoff = offsets(m, shift, w / m, c);
+    let mut hs = vec![0u8; n * h];
+    let mut mapped = vec![A::default(); n];
+    let mut acc = vec![A::default(); n];
+    for (row, out) in frame.data.chunks_exact(n).zip(hs.chunks_exact_mut(n)) {
+        for (d, &x) in mapped.iter_mut().zip(row) {
+            *d = lut[x as usize];
+        }
+        hrow(&mapped, &hoff, m, c, &mut acc);
+        for (o, &a) in out.iter_mut().zip(&acc) {
+            *o = lut_stage(a.into(), frac_bits);
+        }
+    }
+    hs
+}
+
+fn refocus_lut(frame: &Frame, m: usize, shift: i64, frac_bits: u32) -> Vec<u8> {
+    if lut_fits_u16(m, frac_bits) {
+        refocus_lut_in::<u16>(frame, m, shift, frac_bits)
+    } else {
+        refocus_lut_in::<u32>(frame, m, shift, frac_bits)
+    }
+}
+
+fn refocus_lut_in<A: Acc>(frame: &Frame, m: usize, shift: i64, frac_bits: u32) -> Vec<u8> {
+    let (w, h, c) = (frame.width, frame.height, frame.channels);
+    let n = w * c;
+    let lut = lut_as::<A>(m, frac_bits);
+    let hs = hstage_lut_in::<A>(frame, m, shift, frac_bits);
+    let vsrc = src_table(m, shift, h / m);
+    // Each horizontal output is read by m vertical outputs: map it through L once.
+    let mapped: Vec<A> = hs.iter().map(|&b| lut[b as usize]).collect();
+    let mut out = vec![0u8; n * h];
+    let mut acc = vec![A::default(); n];
+    for (o, srcs) in out.chunks_exact_mut(n).zip(vsrc.chunks_exact(m)) {
+        acc.copy_from_slice(&mapped[srcs[0] * n..(srcs[0] + 1) * n]);
+        for &s in &srcs[1..] {
+            for (a, &b) in acc.iter_mut().zip(&mapped[s * n..(s + 1) * n]) {
+                *a += b;
+            }
+        }
+        for (o, &a) in o.iter_mut().zip(&acc) {
+            *o = lut_stage(a.into(), frac_bits);
         }
     }
     out
