@@ -1,9 +1,137 @@
-//! `refocus-hdl render` (not yet implemented).
+//! `refocus-hdl render SCENE.toml -o RAW.png [--truth DIR]`.
 
-/// Arguments of `refocus-hdl render`.
+use crate::error::{Error, Result};
+use crate::{imageio, scene};
+use std::path::{Path, PathBuf};
+
+/// Render a scene (SPEC §7) into the raw micro-image frame a plenoptic camera
+/// would record, and optionally the ground truth of every layer.
+///
+/// Use `--builtin` instead of SCENE for the built-in scene (the paper's camera,
+/// two planes in focus at a' = 1 and 5); `--print-builtin` prints its TOML.
 #[derive(clap::Args, Debug)]
-pub struct Args {}
+pub struct Args {
+    /// The scene file (TOML). Image textures are relative to it.
+    #[arg(required_unless_present_any = ["builtin", "print_builtin"])]
+    pub scene: Option<PathBuf>,
+    /// Output PNG: the raw sensor frame (8-bit, gray or RGB).
+    #[arg(short, long, required_unless_present = "print_builtin")]
+    pub output: Option<PathBuf>,
+    /// Also write, into this directory, one ground-truth PNG per layer with an
+    /// integer shift (`truth_layerL_shift_+AA.png`: what refocusing at the
+    /// layer's shift must give) and its validity mask (`mask_layerL_shift_+AA.png`,
+    /// white where the truth holds exactly).
+    #[arg(long, value_name = "DIR")]
+    pub truth: Option<PathBuf>,
+    /// Render the built-in scene instead of a file.
+    #[arg(long, conflicts_with = "scene")]
+    pub builtin: bool,
+    /// Print the built-in scene's TOML and exit.
+    #[arg(long)]
+    pub print_builtin: bool,
+}
 
-pub fn run(_args: Args) -> crate::Result<()> {
-    Err(crate::Error::usage("'render' is not implemented yet"))
+/// `shift_+04` style name of a shift.
+pub fn shift_name(a: i64) -> String {
+    format!("shift_{a:+03}")
+}
+
+pub fn run(args: Args) -> Result<()> {
+    if args.print_builtin {
+        print!("{}", scene::builtin_default());
+        return Ok(());
+    }
+    let sc = match (&args.scene, args.builtin) {
+        (_, true) => scene::default_scene(),
+        (Some(p), false) => scene::load_scene(p)?,
+        (None, false) => return Err(Error::usage("no scene given")),
+    };
+    let out = args
+        .output
+        .as_deref()
+        .ok_or_else(|| Error::usage("-o is required"))?;
+    check_png_path(out)?;
+    if let Some(dir) = &args.truth {
+        if dir.exists() && !dir.is_dir() {
+            return Err(Error::usage(format!(
+                "--truth {}: exists and is not a directory",
+                dir.display()
+            )));
+        }
+    }
+    let r = scene::render(&sc);
+    // Encode everything before writing anything.
+    let raw = imageio::encode_png(&r.raw)?;
+    let mut files = vec![];
+    if let Some(dir) = &args.truth {
+        for t in &r.truth {
+            let n = format!("layer{}_{}.png", t.layer, shift_name(t.shift));
+            files.push((
+                dir.join(format!("truth_{n}")),
+                imageio::encode_png(&t.frame)?,
+            ));
+            files.push((
+                dir.join(format!("mask_{n}")),
+                imageio::encode_png(&t.mask_frame())?,
+            ));
+        }
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    }
+    imageio::write_atomic(out, &raw)?;
+    for (p, bytes) in &files {
+        imageio::write_atomic(p, bytes)?;
+    }
+    let (w, h) = (r.raw.width, r.raw.height);
+    eprintln!(
+        "rendered {} ({w} x {h} x {}, m = {}, {} layer(s)) -> {}",
+        sc.name,
+        r.raw.channels,
+        sc.camera.m,
+        sc.layers.len(),
+        out.display()
+    );
+    if r.report.effects_applied.is_empty() {
+        eprintln!("effects: none");
+    } else {
+        eprintln!("effects: {}", r.report.effects_applied.join(", "));
+    }
+    if let Some(dir) = &args.truth {
+        eprintln!(
+            "ground truth: {} image(s) in {}",
+            r.truth.len(),
+            dir.display()
+        );
+        for l in &r.report.no_truth {
+            eprintln!("note: layer {l} has a fractional shift: no ground truth");
+        }
+    }
+    Ok(())
+}
+
+/// Output images must be `.png` files in an existing directory.
+pub fn check_png_path(p: &Path) -> Result<()> {
+    let ext = p
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    if ext.as_deref() != Some("png") {
+        return Err(Error::usage(format!(
+            "{}: output must be a .png file",
+            p.display()
+        )));
+    }
+    if p.is_dir() {
+        return Err(Error::usage(format!("{}: is a directory", p.display())));
+    }
+    let parent = p.parent().filter(|d| !d.as_os_str().is_empty());
+    if let Some(d) = parent {
+        if !d.is_dir() {
+            return Err(Error::usage(format!(
+                "{}: directory {} does not exist",
+                p.display(),
+                d.display()
+            )));
+        }
+    }
+    Ok(())
 }

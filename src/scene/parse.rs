@@ -1,0 +1,434 @@
+//! The scene file (SPEC §7): serde structures that refuse unknown keys, then
+//! validation. Every error is an [`Error::Input`] that starts with
+//! `file:line:col:` when the position is known.
+
+use super::texture::{Direction, Texture};
+use super::{Camera, Effects, Engine, Layer, Noise, Region, Scene, Simulate, Stage, Vignetting};
+use crate::error::{Error, Result};
+use crate::reference::{Model, ModelKind};
+use serde::Deserialize;
+use std::ops::Range;
+use std::path::Path;
+use toml::Spanned;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScene {
+    camera: Spanned<RawCamera>,
+    #[serde(default, rename = "layer")]
+    layers: Vec<Spanned<RawLayer>>,
+    #[serde(default)]
+    effects: Option<RawEffects>,
+    #[serde(default)]
+    simulate: Option<RawSimulate>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCamera {
+    m: Spanned<i64>,
+    lenses: Spanned<[i64; 2]>,
+    #[serde(default)]
+    channels: Option<Spanned<i64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawLayer {
+    shift: Spanned<f64>,
+    texture: Spanned<RawTexture>,
+    #[serde(default)]
+    region: Option<Spanned<[i64; 4]>>,
+}
+
+#[derive(Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+enum RawTexture {
+    Checker {
+        period: i64,
+        #[serde(default)]
+        colors: Option<Vec<Vec<i64>>>,
+    },
+    Stripes {
+        period: i64,
+        #[serde(default)]
+        direction: Option<Direction>,
+        #[serde(default)]
+        colors: Option<Vec<Vec<i64>>>,
+    },
+    Noise {
+        seed: u64,
+        #[serde(default)]
+        scale: Option<i64>,
+    },
+    Image {
+        path: String,
+    },
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawEffects {
+    #[serde(default)]
+    vignetting: Option<Spanned<RawVignetting>>,
+    #[serde(default)]
+    noise: Option<Spanned<RawNoise>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawVignetting {
+    strength: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawNoise {
+    sigma: f64,
+    seed: u64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSimulate {
+    #[serde(default)]
+    shifts: Option<Spanned<Vec<i64>>>,
+    #[serde(default)]
+    model: Option<ModelKind>,
+    #[serde(default)]
+    frac_bits: Option<Spanned<i64>>,
+    #[serde(default)]
+    stages: Option<Spanned<Vec<Stage>>>,
+    #[serde(default)]
+    engines: Option<Spanned<Vec<Engine>>>,
+}
+
+/// 1-based line and column (in characters) of a byte offset.
+pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = &text[..text.floor_char_boundary_compat(offset)];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+trait FloorCharBoundary {
+    fn floor_char_boundary_compat(&self, i: usize) -> usize;
+}
+impl FloorCharBoundary for str {
+    fn floor_char_boundary_compat(&self, mut i: usize) -> usize {
+        while i > 0 && !self.is_char_boundary(i) {
+            i -= 1;
+        }
+        i
+    }
+}
+
+struct Ctx<'a> {
+    text: &'a str,
+    name: &'a str,
+}
+
+impl Ctx<'_> {
+    fn err(&self, span: Option<Range<usize>>, msg: impl std::fmt::Display) -> Error {
+        match span {
+            Some(s) => {
+                let (l, c) = line_col(self.text, s.start);
+                Error::input(format!("{}:{l}:{c}: {msg}", self.name))
+            }
+            None => Error::input(format!("{}: {msg}", self.name)),
+        }
+    }
+}
+
+/// Reads and parses a scene file; image textures are loaded relative to it.
+pub fn load_scene(path: &Path) -> Result<Scene> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Error::input(format!("{}: cannot read scene file: {e}", path.display())))?;
+    let base = path.parent().unwrap_or(Path::new("."));
+    parse_scene(&text, &path.display().to_string(), base)
+}
+
+/// Parses and validates a scene. `name` prefixes error messages; `base` is the
+/// directory image-texture paths are relative to.
+pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
+    let cx = Ctx { text, name };
+    let raw: RawScene = toml::from_str(text).map_err(|e| {
+        let msg = e.message().trim().replace('\n', " ");
+        cx.err(e.span(), msg)
+    })?;
+
+    // [camera]
+    let cam = raw.camera.get_ref();
+    let m = *cam.m.get_ref();
+    if !(2..=16).contains(&m) {
+        return Err(cx.err(
+            Some(cam.m.span()),
+            format!("m = {m} is out of range 2..=16"),
+        ));
+    }
+    let m = m as usize;
+    let [ns, nt] = *cam.lenses.get_ref();
+    if ns < 1 || nt < 1 || ns > 4096 || nt > 4096 {
+        return Err(cx.err(
+            Some(cam.lenses.span()),
+            format!("lenses = [{ns}, {nt}]: each count must be 1..=4096"),
+        ));
+    }
+    let channels = match &cam.channels {
+        None => 3,
+        Some(c) if matches!(*c.get_ref(), 1 | 3) => *c.get_ref() as usize,
+        Some(c) => {
+            return Err(cx.err(
+                Some(c.span()),
+                format!("channels = {} must be 1 (mono) or 3 (RGB)", c.get_ref()),
+            ))
+        }
+    };
+    let camera = Camera {
+        m,
+        lenses: (ns as usize, nt as usize),
+        channels,
+    };
+    let (w, h) = (camera.width() as i64, camera.height() as i64);
+    let max_shift = (m as i64) * ns.max(nt);
+
+    // [[layer]]
+    if raw.layers.is_empty() {
+        return Err(cx.err(None, "the scene has no [[layer]]"));
+    }
+    let mut layers = vec![];
+    for rl in &raw.layers {
+        let l = rl.get_ref();
+        let shift = *l.shift.get_ref();
+        if !shift.is_finite() || shift.abs() > max_shift as f64 {
+            return Err(cx.err(
+                Some(l.shift.span()),
+                format!("shift = {shift} is out of range -{max_shift}..={max_shift}"),
+            ));
+        }
+        let region = match &l.region {
+            None => None,
+            Some(r) => {
+                let [x0, y0, x1, y1] = *r.get_ref();
+                if !(0 <= x0 && x0 < x1 && x1 <= w && 0 <= y0 && y0 < y1 && y1 <= h) {
+                    return Err(cx.err(
+                        Some(r.span()),
+                        format!(
+                            "region = [{x0}, {y0}, {x1}, {y1}] must satisfy 0 <= x0 < x1 <= {w} \
+                             and 0 <= y0 < y1 <= {h} (the {w} x {h} frame)"
+                        ),
+                    ));
+                }
+                Some(Region { x0, y0, x1, y1 })
+            }
+        };
+        let texture = texture(&cx, &l.texture, channels, base)?;
+        layers.push(Layer {
+            shift,
+            texture,
+            region,
+        });
+    }
+
+    // [effects]
+    let mut effects = Effects::default();
+    if let Some(e) = &raw.effects {
+        if let Some(v) = &e.vignetting {
+            let s = v.get_ref().strength;
+            if !(0.0..=1.0).contains(&s) {
+                return Err(cx.err(
+                    Some(v.span()),
+                    format!("vignetting strength = {s} must be in 0..=1"),
+                ));
+            }
+            effects.vignetting = Some(Vignetting { strength: s });
+        }
+        if let Some(n) = &e.noise {
+            let RawNoise { sigma, seed } = *n.get_ref();
+            if !sigma.is_finite() || !(0.0..=255.0).contains(&sigma) {
+                return Err(cx.err(
+                    Some(n.span()),
+                    format!("noise sigma = {sigma} must be in 0..=255"),
+                ));
+            }
+            effects.noise = Some(Noise { sigma, seed });
+        }
+    }
+
+    // [simulate]
+    let mut simulate = Simulate {
+        shifts: default_shifts(&layers),
+        model: ModelKind::Lut,
+        frac_bits: 4,
+        stages: vec![Stage::Refocus],
+        engines: vec![Engine::Reference, Engine::Rusthdl],
+    };
+    if let Some(s) = &raw.simulate {
+        if let Some(sh) = &s.shifts {
+            let v = sh.get_ref();
+            if v.is_empty() {
+                return Err(cx.err(Some(sh.span()), "shifts = [] lists no shift"));
+            }
+            if let Some(bad) = v.iter().find(|a| a.abs() > max_shift) {
+                return Err(cx.err(
+                    Some(sh.span()),
+                    format!("shift {bad} is out of range -{max_shift}..={max_shift}"),
+                ));
+            }
+            simulate.shifts = v.clone();
+        }
+        if let Some(k) = s.model {
+            simulate.model = k;
+        }
+        if let Some(f) = &s.frac_bits {
+            let v = *f.get_ref();
+            if !(0..=Model::MAX_FRAC_BITS as i64).contains(&v) {
+                return Err(cx.err(
+                    Some(f.span()),
+                    format!(
+                        "frac_bits = {v} is out of range 0..={}",
+                        Model::MAX_FRAC_BITS
+                    ),
+                ));
+            }
+            simulate.frac_bits = v as u32;
+        }
+        if let Some(st) = &s.stages {
+            simulate.stages = nonempty_unique(&cx, st, "stages")?;
+        }
+        if let Some(en) = &s.engines {
+            simulate.engines = nonempty_unique(&cx, en, "engines")?;
+        }
+    }
+
+    Ok(Scene {
+        name: name.to_string(),
+        camera,
+        layers,
+        effects,
+        simulate,
+    })
+}
+
+fn nonempty_unique<T: Copy + PartialEq + std::fmt::Debug>(
+    cx: &Ctx,
+    v: &Spanned<Vec<T>>,
+    what: &str,
+) -> Result<Vec<T>> {
+    let list = v.get_ref();
+    if list.is_empty() {
+        return Err(cx.err(Some(v.span()), format!("{what} = [] lists nothing")));
+    }
+    for (i, x) in list.iter().enumerate() {
+        if list[..i].contains(x) {
+            return Err(cx.err(Some(v.span()), format!("{what} lists {x:?} twice")));
+        }
+    }
+    Ok(list.clone())
+}
+
+/// Each layer's shift if it is an integer, else the two integers around it.
+fn default_shifts(layers: &[Layer]) -> Vec<i64> {
+    let mut v = vec![];
+    for l in layers {
+        let cands = match l.integer_shift() {
+            Some(a) => vec![a],
+            None => vec![l.shift.floor() as i64, l.shift.ceil() as i64],
+        };
+        for a in cands {
+            if !v.contains(&a) {
+                v.push(a);
+            }
+        }
+    }
+    v
+}
+
+fn colors(
+    cx: &Ctx,
+    span: Range<usize>,
+    given: &Option<Vec<Vec<i64>>>,
+    channels: usize,
+) -> Result<[[f64; 3]; 2]> {
+    let Some(list) = given else {
+        return Ok([[235.0; 3], [20.0; 3]]);
+    };
+    if list.len() != 2 {
+        return Err(cx.err(
+            Some(span),
+            format!("colors must list 2 colours, not {}", list.len()),
+        ));
+    }
+    let mut out = [[0.0; 3]; 2];
+    for (o, c) in out.iter_mut().zip(list) {
+        if !(c.len() == 1 || c.len() == channels) || c.iter().any(|v| !(0..=255).contains(v)) {
+            return Err(cx.err(
+                Some(span),
+                format!("each colour must be 1 or {channels} values in 0..=255, got {c:?}"),
+            ));
+        }
+        for (ch, v) in o.iter_mut().enumerate() {
+            *v = c[ch.min(c.len() - 1)] as f64;
+        }
+    }
+    Ok(out)
+}
+
+fn texture(cx: &Ctx, t: &Spanned<RawTexture>, channels: usize, base: &Path) -> Result<Texture> {
+    let span = t.span();
+    let period = |p: i64| -> Result<u32> {
+        if (1..=100_000).contains(&p) {
+            Ok(p as u32)
+        } else {
+            Err(cx.err(
+                Some(span.clone()),
+                format!("period = {p} must be 1..=100000"),
+            ))
+        }
+    };
+    Ok(match t.get_ref() {
+        RawTexture::Checker {
+            period: p,
+            colors: c,
+        } => Texture::Checker {
+            period: period(*p)?,
+            colors: colors(cx, span.clone(), c, channels)?,
+        },
+        RawTexture::Stripes {
+            period: p,
+            direction,
+            colors: c,
+        } => Texture::Stripes {
+            period: period(*p)?,
+            direction: direction.unwrap_or(Direction::Vertical),
+            colors: colors(cx, span.clone(), c, channels)?,
+        },
+        RawTexture::Noise { seed, scale } => {
+            let scale = scale.unwrap_or(1);
+            Texture::Noise {
+                seed: *seed,
+                scale: period(scale)?,
+            }
+        }
+        RawTexture::Image { path } => {
+            let p = base.join(path);
+            let (frame, _) = crate::imageio::load_quiet(&p)
+                .map_err(|e| cx.err(Some(span.clone()), format!("image texture: {e}")))?;
+            Texture::image(frame, channels, path)
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn line_col_counts_from_one() {
+        let t = "ab\ncd\né x";
+        assert_eq!(line_col(t, 0), (1, 1));
+        assert_eq!(line_col(t, 4), (2, 2));
+        assert_eq!(line_col(t, 9), (3, 3));
+    }
+}
