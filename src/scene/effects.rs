@@ -31,7 +31,7 @@ impl Gaussian {
         // 53 random bits in [0, 1).
         (self.rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
-    pub fn next(&mut self) -> f64 {
+    pub fn sample(&mut self) -> f64 {
         if let Some(z) = self.spare.take() {
             return z;
         }
@@ -65,7 +65,7 @@ pub fn apply(effects: &Effects, cam: &Camera, values: &mut [f64]) -> Vec<String>
     if let Some(n) = effects.noise {
         let mut g = Gaussian::new(n.seed);
         for s in values.iter_mut() {
-            *s += n.sigma * g.next();
+            *s += n.sigma * g.sample();
         }
         applied.push(format!("noise(sigma={}, seed={})", n.sigma, n.seed));
     }
@@ -80,16 +80,16 @@ mod tests {
     fn gaussian_is_reproducible_and_standard() {
         let a: Vec<f64> = {
             let mut g = Gaussian::new(7);
-            (0..20000).map(|_| g.next()).collect()
+            (0..20000).map(|_| g.sample()).collect()
         };
         let mut g = Gaussian::new(7);
-        assert!(a.iter().all(|&x| x == g.next()));
+        assert!(a.iter().all(|&x| x == g.sample()));
         let mean = a.iter().sum::<f64>() / a.len() as f64;
         let var = a.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / a.len() as f64;
         assert!(mean.abs() < 0.03, "{mean}");
         assert!((var - 1.0).abs() < 0.05, "{var}");
         let mut other = Gaussian::new(8);
-        assert_ne!(a[0], other.next());
+        assert_ne!(a[0], other.sample());
     }
 
     #[test]

@@ -90,7 +90,7 @@ impl Texture {
             Texture::Noise { seed, scale } => {
                 let s = *scale as i64;
                 let (cx, cy) = (x.div_euclid(s), y.div_euclid(s));
-                let h = mix(mix(mix(*seed ^ 0x6e6f_6973_65) ^ cx as u64) ^ cy as u64) ^ c as u64;
+                let h = mix(mix(mix(*seed ^ 0x006e_6f69_7365) ^ cx as u64) ^ cy as u64) ^ c as u64;
                 (mix(h) >> 56) as f64
             }
             Texture::Image { frame, .. } => {
