@@ -264,11 +264,11 @@ fn builtin_scene_is_a_valid_scene_file() {
         (6, (190, 120), 3)
     );
     assert_eq!(sc.layers.len(), 2);
-    assert_eq!(sc.simulate.shifts, vec![1, 5]);
+    assert_eq!(sc.simulate.shifts, vec![-5, 5]);
     let r = render(&sc);
     assert_eq!((r.raw.width, r.raw.height), (1140, 720));
     assert!(r.report.effects_applied.is_empty());
-    assert_eq!(r.report.truth, vec![(0, 1), (1, 5)]);
+    assert_eq!(r.report.truth, vec![(0, -5), (1, 5)]);
     let again = parse(scene::builtin_default()).unwrap();
     assert_eq!(again.layers, sc.layers);
 }

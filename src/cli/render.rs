@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 /// would record, and optionally the ground truth of every layer.
 ///
 /// Use `--builtin` instead of SCENE for the built-in scene (the paper's camera,
-/// two planes in focus at a' = 1 and 5); `--print-builtin` prints its TOML.
+/// two planes in focus at a' = -5 and 5); `--print-builtin` prints its TOML.
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The scene file (TOML). Image textures are relative to it.

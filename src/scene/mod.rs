@@ -167,15 +167,15 @@ pub struct Scene {
 }
 
 /// The built-in scene: the paper's geometry (m = 6, 190 × 120 lenses, RGB) with a
-/// checkerboard in focus at `a' = 1` behind a striped panel in focus at `a' = 5`.
+/// checkerboard in focus at `a' = -5` behind a striped panel in focus at `a' = 5`.
 pub const BUILTIN_DEFAULT: &str = r#"# refocus-hdl built-in scene: the paper's camera, two planes.
 [camera]
 m = 6
 lenses = [190, 120]        # 1140 x 720 sensor
 channels = 3
 
-[[layer]]                  # background, in focus at a' = 1
-shift = 1
+[[layer]]                  # background, in focus at a' = -5
+shift = -5
 texture = { kind = "checker", period = 30, colors = [[40, 70, 200], [240, 210, 60]] }
 
 [[layer]]                  # a panel in front, in focus at a' = 5
@@ -184,7 +184,7 @@ texture = { kind = "stripes", period = 12, direction = "diagonal", colors = [[22
 region = [330, 180, 810, 540]
 
 [simulate]
-shifts = [1, 5]
+shifts = [-5, 5]
 model = "lut"
 frac_bits = 4
 stages = ["refocus"]
