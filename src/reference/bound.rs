@@ -39,9 +39,10 @@
 //! For the paper's `m = 6` (`ε_L = 1/2` at `F = 0`, `1/3` for `F ≥ 1` because
 //! `x·2^F/6 = x·2^(F−1)/3`): `F = 0` → 6, `F = 4` → 1.25, `F = 12` → ≈ 1.001.
 //! The bound is conservative: it assumes both final roundings and all table errors
-//! line up. As integers compared with the real mean, `lut` at `F ≥ 4` is never
-//! more than 1 LSB off for `m = 6`. `F = 0` is coarse: each entry may be half an
-//! output LSB off and `m` of them add up (a constant 3 becomes 6 after one stage).
+//! line up. Measured (tests/reference.rs, random images): for `m = 6`, `F ≥ 4`,
+//! `lut` stays within 1 LSB of the real mean. `F = 0` is coarse: each entry may be
+//! half an output LSB off and `m` of them add up (for `m = 6` a constant 3 becomes
+//! 6 after one stage, and `m = 7` turns white, 255, into 252).
 
 use super::lut::lut_table;
 

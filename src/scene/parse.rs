@@ -1,6 +1,26 @@
 //! The scene file (SPEC §7): serde structures that refuse unknown keys, then
 //! validation. Every error is an [`Error::Input`] that starts with
 //! `file:line:col:` when the position is known.
+//!
+//! Keys, ranges and defaults:
+//!
+//! - `[camera]` (required): `m` 2..=16, `lenses = [n_s, n_t]` each 1..=4096,
+//!   `channels` 1 or 3 (default 3).
+//! - `[[layer]]` (at least one, back to front): `shift` (integer or fractional,
+//!   `|shift| ≤ m·max(n_s, n_t)`), `texture` (below), `region = [x0, y0, x1, y1]`
+//!   with `0 ≤ x0 < x1 ≤ W`, `0 ≤ y0 < y1 ≤ H` (default: everywhere).
+//! - textures: `{ kind = "checker", period, colors? }`,
+//!   `{ kind = "stripes", period, direction? = "vertical" | "horizontal" | "diagonal",
+//!   colors? }`, `{ kind = "noise", seed, scale? = 1 }`, `{ kind = "image", path }`;
+//!   `period`/`scale` 1..=100000 fine pixels; `colors = [[..], [..]]`, two colours
+//!   of 1 or `channels` values 0..=255 (default `[[235], [20]]`).
+//! - `[effects]` (optional): `vignetting = { strength }` in 0..=1,
+//!   `noise = { sigma, seed }` with sigma in 0..=255.
+//! - `[simulate]` (optional): `shifts` (non-empty, default: each layer's integer
+//!   shift, or the two integers around a fractional one), `model` (default `lut`),
+//!   `frac_bits` 0..=12 (default 4), `stages` ⊆ {refocus, hdmi} (default
+//!   `["refocus"]`), `engines` ⊆ {reference, rusthdl, verilator, iverilog}
+//!   (default `["reference", "rusthdl"]`); lists may not repeat an entry.
 
 use super::texture::{Direction, Texture};
 use super::{Camera, Effects, Engine, Layer, Noise, Region, Scene, Simulate, Stage, Vignetting};

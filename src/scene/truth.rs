@@ -4,7 +4,7 @@
 //!
 //! At shift `a' = a`, output column `k` reads, for view `i`, sensor column
 //! `u = m − 1 − i` of lens `s = ⌊(k + i·a)/m⌋` (SPEC §2, no clamping). Through the
-//! layer (forward model, [`super::render`]) that pixel sees the texture at
+//! layer (forward model, [`render`](mod@super::render)) that pixel sees the texture at
 //!
 //! ```text
 //!     X_i = m·s − i·a = (k + i·a) − ((k + i·a) mod m) − i·a = k − ((k + i·a) mod m).
