@@ -280,3 +280,21 @@ fn rejects_bad_geometry() {
     let f = Frame::filled(12, 12, 1, 0);
     assert!(refocus(&f, 6, 0, Model::Lut { frac_bits: 13 }).is_err());
 }
+
+/// `float` rounded to 8 bits is the correctly rounded mean, i.e. `exact`.
+#[test]
+fn float_rounded_equals_exact() {
+    let mut state = 99u64;
+    for m in 2..=16usize {
+        let f = Frame::from_fn(m * 4, m * 3, 3, |_, _, _| {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1);
+            (state >> 40) as u8
+        });
+        for a in [-5i64, 0, 3, 7] {
+            assert_eq!(
+                refocus(&f, m, a, Model::Float).unwrap(),
+                refocus(&f, m, a, Model::Exact).unwrap()
+            );
+        }
+    }
+}

@@ -89,10 +89,21 @@ pub fn refocus(frame: &Frame, m: usize, shift: i64, model: Model) -> Result<Fram
     check_frame(frame, m)?;
     check_model(model)?;
     let data = match model {
-        Model::Float => refocus_float(frame, m, shift)?
-            .into_iter()
-            .map(|v| (v + 0.5).floor().min(255.0) as u8)
-            .collect(),
+        Model::Float => {
+            // S/m² in f64, rounded half up. (This always equals `exact`: a real
+            // S/m² is either exactly k + 1/2, which f64 represents, or at least
+            // 1/(2m²) away from it, far beyond f64 rounding.)
+            let d = (m * m) as f64;
+            let n = frame.width * frame.channels;
+            let mut out = vec![0u8; n * frame.height];
+            exact_rows(frame, m, shift, |y, row| {
+                for (o, &s) in out[y * n..(y + 1) * n].iter_mut().zip(row) {
+                    // Non-negative: truncation is floor; `as` saturates at 255.
+                    *o = (s as f64 / d + 0.5) as u8;
+                }
+            });
+            out
+        }
         Model::Exact => {
             let d = (m * m) as u64;
             // rdiv(S, m²) for every S in 0..=255·m² (≤ 65 281 bytes).
@@ -116,67 +127,117 @@ pub fn refocus(frame: &Frame, m: usize, shift: i64, model: Model) -> Result<Fram
     })
 }
 
-/// Sample offsets (source column × channels) of the `m` sources of every output
-/// column, flattened `[k][i]`.
-fn offsets(m: usize, shift: i64, lenses: usize, scale: usize) -> Vec<u32> {
-    src_table(m, shift, lenses)
-        .into_iter()
-        .map(|s| (s * scale) as u32)
-        .collect()
+/// The horizontal pass of one row as a sliding sum. Output `k + 1` differs from
+/// output `k` only in the views whose source column changes (`(k + 1 + i·a')` a
+/// multiple of `m`, and not held by the edge clamp): on average one view per
+/// output instead of `m`. `first` are the `m` source offsets of output 0; then
+/// for each `k ≥ 1` the `(old, new)` offset pairs `pairs[ends[k−2]..ends[k−1]]`.
+/// Offsets are source columns × channels. The sums are updated with wrapping
+/// arithmetic, which is exact because every true sum fits the accumulator.
+struct HPlan {
+    first: Vec<u32>,
+    ends: Vec<u32>,
+    pairs: Vec<[u32; 2]>,
 }
 
-/// One row of the horizontal pass: `out[k·C + ch] = Σ_i row[off[k·m + i] + ch]`.
-/// `C` and `M` are compile-time for the common cases so the inner loops unroll.
+impl HPlan {
+    fn new(m: usize, shift: i64, lenses: usize, c: usize) -> Self {
+        let t = src_table(m, shift, lenses);
+        let w = m * lenses;
+        let first = t[..m].iter().map(|&s| (s * c) as u32).collect();
+        let mut ends = Vec::with_capacity(w);
+        let mut pairs = Vec::with_capacity(w + m);
+        for k in 1..w {
+            for i in 0..m {
+                let (old, new) = (t[(k - 1) * m + i], t[k * m + i]);
+                if old != new {
+                    pairs.push([(old * c) as u32, (new * c) as u32]);
+                }
+            }
+            ends.push(pairs.len() as u32);
+        }
+        HPlan { first, ends, pairs }
+    }
+}
+
+/// Accumulator of the passes: `u16` where the sums fit, else `u32`.
+trait Acc: Copy + Default + Into<u32> + TryFrom<u32> + std::ops::AddAssign {
+    fn wadd(self, o: Self) -> Self;
+    fn wsub(self, o: Self) -> Self;
+}
+impl Acc for u16 {
+    fn wadd(self, o: Self) -> Self {
+        self.wrapping_add(o)
+    }
+    fn wsub(self, o: Self) -> Self {
+        self.wrapping_sub(o)
+    }
+}
+impl Acc for u32 {
+    fn wadd(self, o: Self) -> Self {
+        self.wrapping_add(o)
+    }
+    fn wsub(self, o: Self) -> Self {
+        self.wrapping_sub(o)
+    }
+}
+
 #[inline(always)]
-fn hrow_fixed<T, A, const C: usize, const M: usize>(row: &[T], off: &[u32], out: &mut [A])
-where
-    T: Copy,
-    A: Copy + Default + std::ops::AddAssign + From<T>,
-{
-    for (o, srcs) in out.chunks_exact_mut(C).zip(off.chunks_exact(M)) {
-        let mut acc = [A::default(); C];
-        for &s in srcs {
-            let p = &row[s as usize..s as usize + C];
+fn hrow_fixed<T: Copy, A: Acc + From<T>, const C: usize>(row: &[T], plan: &HPlan, out: &mut [A]) {
+    let mut acc = [A::default(); C];
+    for &s in &plan.first {
+        let p = &row[s as usize..s as usize + C];
+        for ch in 0..C {
+            acc[ch] = acc[ch].wadd(A::from(p[ch]));
+        }
+    }
+    let mut chunks = out.chunks_exact_mut(C);
+    if let Some(o) = chunks.next() {
+        o.copy_from_slice(&acc);
+    }
+    let mut start = 0usize;
+    for (o, &end) in chunks.zip(&plan.ends) {
+        for &[old, new] in &plan.pairs[start..end as usize] {
+            let (po, pn) = (
+                &row[old as usize..old as usize + C],
+                &row[new as usize..new as usize + C],
+            );
             for ch in 0..C {
-                acc[ch] += A::from(p[ch]);
+                acc[ch] = acc[ch].wadd(A::from(pn[ch])).wsub(A::from(po[ch]));
             }
         }
+        start = end as usize;
         o.copy_from_slice(&acc);
     }
 }
 
-fn hrow_dyn<T, A>(row: &[T], off: &[u32], m: usize, c: usize, out: &mut [A])
-where
-    T: Copy,
-    A: Copy + Default + std::ops::AddAssign + From<T>,
-{
-    for (o, srcs) in out.chunks_exact_mut(c).zip(off.chunks_exact(m)) {
-        o.iter_mut().for_each(|a| *a = A::default());
-        for &s in srcs {
-            let p = &row[s as usize..s as usize + c];
-            for (a, &v) in o.iter_mut().zip(p) {
-                *a += A::from(v);
+fn hrow_dyn<T: Copy, A: Acc + From<T>>(row: &[T], plan: &HPlan, c: usize, out: &mut [A]) {
+    for ch in 0..c {
+        let mut acc = A::default();
+        for &s in &plan.first {
+            acc = acc.wadd(A::from(row[s as usize + ch]));
+        }
+        out[ch] = acc;
+        let mut start = 0usize;
+        for (k, &end) in plan.ends.iter().enumerate() {
+            for &[old, new] in &plan.pairs[start..end as usize] {
+                acc = acc
+                    .wadd(A::from(row[new as usize + ch]))
+                    .wsub(A::from(row[old as usize + ch]));
             }
+            start = end as usize;
+            out[(k + 1) * c + ch] = acc;
         }
     }
 }
 
-/// Dispatches a row of the horizontal pass to a specialised loop.
-fn hrow<T, A>(row: &[T], off: &[u32], m: usize, c: usize, out: &mut [A])
-where
-    T: Copy,
-    A: Copy + Default + std::ops::AddAssign + From<T>,
-{
-    macro_rules! dispatch {
-        ($($mm:literal)*) => {
-            match (c, m) {
-                $( (1, $mm) => hrow_fixed::<T, A, 1, $mm>(row, off, out),
-                   (3, $mm) => hrow_fixed::<T, A, 3, $mm>(row, off, out), )*
-                _ => hrow_dyn(row, off, m, c, out),
-            }
-        };
+/// One row of the horizontal pass: `out[k·C + ch] = Σ_i row[src(k, i)·C + ch]`.
+fn hrow<T: Copy, A: Acc + From<T>>(row: &[T], plan: &HPlan, c: usize, out: &mut [A]) {
+    match c {
+        1 => hrow_fixed::<T, A, 1>(row, plan, out),
+        3 => hrow_fixed::<T, A, 3>(row, plan, out),
+        _ => hrow_dyn(row, plan, c, out),
     }
-    dispatch!(2 3 4 5 6 7 8 9 10 11 12 13 14 15 16)
 }
 
 /// Exact sums `S` (≤ 255·16² = 65 280, so `u16` holds them), one output row at a
@@ -184,12 +245,12 @@ where
 fn exact_rows(frame: &Frame, m: usize, shift: i64, mut sink: impl FnMut(usize, &[u16])) {
     let (w, h, c) = (frame.width, frame.height, frame.channels);
     let n = w * c;
-    let hoff = offsets(m, shift, w / m, c);
+    let plan = HPlan::new(m, shift, w / m, c);
     let vsrc = src_table(m, shift, h / m);
     // Horizontal pass: exact sums of m samples (≤ 16·255, fits u16).
     let mut hs = vec![0u16; n * h];
     for (row, out) in frame.data.chunks_exact(n).zip(hs.chunks_exact_mut(n)) {
-        hrow(row, &hoff, m, c, out);
+        hrow(row, &plan, c, out);
     }
     // Vertical pass: whole rows at a time.
     let mut acc = vec![0u16; n];
@@ -203,11 +264,6 @@ fn exact_rows(frame: &Frame, m: usize, shift: i64, mut sink: impl FnMut(usize, &
         sink(y, &acc);
     }
 }
-
-/// Accumulator for the LUT stages: `u16` when `m · L[255]` fits, else `u32`.
-trait Acc: Copy + Default + std::ops::AddAssign + From<Self> + Into<u32> + TryFrom<u32> {}
-impl Acc for u16 {}
-impl Acc for u32 {}
 
 fn lut_fits_u16(m: usize, frac_bits: u32) -> bool {
     m as u64 * lut_table(m, frac_bits)[255] as u64 <= u16::MAX as u64
@@ -232,24 +288,38 @@ pub fn hstage_lut(frame: &Frame, m: usize, shift: i64, frac_bits: u32) -> Frame 
     }
 }
 
-fn hstage_lut_in<A: Acc>(frame: &Frame, m: usize, shift: i64, frac_bits: u32) -> Vec<u8> {
-    let (w, h, c) = (frame.width, frame.height, frame.channels);
+fn hstage_lut_in<A: Acc + From<A>>(frame: &Frame, m: usize, shift: i64, frac_bits: u32) -> Vec<u8> {
+    let n = frame.width * frame.channels;
+    let mut hs = vec![0u8; n * frame.height];
+    hstage_rows::<A>(frame, m, shift, frac_bits, |y, acc| {
+        for (o, &a) in hs[y * n..(y + 1) * n].iter_mut().zip(acc) {
+            *o = lut_stage(a.into(), frac_bits);
+        }
+    });
+    hs
+}
+
+/// The horizontal LUT sums `Σ_i L[x_i]` of every row, handed to `sink(y, row)`.
+fn hstage_rows<A: Acc + From<A>>(
+    frame: &Frame,
+    m: usize,
+    shift: i64,
+    frac_bits: u32,
+    mut sink: impl FnMut(usize, &[A]),
+) {
+    let (w, c) = (frame.width, frame.channels);
     let n = w * c;
     let lut = lut_as::<A>(m, frac_bits);
-    let hoff = offsets(m, shift, w / m, c);
-    let mut hs = vec![0u8; n * h];
+    let plan = HPlan::new(m, shift, w / m, c);
     let mut mapped = vec![A::default(); n];
     let mut acc = vec![A::default(); n];
-    for (row, out) in frame.data.chunks_exact(n).zip(hs.chunks_exact_mut(n)) {
+    for (y, row) in frame.data.chunks_exact(n).enumerate() {
         for (d, &x) in mapped.iter_mut().zip(row) {
             *d = lut[x as usize];
         }
-        hrow(&mapped, &hoff, m, c, &mut acc);
-        for (o, &a) in out.iter_mut().zip(&acc) {
-            *o = lut_stage(a.into(), frac_bits);
-        }
+        hrow(&mapped, &plan, c, &mut acc);
+        sink(y, &acc);
     }
-    hs
 }
 
 fn refocus_lut(frame: &Frame, m: usize, shift: i64, frac_bits: u32) -> Vec<u8> {
@@ -260,14 +330,24 @@ fn refocus_lut(frame: &Frame, m: usize, shift: i64, frac_bits: u32) -> Vec<u8> {
     }
 }
 
-fn refocus_lut_in<A: Acc>(frame: &Frame, m: usize, shift: i64, frac_bits: u32) -> Vec<u8> {
+fn refocus_lut_in<A: Acc + From<A>>(
+    frame: &Frame,
+    m: usize,
+    shift: i64,
+    frac_bits: u32,
+) -> Vec<u8> {
     let (w, h, c) = (frame.width, frame.height, frame.channels);
     let n = w * c;
     let lut = lut_as::<A>(m, frac_bits);
-    let hs = hstage_lut_in::<A>(frame, m, shift, frac_bits);
     let vsrc = src_table(m, shift, h / m);
-    // Each horizontal output is read by m vertical outputs: map it through L once.
-    let mapped: Vec<A> = hs.iter().map(|&b| lut[b as usize]).collect();
+    // Each horizontal output is read by m vertical outputs: keep it as L[stage(·)],
+    // the vertical stage's table entry, computed once.
+    let mut mapped = vec![A::default(); n * h];
+    hstage_rows::<A>(frame, m, shift, frac_bits, |y, acc| {
+        for (o, &a) in mapped[y * n..(y + 1) * n].iter_mut().zip(acc) {
+            *o = lut[lut_stage(a.into(), frac_bits) as usize];
+        }
+    });
     let mut out = vec![0u8; n * h];
     let mut acc = vec![A::default(); n];
     for (o, srcs) in out.chunks_exact_mut(n).zip(vsrc.chunks_exact(m)) {
