@@ -298,3 +298,25 @@ fn float_rounded_equals_exact() {
         }
     }
 }
+
+/// Frames with other channel counts take the generic loop: same rules.
+#[test]
+fn other_channel_counts_match_brute_force() {
+    for (m, c) in [(2usize, 2usize), (5, 4), (6, 2), (16, 4)] {
+        let f = Frame::from_fn(m * 3, m * 2, c, |x, y, ch| {
+            ((x * 31 + y * 17 + ch * 101) % 256) as u8
+        });
+        for a in [-(m as i64) - 1, 0, 1, 2 * m as i64 + 1] {
+            assert_eq!(
+                refocus(&f, m, a, Model::Exact).unwrap(),
+                brute_exact(&f, m, a)
+            );
+            for fb in [0, 4, 12] {
+                assert_eq!(
+                    refocus(&f, m, a, Model::Lut { frac_bits: fb }).unwrap(),
+                    brute_lut(&f, m, a, fb)
+                );
+            }
+        }
+    }
+}

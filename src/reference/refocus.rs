@@ -4,13 +4,17 @@
 //! pass over the horizontal result. For `exact` the intermediate sums stay exact;
 //! for `lut` each pass is the 8-bit LUT stage.
 //!
-//! Speed: the source rule of SPEC §2 does not depend on the row, so the `m` source
-//! columns of every output column are computed once per frame as sample offsets
-//! (`index tables`); each row is then a gather-add over that table, and the vertical
-//! pass adds whole rows. Nothing is allocated per pixel or per row; the `1/m²`
-//! division of `exact` is a table (`rdiv(S, m²)` for every reachable `S`), and the
-//! `lut` stages first map each sample through `L` once (each sample is read by `m`
-//! outputs). No threads.
+//! Speed (the paper's 1140 × 720 RGB frame in about 4–5 ms on one core, see
+//! `benches/reference.rs`): the source rule of SPEC §2 does not depend on the
+//! row, so it is turned once per frame into a plan (`HPlan`): the horizontal
+//! pass of every row is a sliding sum that, from one output to the next, swaps
+//! only the views whose source column changes (on average one of the `m`). The
+//! vertical pass adds whole rows. Nothing is allocated per pixel or per row; the
+//! `1/m²` division of `exact` is a table (`rdiv(S, m²)` for every reachable `S`);
+//! the `lut` stages map each sample through `L` once (each is read by `m`
+//! outputs), the vertical stage keeping `L[h]` of every horizontal output. No
+//! threads. The brute-force tests in `tests/reference.rs` check all of it against
+//! the definitions.
 
 use super::frame::Frame;
 use super::lut::{lut_stage, lut_table, rdiv};
