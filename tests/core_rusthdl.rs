@@ -72,3 +72,10 @@ fn reset_in_mid_frame() {
         run(Engine::RustHdl, &cfg, &reset_job(&cfg, 3), name);
     }
 }
+
+#[test]
+fn truncated_frame_recovers() {
+    for (name, cfg) in special_configs().into_iter().take(3) {
+        run(Engine::RustHdl, &cfg, &truncated_job(&cfg, 2), name);
+    }
+}

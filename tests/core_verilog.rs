@@ -19,7 +19,13 @@ fn sweep(engine: Engine) {
         for (mi, model) in models.into_iter().enumerate() {
             for (gi, shifts) in shift_groups(m).into_iter().enumerate() {
                 let channels = if (m + mi) % 2 == 0 { 3 } else { 1 };
-                let cfg = CoreConfig { m, lenses: small_lenses(m), channels, shifts, model };
+                let cfg = CoreConfig {
+                    m,
+                    lenses: small_lenses(m),
+                    channels,
+                    shifts,
+                    model,
+                };
                 let job = frames_job(&cfg, (m * 7 + mi * 3 + gi) as u32);
                 run(engine, &cfg, &job, &format!("sweep_m{m}_{mi}_{gi}"));
             }
@@ -32,7 +38,12 @@ fn specials(engine: Engine) {
         run(engine, &cfg, &frames_job(&cfg, 11), name);
     }
     for (name, cfg) in special_configs().into_iter().take(2) {
-        run(engine, &cfg, &irregular_job(&cfg, 4), &format!("{name}_irregular"));
+        run(
+            engine,
+            &cfg,
+            &irregular_job(&cfg, 4),
+            &format!("{name}_irregular"),
+        );
         run(engine, &cfg, &reset_job(&cfg, 8), &format!("{name}_reset"));
     }
 }

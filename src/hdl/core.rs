@@ -96,7 +96,8 @@ pub struct CoreTiming {
     /// line (start of the line before it to its own start): the stage flushes
     /// its last rows at that pace.
     pub min_frame_idle_lines: usize,
-    /// Cycles from input pixel `(x, y + dv)` to output pixel `(x, y)`.
+    /// Cycles from input pixel `(x, y + dv)` to output pixel `(x, y)`: an input
+    /// sampled at clock edge `n` shows at the output after edge `n + L`.
     pub pixel_latency: usize,
 }
 
@@ -131,7 +132,7 @@ pub fn plan(cfg: &CoreConfig) -> Result<(HPlan, VPlan, CoreTiming)> {
         dv: vp.dv,
         min_line_idle: hp.dh,
         min_frame_idle_lines: vp.dv,
-        pixel_latency: 1 + hp.dh + H_PIPE + V_PIPE,
+        pixel_latency: hp.dh + H_PIPE + V_PIPE,
     };
     Ok((hp, vp, timing))
 }

@@ -199,8 +199,9 @@ impl VPlan {
                 }
             }
         }
-        // Strictly past rows only: the row being written is never read.
-        let dv = (lead + 1) as usize;
+        // A tap may read the row being written in the same row time: the bank
+        // then bypasses the RAM (see `vfir`), so no extra row of lead is needed.
+        let dv = lead as usize;
         let mut slots = vec![1usize; m];
         for &a in shifts {
             let mut last_use = vec![None::<usize>; h];
@@ -256,7 +257,14 @@ impl VPlan {
         let mut rslot: Vec<usize> = (0..m).map(|g| self.slot0(shift_index, g)).collect();
         let mut out = Vec::with_capacity(h);
         for rho in 0..h + self.dv {
-            // Reads happen during row time `rho` for output row `rho − dv` ...
+            // The input row `rho` is written during row time `rho` (a read of
+            // it in the same row time gets the new word through the bypass) ...
+            if rho < h {
+                let g = m - 1 - rho % m;
+                bank[g][wslot[g]] = Some(rho);
+                wslot[g] = (wslot[g] + 1) % self.slots[g];
+            }
+            // ... and the taps read for output row `rho − dv`.
             if rho >= self.dv {
                 let r = rho - self.dv;
                 if r > 0 {
@@ -275,12 +283,6 @@ impl VPlan {
                     }
                 }
                 out.push(rows);
-            }
-            // ... and the input row `rho` is written at the same row time (read first).
-            if rho < h {
-                let g = m - 1 - rho % m;
-                bank[g][wslot[g]] = Some(rho);
-                wslot[g] = (wslot[g] + 1) % self.slots[g];
             }
         }
         Ok(out)

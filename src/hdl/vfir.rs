@@ -5,8 +5,9 @@
 //! bank: a circular buffer of its view's most recent rows (`plan.slots[g]` of
 //! them). Tap `g` reads its current lens' row at the column being produced and
 //! advances one row slot at each of its phase events — the same hold rule as
-//! the horizontal taps, one line at a time. Reads are strictly of past rows, so
-//! a bank never reads the row it is writing. The `m` words go through the LUT
+//! the horizontal taps, one line at a time. A tap that reads the row being
+//! written in the same cycle takes the input word instead of the RAM's (bypass),
+//! which saves a row of latency and of storage. The `m` words go through the LUT
 //! ROMs (`lut`) or straight (`exact`), a pipelined adder tree, and the final
 //! rounding: the LUT stage, or the exact division by `m²`.
 //!
@@ -205,6 +206,11 @@ impl Logic for VCtl {
                 self.frame_reset.next = true;
             }
         }
+        // A new frame while one is still in progress (the previous one was cut
+        // short): drop both and start clean at the next frame.
+        if self.hv.val() & self.hsof.val() & self.armed.q.val() {
+            self.frame_reset.next = true;
+        }
         if self.reset.val() {
             self.frame_reset.next = true;
             for i in 0..V_PIPE {
@@ -358,6 +364,10 @@ pub struct VChan {
     taps: Vec<VTap>,
     banks: Vec<RowRam>,
     roms: Vec<ROM<Bits<WORD>, 8>>,
+    /// The input word, one cycle late, for taps reading the row being written.
+    wreg: DFF<Bits<WORD>>,
+    byp: Vec<DFF<Bit>>,
+    word: Vec<Signal<Local, Bits<WORD>>>,
     prod: Vec<DFF<Bits<WORD>>>,
     l1: Vec<DFF<Bits<WORD>>>,
     l2: Vec<DFF<Bits<WORD>>>,
@@ -403,6 +413,9 @@ impl VChan {
                 .map(|&d| RowRam::new(d, bits))
                 .collect(),
             roms: (0..plan.m).map(|_| lut_rom(plan.m, model)).collect(),
+            wreg: Default::default(),
+            byp: (0..plan.m).map(|_| DFF::default()).collect(),
+            word: (0..plan.m).map(|_| Default::default()).collect(),
             prod: regs(TREE),
             l1: regs(8),
             l2: regs(4),
@@ -423,7 +436,8 @@ impl VChan {
 impl Logic for VChan {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, l4, lut1, lut2);
+        dff_setup!(self, clock, wreg, l4, lut1, lut2);
+        self.wreg.d.next = self.data_in.val();
         self.div.clock.next = self.clock.val();
         for g in 0..self._m {
             self.taps[g].clock.next = self.clock.val();
@@ -443,7 +457,15 @@ impl Logic for VChan {
             self.banks[g].write_address.next = self.taps[g].wbase.val() + self.kcol.val();
             self.banks[g].write_data.next = self.data_in.val();
             self.banks[g].read_address.next = self.taps[g].rbase.val() + self.kcol.val();
-            self.roms[g].address.next = self.banks[g].read_data.val().get_bits::<8>(0);
+            // Reading the row being written: take the input word, not the RAM's old one.
+            self.byp[g].clock.next = self.clock.val();
+            self.byp[g].d.next =
+                self.taps[g].wen.val() & (self.taps[g].rbase.val() == self.taps[g].wbase.val());
+            self.word[g].next = self.banks[g].read_data.val();
+            if self.byp[g].q.val() {
+                self.word[g].next = self.wreg.q.val();
+            }
+            self.roms[g].address.next = self.word[g].val().get_bits::<8>(0);
         }
         for i in 0..TREE {
             self.prod[i].clock.next = self.clock.val();
@@ -451,7 +473,7 @@ impl Logic for VChan {
         }
         for g in 0..self._m {
             if self.c_exact.val() {
-                self.prod[g].d.next = self.banks[g].read_data.val();
+                self.prod[g].d.next = self.word[g].val();
             } else {
                 self.prod[g].d.next = self.roms[g].data.val();
             }

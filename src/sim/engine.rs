@@ -63,6 +63,9 @@ pub struct Job {
     pub valid_from: usize,
     /// Frames the stream should produce (reference), in order.
     pub expected: Vec<Frame>,
+    /// Cycles from each input `in_sof` to its `out_sof`, when the input is
+    /// regular (the core's documented latency); `None` to not check.
+    pub latency: Option<usize>,
 }
 
 impl Job {
@@ -84,6 +87,10 @@ impl Job {
             drain: t.latency_cycles(timing.line_period) + 2 * timing.line_period,
             valid_from: 0,
             expected,
+            latency: timing
+                .extra_idle
+                .is_empty()
+                .then(|| t.latency_cycles(timing.line_period)),
         })
     }
 }
@@ -139,6 +146,24 @@ pub fn check(
     }
     let mut out = run_hw(engine, cfg, job, workdir)?;
     out.retain(|p| p.cycle >= job.valid_from);
+    if let Some(lat) = job.latency {
+        let ins = job
+            .stim
+            .iter()
+            .enumerate()
+            .filter(|(c, i)| *c >= job.valid_from && i.valid && i.sof)
+            .map(|(c, _)| c);
+        let outs = out.iter().filter(|p| p.sof).map(|p| p.cycle);
+        for (fi, (i, o)) in ins.zip(outs).enumerate() {
+            if o != i + lat {
+                return Ok(Some(format!(
+                    "{}: frame {fi} came out {} cycles after its in_sof, documented latency is {lat}",
+                    engine.name(),
+                    o as i64 - i as i64
+                )));
+            }
+        }
+    }
     let got = match assemble(&out, cfg.width(), cfg.height(), cfg.channels) {
         Ok(g) => g,
         Err(e) => return Ok(Some(format!("{}: {e}", engine.name()))),

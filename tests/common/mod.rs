@@ -100,8 +100,8 @@ pub fn irregular_job(cfg: &CoreConfig, seed: u32) -> Job {
         t.min_frame_idle_lines,
     );
     st.line_period = cfg.width() + t.min_line_idle; // exactly the minimum
-    // The frame idle is counted in periods of the frame's last line, which
-    // here are up to 8 cycles longer: leave room for that.
+                                                    // The frame idle is counted in periods of the frame's last line, which
+                                                    // here are up to 8 cycles longer: leave room for that.
     st.frame_lines = cfg.height() + t.min_frame_idle_lines * 2 + 2;
     let mut r = Lfsr::new(seed);
     st.extra_idle = (0..4 * cfg.height())
@@ -136,6 +136,7 @@ pub fn reset_job(cfg: &CoreConfig, seed: u32) -> Job {
     append(&mut stim, &frames, &sels, &st);
     job.stim = stim;
     job.valid_from = from;
+    job.latency = Some(t.latency_cycles(st.line_period));
     job
 }
 
@@ -212,4 +213,36 @@ pub fn special_configs() -> Vec<(&'static str, CoreConfig)> {
             c(4, (5, 1), 1, vec![3, 8], Model::Lut { frac_bits: 2 }),
         ),
     ]
+}
+
+/// A frame cut short (no reset), then three clean frames: the core drops the
+/// cut frame and the one after it, and the last two come out right.
+pub fn truncated_job(cfg: &CoreConfig, seed: u32) -> Job {
+    let (_, _, t) = plan(cfg).unwrap();
+    let st = StreamTiming::tight(
+        cfg.width(),
+        cfg.height(),
+        t.min_line_idle,
+        t.min_frame_idle_lines,
+    );
+    let (w, h) = (cfg.width(), cfg.height());
+    let cut = test_frame(w, h, cfg.channels, 0, seed + 50);
+    let frames: Vec<Frame> = (0..3)
+        .map(|i| test_frame(w, h, cfg.channels, i, seed + i as u32))
+        .collect();
+    let sels = vec![0u8; 3];
+    let mut stim: Vec<InCycle> = build(&[], &[], &st);
+    // The cut frame: its first lines only, then the usual frame gap.
+    let lines = (h / 2).max(1);
+    let short = Frame::from_fn(w, lines, cfg.channels, |x, y, c| cut.get(x, y, c));
+    let mut short_t = st.clone();
+    short_t.frame_lines = lines + t.min_frame_idle_lines + 1;
+    append(&mut stim, &[short], &[0], &short_t);
+    let start = stim.len();
+    append(&mut stim, &frames, &sels, &st);
+    let mut job = Job::new(cfg, &frames[1..], &sels[1..], &st).unwrap();
+    job.valid_from = start + st.line_period * st.frame_lines;
+    job.stim = stim;
+    job.latency = Some(t.latency_cycles(st.line_period));
+    job
 }
