@@ -9,3 +9,4 @@ pub mod shift;
 pub use frame::Frame;
 pub use model::{Model, ModelKind};
 pub use refocus::{refocus, refocus_float, refocus_sums};
+pub mod tmds;
