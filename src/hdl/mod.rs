@@ -1,3 +1,4 @@
 //! The hardware, as RustHDL modules. One block a file; each block's software twin
 //! (where it has one) is in `reference/` under the same name.
 pub mod tmds;
+pub mod video_timing;

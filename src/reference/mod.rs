@@ -10,3 +10,4 @@ pub use frame::Frame;
 pub use model::{Model, ModelKind};
 pub use refocus::{refocus, refocus_float, refocus_sums};
 pub mod tmds;
+pub mod video_timing;
