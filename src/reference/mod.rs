@@ -9,5 +9,6 @@ pub mod shift;
 pub use frame::Frame;
 pub use model::{Model, ModelKind};
 pub use refocus::{refocus, refocus_float, refocus_sums};
+pub mod clock_plan;
 pub mod tmds;
 pub mod video_timing;
