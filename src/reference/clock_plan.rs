@@ -219,7 +219,7 @@ pub fn plan_pll_only(input_mhz: f64, pixel_mhz: f64, l: &Limits) -> crate::Resul
 /// least as good. Among equally accurate DCM plans the smallest CLKFX_MULTIPLY wins
 /// (DCM_CLKGEN output jitter grows with M), then the highest phase-detector frequency.
 pub fn plan(input_mhz: f64, pixel_mhz: f64, l: &Limits) -> crate::Result<ClockPlan> {
-    if !(pixel_mhz > 0.0) || !(input_mhz > 0.0) {
+    if !pixel_mhz.is_finite() || !input_mhz.is_finite() || pixel_mhz <= 0.0 || input_mhz <= 0.0 {
         return Err(crate::Error::usage("clock frequencies must be positive"));
     }
     if pixel_mhz * 10.0 > l.bufpll_max {
