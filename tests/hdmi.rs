@@ -1015,3 +1015,163 @@ fn primitive_wrappers_elaborate_in_yosys_against_cells_xtra() {
         assert!(!log.contains("ERROR"), "{prim}: {log}");
     }
 }
+
+// ---------------------------------------------------------------- video pipe (top, pixel domain)
+
+use refocus_hdl::hdl::atlys::{expected_frame, expected_symbols, AtlysConfig, VideoPipe};
+use refocus_hdl::reference::test_source::TestSourceConfig;
+
+fn tiny_config() -> AtlysConfig {
+    let mut cfg = AtlysConfig::paper(&[0, 2]).unwrap();
+    cfg.mode = VideoMode::TINY;
+    cfg.source = TestSourceConfig {
+        m: 2,
+        n_s: 6,
+        n_t: 3,
+        back_shift: 1,
+        front_shift: 2,
+        back_log2: 1,
+        front_log2: 0,
+        front_rect: [3, 1, 8, 4],
+        ..TestSourceConfig::default()
+    };
+    cfg
+}
+
+/// Checks recorded TMDS words (index = cycles after reset) against the software
+/// models for display frame `frame_no`; returns the delay found.
+fn check_pipe_words(cfg: &AtlysConfig, words: &[[u16; 3]], frame_no: u64, who: &str) -> usize {
+    let fc = cfg.mode.frame_cycles();
+    let frame = expected_frame(cfg, 0);
+    let start = (frame_no * fc) as usize;
+    let expected: Vec<[u16; 3]> = {
+        let mut enc = [swtmds::TmdsEncoder::new(); 3];
+        (0..fc)
+            .map(|i| {
+                let (x, y) = cfg.mode.advance(i);
+                expected_symbols(cfg, &frame, &mut enc, x, y)
+            })
+            .collect()
+    };
+    // the disparity state carries over from the previous frame only through the
+    // last active line; every line ends in blanking, which resets it
+    let delay = (0..16)
+        .find(|&d| (0..fc as usize).all(|i| words[start + i + d] == expected[i]))
+        .unwrap_or_else(|| {
+            let d = VideoPipe::tmds_delay();
+            let bad = (0..fc as usize)
+                .find(|&i| words[start + i + d] != expected[i])
+                .unwrap();
+            let (x, y) = cfg.mode.advance(bad as u64);
+            panic!(
+                "{who}: TMDS stream differs at display ({x}, {y}): got {:?} want {:?} (decoded {:?})",
+                words[start + bad + d],
+                expected[bad],
+                words[start + bad + d].map(swtmds::decode)
+            )
+        });
+    assert_eq!(delay, VideoPipe::tmds_delay(), "{who}: documented delay");
+    delay
+}
+
+#[test]
+fn video_pipe_rusthdl_tiny_mode_matches_reference() {
+    let cfg = tiny_config();
+    let mut uut = VideoPipe::new(&cfg).unwrap();
+    uut.connect_all();
+    let n = 3 * cfg.mode.frame_cycles() as usize + 20;
+    let mut sim = Simulation::new();
+    sim.add_clock(5, |x: &mut Box<VideoPipe>| x.clock.next = !x.clock.val());
+    let rec = std::sync::Arc::new(std::sync::Mutex::new((vec![], false)));
+    let rec2 = rec.clone();
+    sim.add_testbench(move |mut sim: Sim<VideoPipe>| {
+        let mut x = sim.init()?;
+        x.sw.next = 0.into();
+        x.reset.next = true;
+        wait_clock_cycle!(sim, clock, x);
+        x.reset.next = false;
+        for _ in 0..n {
+            rec2.lock().unwrap().0.push([
+                x.tmds0.val().index() as u16,
+                x.tmds1.val().index() as u16,
+                x.tmds2.val().index() as u16,
+            ]);
+            wait_clock_cycle!(sim, clock, x);
+        }
+        rec2.lock().unwrap().1 = x.sync_error.val();
+        sim.done(x)
+    });
+    sim.run(Box::new(uut), 20 * (n as u64 + 10)).unwrap();
+    let (words, err) = rec.lock().unwrap().clone();
+    assert!(!err, "core output not aligned with the display window");
+    check_pipe_words(&cfg, &words, 1, "rust-hdl");
+    check_pipe_words(&cfg, &words, 2, "rust-hdl");
+}
+
+#[test]
+fn video_pipe_verilog_verilator_full_720p_frame() {
+    if !have("verilator") {
+        return;
+    }
+    let cfg = AtlysConfig::paper(&[0, 2, 4, 6]).unwrap();
+    let dir = work_dir("pipe_verilator");
+    let mut uut = VideoPipe::new(&cfg).unwrap();
+    uut.connect_all();
+    let dut = dir.join("video_pipe.v");
+    std::fs::write(
+        &dut,
+        export(&uut, "video_pipe", "// refocus_atlys pixel domain"),
+    )
+    .unwrap();
+    let fc = cfg.mode.frame_cycles();
+    let n = 2 * fc + 32;
+    let out = dir.join("tmds.hex");
+    let tb = format!(
+        r#"`timescale 1ns/1ps
+`default_nettype none
+module tb;
+  reg clock = 1'b0;
+  reg reset = 1'b1;
+  reg [3:0] sw = 4'd0;
+  wire [9:0] tmds0, tmds1, tmds2;
+  wire sync_error;
+  wire [3:0] shift_index;
+  video_pipe dut(.clock(clock), .reset(reset), .sw(sw), .tmds0(tmds0), .tmds1(tmds1),
+                 .tmds2(tmds2), .sync_error(sync_error), .shift_index(shift_index));
+  integer i, f;
+  initial begin
+    f = $fopen("{out}", "w");
+    #5 clock = 1'b1; #5 clock = 1'b0;
+    reset = 1'b0;
+    for (i = 0; i < {n}; i = i + 1) begin
+      if (i >= {fc}) $fwrite(f, "%h %h %h\n", tmds0, tmds1, tmds2);
+      #5 clock = 1'b1; #5 clock = 1'b0;
+    end
+    $fclose(f);
+    if (sync_error) $display("FAIL sync_error");
+    else $display("PASS video_pipe %0d cycles", i);
+    $finish;
+  end
+endmodule
+"#,
+        out = out.display()
+    );
+    let tbp = dir.join("tb_pipe.v");
+    std::fs::write(&tbp, tb).unwrap();
+    let t0 = std::time::Instant::now();
+    run_verilator(&dir, &[&tbp, &dut], "tb", "PASS video_pipe");
+    eprintln!(
+        "verilator video_pipe build+run {:.1}s",
+        t0.elapsed().as_secs_f64()
+    );
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut words = vec![[0u16; 3]; fc as usize];
+    words.extend(text.lines().map(|l| {
+        let v: Vec<u16> = l
+            .split(' ')
+            .map(|w| u16::from_str_radix(w, 16).unwrap())
+            .collect();
+        [v[0], v[1], v[2]]
+    }));
+    check_pipe_words(&cfg, &words, 1, "verilator");
+}

@@ -10,5 +10,6 @@ pub use frame::Frame;
 pub use model::{Model, ModelKind};
 pub use refocus::{refocus, refocus_float, refocus_sums};
 pub mod clock_plan;
+pub mod test_source;
 pub mod tmds;
 pub mod video_timing;

@@ -1,0 +1,118 @@
+//! Software twin of the built-in plenoptic test source (`hdl::test_source`): two
+//! textured planes seen through the micro lenses with the SPEC §7 forward model
+//! `X = m·s − (m−1−u)·a` (likewise `Y` with `v, t`), integer shifts `a`.
+//!
+//! Back plane (shift `back_shift`): a checkerboard of period `2^(back_log2+1)`
+//! fine-grid pixels over the whole frame. Front plane (shift `front_shift`): a finer
+//! checkerboard inside the rectangle `front_rect` of its own fine grid, hiding the
+//! back plane there. Coordinates are computed modulo 4096 with a bias of
+//! [`BIAS`] (a multiple of every period), exactly as the hardware does.
+
+use crate::reference::Frame;
+
+/// Added to every fine-grid coordinate so that it stays non-negative in 12 bits.
+pub const BIAS: i64 = 512;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct TestSourceConfig {
+    pub m: usize,
+    pub n_s: usize,
+    pub n_t: usize,
+    pub back_shift: i64,
+    pub front_shift: i64,
+    /// Checker square side = 2^log2 fine-grid pixels.
+    pub back_log2: u32,
+    pub front_log2: u32,
+    /// [x0, y0, x1, y1] on the front plane's fine grid (unbiased).
+    pub front_rect: [i64; 4],
+    /// 0xRRGGBB: back dark, back light, front dark, front light.
+    pub colours: [u32; 4],
+}
+
+impl Default for TestSourceConfig {
+    /// The paper's geometry (m = 6, 190 × 120 lenses, 1140 × 720): back plane in focus
+    /// at a' = 2, front plane at a' = 6.
+    fn default() -> Self {
+        TestSourceConfig {
+            m: 6,
+            n_s: 190,
+            n_t: 120,
+            back_shift: 2,
+            front_shift: 6,
+            back_log2: 3,
+            front_log2: 2,
+            front_rect: [380, 200, 760, 520],
+            colours: [0x1e2878, 0xc8b428, 0xb01818, 0xf0f0f0],
+        }
+    }
+}
+
+impl TestSourceConfig {
+    pub fn width(&self) -> usize {
+        self.m * self.n_s
+    }
+    pub fn height(&self) -> usize {
+        self.m * self.n_t
+    }
+
+    pub fn validate(&self) -> crate::Result<()> {
+        let bad = |s: String| Err(crate::Error::usage(s));
+        if !(2..=16).contains(&self.m) {
+            return bad(format!("test source: m = {} outside 2..=16", self.m));
+        }
+        if self.n_s == 0 || self.n_s > 256 || self.n_t == 0 || self.n_t > 256 {
+            return bad(format!(
+                "test source: {} x {} lenses outside 1..=256",
+                self.n_s, self.n_t
+            ));
+        }
+        let amax = self.back_shift.abs().max(self.front_shift.abs());
+        let reach = (self.m as i64 - 1) * amax;
+        let extent = (self.m * self.n_s.max(self.n_t)) as i64;
+        if reach > BIAS || BIAS + extent + reach >= 4096 {
+            return bad("test source: shifts too large for 12-bit fine-grid coordinates".into());
+        }
+        if self.back_log2.max(self.front_log2) >= 8 {
+            return bad("test source: checker period too large".into());
+        }
+        if self
+            .front_rect
+            .iter()
+            .any(|&c| c + BIAS < 0 || c + BIAS >= 4096)
+        {
+            return bad("test source: front rectangle outside the fine grid".into());
+        }
+        Ok(())
+    }
+
+    /// Biased fine-grid coordinate of sensor pixel `x` (or row `y`) for shift `a`.
+    pub fn fine(&self, x: usize, a: i64) -> i64 {
+        let (s, u) = ((x / self.m) as i64, (x % self.m) as i64);
+        (BIAS + self.m as i64 * s - (self.m as i64 - 1 - u) * a).rem_euclid(4096)
+    }
+
+    /// Colour (0xRRGGBB) of sensor pixel (x, y).
+    pub fn pixel(&self, x: usize, y: usize) -> u32 {
+        let (xb, yb) = (self.fine(x, self.back_shift), self.fine(y, self.back_shift));
+        let (xf, yf) = (
+            self.fine(x, self.front_shift),
+            self.fine(y, self.front_shift),
+        );
+        let r = self.front_rect;
+        let inside = xf >= r[0] + BIAS && xf < r[2] + BIAS && yf >= r[1] + BIAS && yf < r[3] + BIAS;
+        if inside {
+            let bit = ((xf ^ yf) >> self.front_log2) & 1;
+            self.colours[2 + bit as usize]
+        } else {
+            let bit = ((xb ^ yb) >> self.back_log2) & 1;
+            self.colours[bit as usize]
+        }
+    }
+
+    /// The whole sensor frame (RGB).
+    pub fn frame(&self) -> Frame {
+        Frame::from_fn(self.width(), self.height(), 3, |x, y, c| {
+            (self.pixel(x, y) >> (16 - 8 * c)) as u8
+        })
+    }
+}
