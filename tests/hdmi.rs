@@ -1175,3 +1175,192 @@ endmodule
     }));
     check_pipe_words(&cfg, &words, 1, "verilator");
 }
+
+// ---------------------------------------------------------------- top level, UCF, ISE, Yosys
+
+use refocus_hdl::gen::{ise, ucf};
+use refocus_hdl::hdl::atlys::RefocusAtlys;
+
+const REGEN: &str = "cargo test --release --test hdmi (tests/hdmi.rs, atlys_project)";
+
+fn atlys_top() -> (RefocusAtlys, AtlysConfig, String) {
+    let cfg = AtlysConfig::paper(&[0, 2, 4, 6]).unwrap();
+    let mut top = RefocusAtlys::new(&cfg).unwrap();
+    top.connect_all();
+    let v = export(&top, "refocus_atlys", &format!("// {REGEN}"));
+    (top, cfg, v)
+}
+
+/// Port names of a module in exported Verilog.
+fn module_ports(verilog: &str, module: &str) -> Vec<String> {
+    let start = verilog.find(&format!("module {module}(")).expect("module");
+    let rest = &verilog[start + module.len() + 8..];
+    let end = rest.find(')').unwrap();
+    rest[..end]
+        .split(',')
+        .map(|s| s.trim().to_string())
+        .collect()
+}
+
+#[test]
+fn atlys_project_files_are_consistent() {
+    let (top, cfg, v) = atlys_top();
+    let dir = work_dir("atlys_project");
+    let files = ise::write_atlys_project(&dir, &top, &cfg, "refocus_atlys", &v, REGEN).unwrap();
+    // deterministic: a second generation gives the same bytes
+    let dir2 = work_dir("atlys_project2");
+    let (top2, cfg2, v2) = atlys_top();
+    ise::write_atlys_project(&dir2, &top2, &cfg2, "refocus_atlys", &v2, REGEN).unwrap();
+    for f in &files {
+        let rel = f.strip_prefix(&dir).unwrap();
+        let a = std::fs::read(f).unwrap();
+        assert_eq!(
+            a,
+            std::fs::read(dir2.join(rel)).unwrap(),
+            "{rel:?} not deterministic"
+        );
+        let text = String::from_utf8(a).unwrap();
+        assert!(
+            text.contains("Regenerate with") || text.contains(REGEN),
+            "{rel:?} header"
+        );
+    }
+    // UCF names only top-level ports, every port has a LOC and an IOSTANDARD
+    let ucf_text = std::fs::read_to_string(dir.join(ise::UCF_PATH)).unwrap();
+    eprintln!("{ucf_text}");
+    let ports = module_ports(&v, "refocus_atlys");
+    for n in ucf::ucf_nets(&ucf_text) {
+        assert!(
+            ports.contains(&n),
+            "UCF net {n} is not a port of refocus_atlys ({ports:?})"
+        );
+    }
+    for p in &ports {
+        assert!(
+            ucf_text.contains(&format!("NET \"{p}\" LOC="))
+                || ucf_text.contains(&format!("NET \"{p}<0>\" LOC=")),
+            "port {p} has no LOC"
+        );
+    }
+    for (name, bit, loc, std) in refocus_hdl::hdl::atlys::ATLYS_PINS {
+        let net = if ["sw", "led_shift"].contains(name) {
+            format!("{name}<{bit}>")
+        } else {
+            name.to_string()
+        };
+        assert!(
+            ucf_text.contains(&format!("NET \"{net}\" LOC={loc};")),
+            "{net} LOC {loc}"
+        );
+        assert!(
+            ucf_text.contains(&format!("NET \"{net}\" IOSTANDARD={std};")),
+            "{net} {std}"
+        );
+    }
+    assert!(ucf_text.contains("CONFIG VCCAUX = \"3.3\";"));
+    assert!(ucf_text.contains("TIMESPEC TS_clk100 = PERIOD clk100 10 ns HIGH 50%;"));
+    // the Tcl script runs under tclsh with stubbed ISE commands; every file exists
+    if !have("tclsh") {
+        return;
+    }
+    let stub = r#"
+set ::xfiles {}
+set ::steps {}
+proc project {args} { if {[lindex $args 0] eq "set"} { if {[llength $args] < 3} { error "project set needs a value: $args" } } }
+proc xfile {cmd f} { if {$cmd ne "add"} { error "xfile $cmd" }; if {![file exists $f]} { error "missing file $f" }; lappend ::xfiles $f }
+proc process {cmd step args} {
+    if {$cmd eq "run"} { lappend ::steps $step; return }
+    if {$cmd eq "get"} { return "up_to_date" }
+    error "process $cmd"
+}
+source build.tcl
+puts "TCL-OK files=[join $::xfiles ,] steps=[join $::steps ,]"
+"#;
+    std::fs::write(dir.join("stub.tcl"), stub).unwrap();
+    let out = run(Command::new("tclsh").arg("stub.tcl").current_dir(&dir));
+    assert!(
+        out.contains("TCL-OK files=refocus_atlys.v,constraints/atlys.ucf"),
+        "{out}"
+    );
+    assert!(
+        out.contains("steps=Synthesize - XST,Implement Design,Generate Programming File"),
+        "{out}"
+    );
+    let mk = std::fs::read_to_string(dir.join("Makefile")).unwrap();
+    assert!(mk.contains("\t$(XTCLSH) build.tcl"));
+}
+
+/// Runs `synth_xilinx -family xc6s -flatten` and returns (LUTs, FFs, RAMB16, DSP48A1, stat text).
+fn yosys_xc6s(dir: &Path, verilog: &Path, top: &str) -> (usize, usize, usize, usize, String) {
+    let log = run(Command::new("yosys").arg("-q").arg("-p").arg(format!(
+        "read_verilog {}; synth_xilinx -family xc6s -flatten -top {top}; tee -o {}/stat.txt stat",
+        verilog.display(),
+        dir.display()
+    )));
+    let stat = std::fs::read_to_string(dir.join("stat.txt")).unwrap_or(log);
+    let count = |prefix: &str| -> usize {
+        stat.lines()
+            .filter_map(|l| {
+                let mut w = l.split_whitespace();
+                let name = w.next()?;
+                let n = w.next()?.parse::<usize>().ok()?;
+                (name.starts_with(prefix)).then_some(n)
+            })
+            .sum()
+    };
+    let luts = count("LUT");
+    let ffs = count("FD");
+    let bram = count("RAMB16") + count("RAMB8") / 2;
+    let dsp = count("DSP48");
+    (luts, ffs, bram, dsp, stat)
+}
+
+fn assert_fits(who: &str, r: (usize, usize, usize, usize, String)) {
+    eprintln!(
+        "{who}: {} LUT, {} FF, {} RAMB16, {} DSP48A1 (XC6SLX45: 27288, 54576, 116, 58)",
+        r.0, r.1, r.2, r.3
+    );
+    assert!(r.0 > 0, "{who}: no LUTs?\n{}", r.4);
+    assert!(
+        r.0 <= 27_288 && r.1 <= 54_576 && r.2 <= 116 && r.3 <= 58,
+        "{who} does not fit:\n{}",
+        r.4
+    );
+}
+
+#[test]
+fn yosys_xc6s_resources_fit() {
+    if !have("yosys") {
+        return;
+    }
+    let dir = work_dir("yosys_xc6s");
+    let mut enc = TmdsEncoder::default();
+    enc.connect_all();
+    let f = dir.join("tmds_encoder.v");
+    std::fs::write(&f, export(&enc, "tmds_encoder", &tmds_header())).unwrap();
+    assert_fits("tmds_encoder", yosys_xc6s(&dir, &f, "tmds_encoder"));
+    let mut vt = VideoTiming::new(&VideoMode::CEA_720P60, 0).unwrap();
+    vt.connect_all();
+    let f = dir.join("video_timing.v");
+    std::fs::write(&f, export(&vt, "video_timing", "// video timing")).unwrap();
+    assert_fits("video_timing", yosys_xc6s(&dir, &f, "video_timing"));
+    let (_, _, v) = atlys_top();
+    let f = dir.join("refocus_atlys.v");
+    std::fs::write(&f, v).unwrap();
+    let r = yosys_xc6s(&dir, &f, "refocus_atlys");
+    for prim in [
+        "OSERDES2",
+        "BUFPLL",
+        "PLL_BASE",
+        "DCM_CLKGEN",
+        "OBUFDS",
+        "BUFG",
+    ] {
+        assert!(
+            r.4.contains(prim),
+            "{prim} missing from the synthesised top:\n{}",
+            r.4
+        );
+    }
+    assert_fits("refocus_atlys", r);
+}

@@ -1,1 +1,3 @@
 //! Generated files: Verilog export, testbenches, constraints, ISE build scripts.
+pub mod ise;
+pub mod ucf;
