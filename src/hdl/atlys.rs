@@ -12,16 +12,20 @@
 //! - the source raster's window `[border, border + W) × [0, H)` drives the test
 //!   source's `valid`, so input pixel (i, j) is produced at source position
 //!   (border + i, j); the core's output of that pixel appears `TEST_SOURCE_LATENCY +
-//!   core latency` cycles later, which with `lead = TEST_SOURCE_LATENCY + core
-//!   latency − 1` is exactly one cycle after the display raster reaches
+//!   core_delay` cycles later, which with `lead = TEST_SOURCE_LATENCY + core_delay −
+//!   DISPLAY_DELAY` is exactly one cycle after the display raster reaches
 //!   (border + i, j), the cycle in which the registered display signals are used;
 //! - a mux register puts the core's pixel inside the window and black outside,
 //!   and the three encoders (channel 0 = blue with c0 = hsync, c1 = vsync) follow.
+//!
+//! The core is `crate::hdl::core::RefocusCore` (type [`Core`]); its fixed latency
+//! `latency_cycles(h_total)` sets the lead.
 //!
 //! The core's own `out_valid`/`out_sof` are compared with the display window every
 //! cycle; a mismatch sets the sticky `sync_error` (LED 1).
 
 use crate::hdl::clocking::Clocking;
+use crate::hdl::core::{self as refocus_core, CoreConfig, RefocusCore};
 use crate::hdl::serializer::{TmdsLane, CLOCK_LANE_WORD};
 use crate::hdl::test_source::{TestSource, TEST_SOURCE_LATENCY};
 use crate::hdl::tmds::{TmdsEncoder, TMDS_LATENCY};
@@ -29,6 +33,7 @@ use crate::hdl::video_timing::{VideoTiming, TIMING_BITS};
 use crate::reference::clock_plan::{self, ClockPlan};
 use crate::reference::test_source::TestSourceConfig;
 use crate::reference::video_timing::VideoMode;
+use crate::reference::Model;
 use rust_hdl::prelude::*;
 
 /// Registers between the display timing generator and the pixel mux.
@@ -41,16 +46,20 @@ pub struct AtlysConfig {
     pub source: TestSourceConfig,
     /// Shifts `a'` selectable with the slide switches (index = switch value).
     pub shifts: Vec<i64>,
+    /// Arithmetic model of the refocusing core (SPEC §3).
+    pub model: Model,
     pub clock: ClockPlan,
 }
 
 impl AtlysConfig {
-    /// 720p60, the paper's geometry, shifts 0, 2, 4, 6, clocks from 100 MHz.
+    /// 720p60, the paper's geometry and model (lut, F = 4), the given shifts,
+    /// clocks from 100 MHz.
     pub fn paper(shifts: &[i64]) -> crate::Result<Self> {
         Ok(AtlysConfig {
             mode: VideoMode::CEA_720P60,
             source: TestSourceConfig::default(),
             shifts: shifts.to_vec(),
+            model: Model::Lut { frac_bits: 4 },
             clock: clock_plan::plan(100.0, 74.25, &clock_plan::SPARTAN6_M3)?,
         })
     }
@@ -77,52 +86,48 @@ impl AtlysConfig {
                 self.shifts.len()
             )));
         }
+        // the core's least idle time after each line and frame (SPEC §4)
+        let (_, _, t) = refocus_core::plan(&core_config(self))?;
+        let line_idle = (self.mode.h_total() as usize) - self.source.width();
+        let frame_idle_lines = (self.mode.v_total() as usize) - self.source.height();
+        if t.min_line_idle > line_idle || t.min_frame_idle_lines > frame_idle_lines {
+            return Err(crate::Error::DoesNotFit(format!(
+                "the core needs {} idle cycles per line and {} idle lines per frame; \
+                 the {} x {} raster gives {line_idle} and {frame_idle_lines}",
+                t.min_line_idle,
+                t.min_frame_idle_lines,
+                self.mode.h_total(),
+                self.mode.v_total()
+            )));
+        }
         Ok(())
     }
 }
 
-/// Stand-in for `crate::hdl::core::RefocusCore` with the same ports: a one-cycle
-/// register (the sensor image is shown unrefocused). Replaced by the real core.
-#[derive(LogicBlock, Default)]
-pub struct PassThroughCore {
-    pub clock: Signal<In, Clock>,
-    pub reset: Signal<In, Bit>,
-    pub in_valid: Signal<In, Bit>,
-    pub in_sof: Signal<In, Bit>,
-    pub in_data: Signal<In, Bits<24>>,
-    pub shift_sel: Signal<In, Bits<4>>,
-    pub out_valid: Signal<Out, Bit>,
-    pub out_sof: Signal<Out, Bit>,
-    pub out_data: Signal<Out, Bits<24>>,
-    v: DFF<Bit>,
-    s: DFF<Bit>,
-    d: DFF<Bits<24>>,
-}
+/// The refocusing core the top level uses (RGB: 24-bit pixels).
+pub type Core = RefocusCore<24>;
 
-impl PassThroughCore {
-    pub fn latency_cycles(&self, _line_period: usize) -> usize {
-        1
+/// The core's configuration for the top level's geometry, shifts and model.
+pub fn core_config(cfg: &AtlysConfig) -> CoreConfig {
+    CoreConfig {
+        m: cfg.source.m,
+        lenses: (cfg.source.n_s, cfg.source.n_t),
+        channels: 3,
+        shifts: cfg.shifts.clone(),
+        model: cfg.model,
     }
 }
 
-impl Logic for PassThroughCore {
-    #[hdl_gen]
-    fn update(&mut self) {
-        dff_setup!(self, clock, v, s, d);
-        self.v.d.next = self.in_valid.val() & !self.reset.val();
-        self.s.d.next = self.in_sof.val() & self.in_valid.val() & !self.reset.val();
-        self.d.d.next = self.in_data.val();
-        self.out_valid.next = self.v.q.val();
-        self.out_sof.next = self.s.q.val();
-        self.out_data.next = self.d.q.val();
-    }
+/// The core's latency as the top level schedules it: `RefocusCore::latency_cycles`
+/// at the display's line period. The whole schedule (`lead`) is verified cycle by
+/// cycle in `tests/hdmi.rs` (`video_pipe_*`): any other value raises `sync_error`
+/// and shifts the picture.
+pub fn core_delay(core: &Core, line_period: usize) -> usize {
+    core.latency_cycles(line_period)
 }
 
-/// The refocusing core the top level uses.
-pub type Core = PassThroughCore;
-
-fn make_core(_cfg: &AtlysConfig) -> crate::Result<Core> {
-    Ok(PassThroughCore::default())
+fn make_core(cfg: &AtlysConfig) -> crate::Result<Core> {
+    Core::new(&core_config(cfg))
 }
 
 /// The pixel-clock domain of the top level.
@@ -141,8 +146,8 @@ pub struct VideoPipe {
     pub shift_index: Signal<Out, Bits<4>>,
     src_timing: VideoTiming,
     disp_timing: VideoTiming,
-    source: TestSource,
-    core: Core,
+    pub source: TestSource,
+    pub core: Core,
     enc0: TmdsEncoder,
     enc1: TmdsEncoder,
     enc2: TmdsEncoder,
@@ -176,7 +181,7 @@ impl VideoPipe {
         cfg.validate()?;
         let core = make_core(cfg)?;
         let line = cfg.mode.h_total() as usize;
-        let lead = TEST_SOURCE_LATENCY + core.latency_cycles(line) - DISPLAY_DELAY;
+        let lead = TEST_SOURCE_LATENCY + core_delay(&core, line) - DISPLAY_DELAY;
         if lead as u64 >= cfg.mode.frame_cycles() {
             return Err(crate::Error::usage("core latency longer than a frame"));
         }
@@ -266,9 +271,12 @@ impl Logic for VideoPipe {
         self.source.reset.next = self.reset.val();
         self.source.frame_reset.next = (self.src_timing.x.val() == self.zero_t.val())
             & (self.src_timing.y.val() == self.zero_t.val());
+        // whole frames only: nothing reaches the core before the source raster's
+        // first (0, 0) after reset (the reset position is `lead` cycles into a frame)
         self.source.valid.next = (self.src_timing.x.val() >= self.x_lo.val())
             & (self.src_timing.x.val() < self.x_hi.val())
-            & (self.src_timing.y.val() < self.y_hi.val());
+            & (self.src_timing.y.val() < self.y_hi.val())
+            & (self.armed_src.q.val() | self.source.frame_reset.val());
         self.core.reset.next = self.reset.val();
         self.core.in_valid.next = self.source.out_valid.val();
         self.core.in_sof.next = self.source.out_sof.val();
@@ -504,10 +512,11 @@ impl Logic for RefocusAtlys {
     }
 }
 
-/// The refocused frame the top level shows for shift index `sel` (what the core
-/// computes from the test source). With the pass-through stand-in: the source frame.
-pub fn expected_frame(cfg: &AtlysConfig, _sel: usize) -> crate::reference::Frame {
-    cfg.source.frame()
+/// The refocused frame the top level shows for shift index `sel`: the software
+/// reference (`reference::refocus`) of the test source's frame.
+pub fn expected_frame(cfg: &AtlysConfig, sel: usize) -> crate::Result<crate::reference::Frame> {
+    let shift = cfg.shifts[sel.min(cfg.shifts.len() - 1)];
+    crate::reference::refocus(&cfg.source.frame(), cfg.source.m, shift, cfg.model)
 }
 
 /// The three TMDS symbols (blue, green, red) the top level must send for display

@@ -31,14 +31,14 @@ pub struct TestSourceConfig {
 
 impl Default for TestSourceConfig {
     /// The paper's geometry (m = 6, 190 × 120 lenses, 1140 × 720): back plane in focus
-    /// at a' = 2, front plane at a' = 6.
+    /// at a' = 2, front plane at a' = 4.
     fn default() -> Self {
         TestSourceConfig {
             m: 6,
             n_s: 190,
             n_t: 120,
             back_shift: 2,
-            front_shift: 6,
+            front_shift: 4,
             back_log2: 3,
             front_log2: 2,
             front_rect: [380, 200, 760, 520],
