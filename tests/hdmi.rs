@@ -142,7 +142,9 @@ fn run_verilator_skip(dir: &Path, files: &[&Path], top: &str, pass: &str, skip: 
         "verilator width warnings:\n{}",
         bad.join("\n")
     );
+    let t0 = std::time::Instant::now();
     let out = run(&mut Command::new(obj.join(format!("V{top}"))));
+    eprintln!("verilator run of {top}: {:.2}s", t0.elapsed().as_secs_f64());
     assert!(
         !out.contains("FAIL"),
         "verilator reported a mismatch:\n{out}"
@@ -1011,6 +1013,77 @@ fn primitive_wrappers_elaborate_in_yosys_against_cells_xtra() {
             f.display()
         )));
         assert!(!log.contains("ERROR"), "{prim}: {log}");
+    }
+}
+
+// ---------------------------------------------------------------- test source
+
+use refocus_hdl::hdl::test_source::{TestSource, TEST_SOURCE_LATENCY};
+
+#[test]
+fn test_source_rusthdl_matches_software_twin() {
+    let cfg = TestSourceConfig {
+        m: 3,
+        n_s: 5,
+        n_t: 4,
+        back_shift: 2,
+        front_shift: -3,
+        back_log2: 1,
+        front_log2: 0,
+        front_rect: [2, 1, 11, 9],
+        ..TestSourceConfig::default()
+    };
+    let frame = cfg.frame();
+    let (w, h) = (cfg.width(), cfg.height());
+    let mut uut = TestSource::new(&cfg).unwrap();
+    uut.connect_all();
+    let mut sim = Simulation::new();
+    sim.add_clock(5, |x: &mut Box<TestSource>| x.clock.next = !x.clock.val());
+    let rec = std::sync::Arc::new(std::sync::Mutex::new(vec![]));
+    let rec2 = rec.clone();
+    sim.add_testbench(move |mut sim: Sim<TestSource>| {
+        let mut x = sim.init()?;
+        x.reset.next = true;
+        wait_clock_cycle!(sim, clock, x);
+        x.reset.next = false;
+        // two frames: lines of w valid pixels with 3 idle cycles, 5 idle cycles and a
+        // frame_reset between frames
+        let mut sched = vec![];
+        for _ in 0..2 {
+            sched.extend([false; 4].map(|_| (false, false)));
+            sched.push((false, true));
+            for _ in 0..h {
+                sched.extend((0..w).map(|_| (true, false)));
+                sched.extend((0..3).map(|_| (false, false)));
+            }
+        }
+        sched.extend((0..4).map(|_| (false, false)));
+        for (valid, fr) in sched {
+            x.valid.next = valid;
+            x.frame_reset.next = fr;
+            wait_clock_cycle!(sim, clock, x);
+            if x.out_valid.val() {
+                rec2.lock()
+                    .unwrap()
+                    .push((x.out_sof.val(), x.out_data.val().index() as u32));
+            }
+        }
+        sim.done(x)
+    });
+    sim.run(Box::new(uut), 100_000).unwrap();
+    let got = rec.lock().unwrap().clone();
+    assert_eq!(got.len(), 2 * w * h);
+    assert_eq!(TEST_SOURCE_LATENCY, 1);
+    for (i, (sof, rgb)) in got.iter().enumerate() {
+        let p = i % (w * h);
+        let (x, y) = (p % w, p / w);
+        assert_eq!(*sof, p == 0, "sof at pixel {i}");
+        let want = (0..3).fold(0u32, |a, c| (a << 8) | frame.get(x, y, c) as u32);
+        assert_eq!(*rgb, want, "pixel ({x}, {y}) of frame {}", i / (w * h));
+    }
+    // both planes and all four colours are present
+    for c in cfg.colours {
+        assert!(got.iter().any(|g| g.1 == c), "colour {c:06x} missing");
     }
 }
 
