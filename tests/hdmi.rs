@@ -1460,3 +1460,90 @@ fn yosys_xc6s_resources_fit() {
     }
     assert_fits("refocus_atlys", r);
 }
+
+/// The lane's 10:5 gearbox as exported Verilog (Icarus), pixel and 2× clocks with
+/// aligned rising edges as from the PLL; OSERDES2/OBUFDS replaced by empty stubs
+/// (their behaviour is the model's, tested above). Every word must come out as its
+/// low half then its high half, at a fixed lag.
+#[test]
+fn serializer_gearbox_verilog_icarus() {
+    if !have("iverilog") {
+        return;
+    }
+    let dir = work_dir("gearbox_icarus");
+    let mut lane = TmdsLane::default();
+    lane.connect_all();
+    let dut = dir.join("tmds_lane.v");
+    std::fs::write(&dut, export(&lane, "tmds_lane", "// TMDS lane")).unwrap();
+    let out = dir.join("halves.txt");
+    let tb = format!(
+        r#"`timescale 1ns/1ps
+module OSERDES2(OQ, SHIFTOUT1, SHIFTOUT2, SHIFTOUT3, SHIFTOUT4, TQ, CLK0, CLK1, CLKDIV,
+  D1, D2, D3, D4, IOCE, OCE, RST, SHIFTIN1, SHIFTIN2, SHIFTIN3, SHIFTIN4, T1, T2, T3, T4, TCE, TRAIN);
+  parameter BYPASS_GCLK_FF = "FALSE"; parameter DATA_RATE_OQ = "DDR"; parameter DATA_RATE_OT = "DDR";
+  parameter integer DATA_WIDTH = 2; parameter OUTPUT_MODE = "SINGLE_ENDED"; parameter SERDES_MODE = "NONE";
+  parameter integer TRAIN_PATTERN = 0;
+  output OQ, SHIFTOUT1, SHIFTOUT2, SHIFTOUT3, SHIFTOUT4, TQ;
+  input CLK0, CLK1, CLKDIV, D1, D2, D3, D4, IOCE, OCE, RST, SHIFTIN1, SHIFTIN2, SHIFTIN3, SHIFTIN4, T1, T2, T3, T4, TCE, TRAIN;
+  assign OQ = 1'b0; assign SHIFTOUT1 = 1'b0; assign SHIFTOUT2 = 1'b0; assign SHIFTOUT3 = 1'b0;
+  assign SHIFTOUT4 = 1'b0; assign TQ = 1'b0;
+endmodule
+module OBUFDS(O, OB, I);
+  parameter CAPACITANCE = "DONT_CARE"; parameter IOSTANDARD = "DEFAULT"; parameter SLEW = "SLOW";
+  output O, OB; input I;
+  assign O = I; assign OB = ~I;
+endmodule
+module tb;
+  reg pclk = 1'b0, pclk2x = 1'b0, ioclk = 1'b0, strobe = 1'b0, rst = 1'b1;
+  reg [9:0] word = 10'd0;
+  wire out_p, out_n;
+  wire [4:0] half;
+  tmds_lane dut(.pclk(pclk), .pclk2x(pclk2x), .ioclk(ioclk), .strobe(strobe), .rst(rst),
+                .word(word), .out_p(out_p), .out_n(out_n), .half(half));
+  integer i, f;
+  initial begin
+    f = $fopen("{out}", "w");
+    for (i = 0; i < 4000; i = i + 1) begin
+      // one 2x period = 10 ns; pclk rises with every other pclk2x rising edge
+      #5 pclk2x = 1'b1; if (i % 2 == 0) pclk = 1'b1;
+      #1 $fwrite(f, "%0d %0d\n", i, half);
+      if (i % 2 == 0) word = (word * 7 + 13) % 1024;
+      if (i == 8) rst = 1'b0;
+      #4 pclk2x = 1'b0; if (i % 2 == 1) pclk = 1'b0;
+    end
+    $fclose(f);
+    $display("PASS gearbox dump");
+    $finish;
+  end
+endmodule
+"#,
+        out = out.display()
+    );
+    let tbp = dir.join("tb_gearbox.v");
+    std::fs::write(&tbp, tb).unwrap();
+    run_iverilog(&dir, &[&tbp, &dut], "tb", "PASS gearbox dump");
+    let halves: Vec<u16> = std::fs::read_to_string(&out)
+        .unwrap()
+        .lines()
+        .map(|l| l.split(' ').nth(1).unwrap().parse().unwrap())
+        .collect();
+    // the word sequence the testbench applied (changed after every pclk rising edge)
+    let mut words = vec![];
+    let mut w = 0u32;
+    for _ in 0..2000 {
+        w = (w * 7 + 13) % 1024;
+        words.push(w as u16);
+    }
+    let found = (0..2).find_map(|phase| {
+        (0..8)
+            .find(|&lag| {
+                (20..1900).all(|j| {
+                    let k = 2 * (j + lag) + phase;
+                    (halves[k] | (halves[k + 1] << 5)) == words[j]
+                })
+            })
+            .map(|lag| (phase, lag))
+    });
+    let (phase, lag) = found.expect("gearbox halves do not re-assemble into the words");
+    eprintln!("gearbox (Icarus): phase {phase}, lag {lag} pixel clocks");
+}
