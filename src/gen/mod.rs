@@ -1,4 +1,6 @@
 //! Generated files: Verilog export, testbenches, constraints, ISE build scripts.
 
 pub mod core;
+pub mod ise;
+pub mod ucf;
 pub mod verilog;

@@ -1,11 +1,18 @@
 //! The hardware, as RustHDL modules. One block a file; each block's software twin
 //! (where it has one) is in `reference/` under the same name.
 
+pub mod atlys;
 pub mod channel;
+pub mod clocking;
 pub mod core;
 pub mod divider;
 pub mod hfir;
 pub mod lut_rom;
 pub mod plan;
 pub mod row_ram;
+pub mod serializer;
+pub mod test_source;
+pub mod tmds;
 pub mod vfir;
+pub mod video_timing;
+pub mod xilinx;

@@ -1,11 +1,15 @@
 //! The software reference every core is checked against, bit for bit.
 
 pub mod bound;
+pub mod clock_plan;
 pub mod frame;
 pub mod lut;
 pub mod model;
 pub mod refocus;
 pub mod shift;
+pub mod test_source;
+pub mod tmds;
+pub mod video_timing;
 
 pub use bound::{exact_error_bound, lut_error_bound};
 pub use frame::Frame;
