@@ -1,23 +1,15 @@
-use refocus_hdl::hdl::core::{CoreConfig, RefocusCore};
-use refocus_hdl::reference::Model;
-use rust_hdl::prelude::*;
+//! Developer aid: export the paper core and synthesise it with Yosys.
+use refocus_hdl::gen::core::core_verilog;
+use refocus_hdl::hdl::core::CoreConfig;
+use refocus_hdl::sim::yosys::{synth_xc6s, XC6SLX45};
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let cfg = if args.len() > 1 {
-        CoreConfig::paper()
-    } else {
-        CoreConfig {
-            m: 3,
-            lenses: (4, 3),
-            channels: 3,
-            shifts: vec![1, 2],
-            model: Model::Lut { frac_bits: 4 },
-        }
-    };
-    let mut core = RefocusCore::<24>::new(&cfg).unwrap();
-    core.connect_all();
-    print!(
-        "{}",
-        refocus_hdl::gen::verilog::export_verilog(&core, "refocus_core", &["x".into()]).unwrap()
-    );
+    let mut cfg = CoreConfig::paper();
+    if let Some(s) = std::env::args().nth(1) {
+        cfg.shifts = s.split(',').map(|x| x.parse().unwrap()).collect();
+    }
+    let (v, t) = core_verilog(&cfg).unwrap();
+    println!("{t:?}");
+    let r = synth_xc6s(&v, "refocus_core", std::path::Path::new("/tmp/ys2"), &[]).unwrap();
+    println!("{}", r.summary(&XC6SLX45));
+    println!("{r:?}");
 }

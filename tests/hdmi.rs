@@ -1186,15 +1186,20 @@ fn video_pipe_rusthdl_tiny_mode_matches_reference() {
 }
 
 #[test]
-fn atlys_refuses_shift_6_on_720p_with_numbers() {
-    // the core's vertical lead for a' = 6 (m = 6) needs 31 idle lines; 720p has 30
-    let e = AtlysConfig::paper(&[0, 2, 4, 6])
+fn atlys_refuses_shift_7_on_720p_with_numbers() {
+    // a' = 6 is the largest that fits: its vertical lead needs 30 idle lines.
+    AtlysConfig::paper(&[0, 2, 4, 6])
+        .unwrap()
+        .validate()
+        .unwrap();
+    // a' = 7 (m = 6) needs 35 idle lines; 720p has 30
+    let e = AtlysConfig::paper(&[0, 2, 4, 7])
         .unwrap()
         .validate()
         .unwrap_err();
     let msg = e.to_string();
     assert!(matches!(e, refocus_hdl::Error::DoesNotFit(_)), "{msg}");
-    assert!(msg.contains("31 idle lines") && msg.contains("30"), "{msg}");
+    assert!(msg.contains("35 idle lines") && msg.contains("30"), "{msg}");
 }
 
 #[test]
@@ -1202,7 +1207,7 @@ fn video_pipe_verilog_verilator_full_720p_frame() {
     if !have("verilator") {
         return;
     }
-    let cfg = AtlysConfig::paper(&[0, 2, 4, 5]).unwrap();
+    let cfg = AtlysConfig::paper(&[0, 2, 4, 6]).unwrap();
     let dir = work_dir("pipe_verilator");
     let mut uut = VideoPipe::new(&cfg).unwrap();
     uut.connect_all();
@@ -1280,7 +1285,7 @@ use refocus_hdl::hdl::atlys::RefocusAtlys;
 const REGEN: &str = "cargo test --release --test hdmi (tests/hdmi.rs, atlys_project)";
 
 fn atlys_top() -> (RefocusAtlys, AtlysConfig, String) {
-    let cfg = AtlysConfig::paper(&[0, 2, 4, 5]).unwrap();
+    let cfg = AtlysConfig::paper(&[0, 2, 4, 6]).unwrap();
     let mut top = RefocusAtlys::new(&cfg).unwrap();
     top.connect_all();
     let v = export(&top, "refocus_atlys", &format!("// {REGEN}"));

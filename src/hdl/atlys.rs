@@ -122,8 +122,12 @@ pub fn core_config(cfg: &AtlysConfig) -> CoreConfig {
 /// at the display's line period. The whole schedule (`lead`) is verified cycle by
 /// cycle in `tests/hdmi.rs` (`video_pipe_*`): any other value raises `sync_error`
 /// and shifts the picture.
+///
+/// `latency_cycles` counts from the clock edge that samples `in_*` to the edge
+/// after which `out_*` shows the pixel; the source's registered outputs are
+/// sampled one edge after they appear, hence the `+ 1`.
 pub fn core_delay(core: &Core, line_period: usize) -> usize {
-    core.latency_cycles(line_period)
+    core.latency_cycles(line_period) + 1
 }
 
 fn make_core(cfg: &AtlysConfig) -> crate::Result<Core> {

@@ -6,3 +6,4 @@ pub mod rusthdl;
 pub mod stimulus;
 pub mod tools;
 pub mod verilog_sim;
+pub mod yosys;
