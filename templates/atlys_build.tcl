@@ -28,7 +28,8 @@ xfile add "{{ ucf }}"
 project set top "{{ top }}"
 
 project set "Optimization Goal" "Speed" -process "Synthesize - XST"
-project set "Keep Hierarchy" "Soft" -process "Synthesize - XST"
+# Flatten: the cores' per-tap constants must fold across module boundaries.
+project set "Keep Hierarchy" "No" -process "Synthesize - XST"
 project set "Generate Detailed MAP Report" "true" -process "Map"
 project set "Create Binary Configuration File" "true" -process "Generate Programming File"
 project set "Unused IOB Pins" "Pull Down" -process "Generate Programming File"

@@ -38,7 +38,7 @@ pub const SPEED: &str = "-3";
 /// Where the UCF goes inside the project directory.
 pub const UCF_PATH: &str = "constraints/atlys.ucf";
 
-pub fn build_tcl(top: &str, sources: &[String], header: &str) -> String {
+pub fn build_tcl(top: &str, sources: &[String], ucf: &str, header: &str) -> String {
     TclTemplate {
         header,
         top,
@@ -47,13 +47,13 @@ pub fn build_tcl(top: &str, sources: &[String], header: &str) -> String {
         package: PACKAGE,
         speed: SPEED,
         sources,
-        ucf: UCF_PATH,
+        ucf,
     }
     .render()
     .expect("Tcl template renders")
 }
 
-pub fn makefile(top: &str, sources: &[String], header: &str) -> String {
+pub fn makefile(top: &str, sources: &[String], ucf: &str, header: &str) -> String {
     MakeTemplate {
         header,
         top,
@@ -61,7 +61,7 @@ pub fn makefile(top: &str, sources: &[String], header: &str) -> String {
         package: PACKAGE,
         speed: SPEED,
         sources,
-        ucf: UCF_PATH,
+        ucf,
     }
     .render()
     .expect("Makefile template renders")
@@ -89,11 +89,11 @@ pub fn write_atlys_project(
         ),
         (
             PathBuf::from("build.tcl"),
-            build_tcl(top_name, &sources, &header),
+            build_tcl(top_name, &sources, UCF_PATH, &header),
         ),
         (
             PathBuf::from("Makefile"),
-            makefile(top_name, &sources, &header),
+            makefile(top_name, &sources, UCF_PATH, &header),
         ),
     ];
     let mut out = vec![];

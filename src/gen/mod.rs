@@ -2,5 +2,6 @@
 
 pub mod core;
 pub mod ise;
+pub mod testbench;
 pub mod ucf;
 pub mod verilog;

@@ -36,6 +36,8 @@ pub struct Channel {
     pub cat_out: Signal<Out, Bits<WORD>>,
     h: HChan,
     v: VChan,
+    c_8: Constant<Bits<5>>,
+    c_ff: Constant<Bits<WORD>>,
 }
 
 impl Channel {
@@ -63,6 +65,8 @@ impl Channel {
             cat_out: Default::default(),
             h: HChan::new(hp, model),
             v: VChan::new(vp, model)?,
+            c_8: Constant::new(8.into()),
+            c_ff: Constant::new(0xFF.into()),
         })
     }
 }
@@ -91,6 +95,7 @@ impl Logic for Channel {
         self.v.sel.next = self.v_sel.val();
         self.v.sel_in.next = self.h_sel.val();
         self.v.data_in.next = self.h.data_out.val();
-        self.cat_out.next = (self.cat_in.val() << 8) | (self.v.data_out.val() & 0xFF);
+        self.cat_out.next =
+            (self.cat_in.val() << self.c_8.val()) | (self.v.data_out.val() & self.c_ff.val());
     }
 }

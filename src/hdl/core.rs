@@ -5,6 +5,7 @@ use super::channel::Channel;
 use super::hfir::{HCtl, H_PIPE};
 use super::lut_rom::WORD;
 use super::plan::{HPlan, VPlan};
+use super::resize::Resize;
 use super::vfir::{VCtl, V_PIPE};
 use crate::error::{Error, Result};
 use crate::reference::refocus::{M_MAX, M_MIN};
@@ -127,6 +128,20 @@ pub fn plan(cfg: &CoreConfig) -> Result<(HPlan, VPlan, CoreTiming)> {
             vp.dv
         )));
     }
+    let bram = bram_estimate(&vp, cfg);
+    if bram > XC6SLX45_RAMB16 as f64 {
+        let fits = largest_fitting_shift(cfg);
+        return Err(Error::DoesNotFit(format!(
+            "row banks need about {bram:.1} RAMB16 ({} channel(s), banks of {:?} rows of {} words); the XC6SLX45 has {XC6SLX45_RAMB16}. {}",
+            cfg.channels,
+            vp.slots,
+            vp.width,
+            match fits {
+                Some(a) => format!("The largest shift of this sign that fits is {a}."),
+                None => "No shift of this sign fits.".to_string(),
+            }
+        )));
+    }
     let timing = CoreTiming {
         dh: hp.dh,
         dv: vp.dv,
@@ -135,6 +150,36 @@ pub fn plan(cfg: &CoreConfig) -> Result<(HPlan, VPlan, CoreTiming)> {
         pixel_latency: hp.dh + H_PIPE + V_PIPE,
     };
     Ok((hp, vp, timing))
+}
+
+/// RAMB16 blocks of the XC6SLX45 (SPEC §6).
+pub const XC6SLX45_RAMB16: usize = 116;
+
+/// Block RAM the row banks take, in RAMB16 equivalents: each bank is packed in
+/// RAMB8BWER halves (1024 × 9 or 512 × 18), as Yosys and XST map them.
+pub fn bram_estimate(vp: &VPlan, cfg: &CoreConfig) -> f64 {
+    let per_half = if matches!(cfg.model, Model::Exact) {
+        512
+    } else {
+        1024
+    };
+    let halves: usize = vp.bank_words().iter().map(|w| w.div_ceil(per_half)).sum();
+    (halves * cfg.channels) as f64 / 2.0
+}
+
+/// The largest `|a'|` of the sign of the config's extreme shift whose banks fit.
+fn largest_fitting_shift(cfg: &CoreConfig) -> Option<i64> {
+    let worst = *cfg.shifts.iter().max_by_key(|a| a.abs())?;
+    let sign = if worst < 0 { -1 } else { 1 };
+    let mut best = None;
+    for mag in 0..=worst.abs() {
+        let a = sign * mag;
+        let vp = VPlan::new(cfg.m, cfg.lenses.1, cfg.width(), &[a]).ok()?;
+        if bram_estimate(&vp, cfg) <= XC6SLX45_RAMB16 as f64 {
+            best = Some(a);
+        }
+    }
+    best
 }
 
 /// The refocusing core; `DW = 8·C` is the pixel bus width.
@@ -152,12 +197,15 @@ pub struct RefocusCore<const DW: usize> {
     iv: DFF<Bit>,
     isof: DFF<Bit>,
     idata: DFF<Bits<WORD>>,
+    inw: Resize<DW, WORD>,
+    outw: Resize<WORD, DW>,
     hctl: HCtl,
     vctl: VCtl,
     chan: Vec<Channel>,
     cat: Signal<Local, Bits<WORD>>,
-    c_off: Vec<Constant<Bits<8>>>,
+    c_off: Vec<Constant<Bits<5>>>,
     c_last: Vec<Constant<Bit>>,
+    c_zero: Constant<Bits<WORD>>,
     _nch: usize,
     _timing: CoreTiming,
 }
@@ -180,6 +228,8 @@ impl<const DW: usize> RefocusCore<DW> {
             iv: Default::default(),
             isof: Default::default(),
             idata: Default::default(),
+            inw: Default::default(),
+            outw: Default::default(),
             hctl: HCtl::new(&hp),
             vctl: VCtl::new(&vp),
             chan: (0..c)
@@ -191,6 +241,7 @@ impl<const DW: usize> RefocusCore<DW> {
                 .map(|i| Constant::new(((8 * (c - 1 - i)) as u64).into()))
                 .collect(),
             c_last: (0..c).map(|i| Constant::new(i == c - 1)).collect(),
+            c_zero: Constant::new(0.into()),
             _nch: c,
             _timing: timing,
         })
@@ -210,7 +261,8 @@ impl<const DW: usize> Logic for RefocusCore<DW> {
         dff_setup!(self, clock, iv, isof, idata);
         self.iv.d.next = self.in_valid.val() & !self.reset.val();
         self.isof.d.next = self.in_sof.val();
-        self.idata.d.next = bit_cast::<WORD, DW>(self.in_data.val());
+        self.inw.din.next = self.in_data.val();
+        self.idata.d.next = self.inw.dout.val();
         self.hctl.clock.next = self.clock.val();
         self.hctl.reset.next = self.reset.val();
         self.hctl.in_valid.next = self.iv.q.val();
@@ -221,7 +273,7 @@ impl<const DW: usize> Logic for RefocusCore<DW> {
         self.vctl.hv.next = self.hctl.out_valid.val();
         self.vctl.hsof.next = self.hctl.out_sof.val();
         self.vctl.hsel.next = self.hctl.sel.val();
-        self.cat.next = 0.into();
+        self.cat.next = self.c_zero.val();
         for c in 0..self._nch {
             self.chan[c].clock.next = self.clock.val();
             self.chan[c].data_in.next = self
@@ -249,12 +301,40 @@ impl<const DW: usize> Logic for RefocusCore<DW> {
                 self.cat.next = self.chan[c].cat_out.val();
             }
         }
-        self.chan[0].cat_in.next = 0.into();
+        self.chan[0].cat_in.next = self.c_zero.val();
         for c in 1..self._nch {
             self.chan[c].cat_in.next = self.chan[c - 1].cat_out.val();
         }
-        self.out_data.next = bit_cast::<DW, WORD>(self.cat.val());
+        self.outw.din.next = self.cat.val();
+        self.out_data.next = self.outw.dout.val();
         self.out_valid.next = self.vctl.out_valid.val();
         self.out_sof.next = self.vctl.out_sof.val();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn too_large_shift_is_refused_with_the_numbers() {
+        let mut cfg = CoreConfig::paper();
+        cfg.shifts = vec![-40];
+        match plan(&cfg) {
+            Err(Error::DoesNotFit(msg)) => {
+                assert!(
+                    msg.contains("RAMB16") && msg.contains("largest shift"),
+                    "{msg}"
+                );
+            }
+            other => panic!("expected DoesNotFit, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn paper_config_fits() {
+        let (_, vp, t) = plan(&CoreConfig::paper()).unwrap();
+        assert!(bram_estimate(&vp, &CoreConfig::paper()) < 116.0);
+        assert_eq!(t.dv, 20);
     }
 }

@@ -4,6 +4,7 @@
 //! [`Reciprocal::new`] (it checks them all). Two pipeline stages.
 
 use super::lut_rom::WORD;
+use super::resize::{Mul16, Resize};
 use crate::error::{Error, Result};
 use crate::reference::lut::rdiv;
 use rust_hdl::prelude::*;
@@ -48,8 +49,13 @@ pub struct ExactDiv {
     pub sum: Signal<In, Bits<WORD>>,
     pub quotient: Signal<Out, Bits<WORD>>,
     n: Signal<Local, Bits<16>>,
+    mul: Mul16,
+    n32: Resize<16, 32>,
+    shifted: Signal<Local, Bits<32>>,
     prod: DFF<Bits<32>>,
     out: DFF<Bits<WORD>>,
+    c_zero5: Constant<Bits<5>>,
+    c_16: Constant<Bits<5>>,
     c_half: Constant<Bits<16>>,
     c_rlo: Constant<Bits<16>>,
     c_rhi: Constant<Bit>,
@@ -63,8 +69,13 @@ impl ExactDiv {
             sum: Default::default(),
             quotient: Default::default(),
             n: Default::default(),
+            mul: Default::default(),
+            n32: Default::default(),
+            shifted: Default::default(),
             prod: Default::default(),
             out: Default::default(),
+            c_zero5: Constant::new(0.into()),
+            c_16: Constant::new(16.into()),
             c_half: Constant::new(rc.half.into()),
             c_rlo: Constant::new((rc.r & 0xffff).into()),
             c_rhi: Constant::new(rc.r >> 16 != 0),
@@ -78,13 +89,19 @@ impl Logic for ExactDiv {
     fn update(&mut self) {
         dff_setup!(self, clock, prod, out);
         // S ≤ 255·256 and S + ⌊d/2⌋ < 2^16: one 16 × 16 multiply (a DSP48A1).
-        self.n.next = bit_cast::<16, WORD>(self.sum.val()) + self.c_half.val();
-        self.prod.d.next = self.n.val() * self.c_rlo.val();
+        self.n.next = self.sum.val().get_bits::<16>(self.c_zero5.val().index()) + self.c_half.val();
+        self.mul.a.next = self.n.val();
+        self.mul.b.next = self.c_rlo.val();
+        self.n32.din.next = self.n.val();
+        self.prod.d.next = self.mul.p.val();
         if self.c_rhi.val() {
-            self.prod.d.next =
-                (self.n.val() * self.c_rlo.val()) + (bit_cast::<32, 16>(self.n.val()) << 16);
+            self.prod.d.next = self.mul.p.val() + (self.n32.dout.val() << self.c_16.val());
         }
-        self.out.d.next = bit_cast::<WORD, 32>(self.prod.q.val() >> self.c_k.val());
+        self.shifted.next = self.prod.q.val() >> self.c_k.val();
+        self.out.d.next = self
+            .shifted
+            .val()
+            .get_bits::<WORD>(self.c_zero5.val().index());
         self.quotient.next = self.out.q.val();
     }
 }

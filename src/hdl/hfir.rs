@@ -34,6 +34,7 @@ pub struct HTap {
     c_phase: Vec<Constant<Bits<5>>>,
     c_lo: Vec<Constant<Bits<12>>>,
     c_hi: Vec<Constant<Bits<12>>>,
+    c_sidx: Vec<Constant<Bits<4>>>,
     _nshift: usize,
 }
 
@@ -55,6 +56,7 @@ impl HTap {
                 .collect(),
             c_lo: (0..n).map(|q| k12(plan.taps[q][tap].lo)).collect(),
             c_hi: (0..n).map(|q| k12(plan.taps[q][tap].hi)).collect(),
+            c_sidx: (0..n).map(|q| Constant::new((q as u64).into())).collect(),
             _nshift: n,
         }
     }
@@ -67,7 +69,7 @@ impl Logic for HTap {
         self.pos_start.next = self.c_pos_start[0].val();
         self.load_event.next = false;
         for q in 0..self._nshift {
-            if self.sel.val().index() == q {
+            if self.sel.val() == self.c_sidx[q].val() {
                 self.pos_event.next = self.c_pos_event[q].val();
                 self.pos_start.next = self.c_pos_start[q].val();
                 self.load_event.next = (self.u.val() == self.c_phase[q].val())
@@ -110,6 +112,10 @@ pub struct HCtl {
     c_dh: Constant<Bits<12>>,
     c_last: Constant<Bits<12>>,
     c_m1: Constant<Bits<5>>,
+    c_zero5: Constant<Bits<5>>,
+    c_one5: Constant<Bits<5>>,
+    c_zero12: Constant<Bits<12>>,
+    c_one12: Constant<Bits<12>>,
 }
 
 impl HCtl {
@@ -142,6 +148,10 @@ impl HCtl {
             c_dh: Constant::new((plan.dh as u64).into()),
             c_last: Constant::new(((w + plan.dh - 1) as u64).into()),
             c_m1: Constant::new(((plan.m - 1) as u64).into()),
+            c_zero5: Constant::new(0.into()),
+            c_one5: Constant::new(1.into()),
+            c_zero12: Constant::new(0.into()),
+            c_one12: Constant::new(1.into()),
         }
     }
 }
@@ -171,24 +181,24 @@ impl Logic for HCtl {
         }
         if self.step.val() {
             self.active.d.next = true;
-            self.t.d.next = self.t.q.val() + 1;
+            self.t.d.next = self.t.q.val() + self.c_one12.val();
             if self.t.q.val() >= self.c_dh.val() {
                 self.vpipe[0].d.next = true;
                 self.spipe[0].d.next =
                     self.first_line.q.val() & (self.t.q.val() == self.c_dh.val());
                 if self.ru.q.val() == self.c_m1.val() {
-                    self.ru.d.next = 0.into();
-                    self.rs.d.next = self.rs.q.val() + 1;
+                    self.ru.d.next = self.c_zero5.val();
+                    self.rs.d.next = self.rs.q.val() + self.c_one12.val();
                 } else {
-                    self.ru.d.next = self.ru.q.val() + 1;
+                    self.ru.d.next = self.ru.q.val() + self.c_one5.val();
                 }
             }
             if self.t.q.val() == self.c_last.val() {
                 self.active.d.next = false;
                 self.first_line.d.next = false;
-                self.t.d.next = 0.into();
-                self.ru.d.next = 0.into();
-                self.rs.d.next = 0.into();
+                self.t.d.next = self.c_zero12.val();
+                self.ru.d.next = self.c_zero5.val();
+                self.rs.d.next = self.c_zero12.val();
             }
         }
         for i in 1..H_PIPE {
@@ -201,9 +211,9 @@ impl Logic for HCtl {
             self.armed.d.next = false;
             self.active.d.next = false;
             self.first_line.d.next = false;
-            self.t.d.next = 0.into();
-            self.ru.d.next = 0.into();
-            self.rs.d.next = 0.into();
+            self.t.d.next = self.c_zero12.val();
+            self.ru.d.next = self.c_zero5.val();
+            self.rs.d.next = self.c_zero12.val();
             for i in 0..H_PIPE {
                 self.vpipe[i].d.next = false;
                 self.spipe[i].d.next = false;
@@ -237,6 +247,9 @@ pub struct HChan {
     c_round: Constant<Bits<WORD>>,
     c_fbits: Constant<Bits<WORD>>,
     c_saturate: Constant<Bit>,
+    c_255: Constant<Bits<WORD>>,
+    /// `c_idx[j] = j`: delay-line positions as width-exact constants.
+    c_idx: Vec<Constant<Bits<12>>>,
     _m: usize,
     _depth: usize,
 }
@@ -276,6 +289,10 @@ impl HChan {
             c_round: Constant::new(round.into()),
             c_fbits: Constant::new(fbits.into()),
             c_saturate: Constant::new(sat),
+            c_255: Constant::new(255.into()),
+            c_idx: (0..plan.depth)
+                .map(|j| Constant::new((j as u64).into()))
+                .collect(),
             _m: plan.m,
             _depth: plan.depth,
         }
@@ -307,10 +324,12 @@ impl Logic for HChan {
             }
             for i in 0..self._m {
                 for j in 0..self._depth {
-                    if self.taps[i].load_event.val() & (self.taps[i].pos_event.val().index() == j) {
+                    if self.taps[i].load_event.val()
+                        & (self.taps[i].pos_event.val() == self.c_idx[j].val())
+                    {
                         self.hold[i].d.next = self.line[j].q.val();
                     }
-                    if self.first.val() & (self.taps[i].pos_start.val().index() == j) {
+                    if self.first.val() & (self.taps[i].pos_start.val() == self.c_idx[j].val()) {
                         self.hold[i].d.next = self.line[j].q.val();
                     }
                 }
@@ -333,8 +352,8 @@ impl Logic for HChan {
         // LUT stage: min(255, (Σ + 2^(F−1)) >> F); exact: the sum itself.
         self.rounded.next = (self.l4.q.val() + self.c_round.val()) >> self.c_fbits.val();
         self.out.d.next = self.rounded.val();
-        if self.c_saturate.val() & (self.rounded.val() > 255) {
-            self.out.d.next = 255.into();
+        if self.c_saturate.val() & (self.rounded.val() > self.c_255.val()) {
+            self.out.d.next = self.c_255.val();
         }
         self.data_out.next = self.out.q.val();
     }

@@ -9,6 +9,7 @@ pub mod divider;
 pub mod hfir;
 pub mod lut_rom;
 pub mod plan;
+pub mod resize;
 pub mod row_ram;
 pub mod serializer;
 pub mod test_source;

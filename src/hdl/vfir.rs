@@ -73,6 +73,13 @@ pub struct VCtl {
     c_dv: Constant<Bits<12>>,
     c_end: Constant<Bits<12>>,
     c_m1: Constant<Bits<5>>,
+    c_zero5: Constant<Bits<5>>,
+    c_one5: Constant<Bits<5>>,
+    c_zero12: Constant<Bits<12>>,
+    c_one12: Constant<Bits<12>>,
+    c_zero16: Constant<Bits<16>>,
+    c_one16: Constant<Bits<16>>,
+    c_max16: Constant<Bits<16>>,
 }
 
 impl VCtl {
@@ -118,6 +125,13 @@ impl VCtl {
             c_dv: Constant::new((plan.dv as u64).into()),
             c_end: Constant::new(((h + plan.dv - 1) as u64).into()),
             c_m1: Constant::new(((plan.m - 1) as u64).into()),
+            c_zero5: Constant::new(0.into()),
+            c_one5: Constant::new(1.into()),
+            c_zero12: Constant::new(0.into()),
+            c_one12: Constant::new(1.into()),
+            c_zero16: Constant::new(0.into()),
+            c_one16: Constant::new(1.into()),
+            c_max16: Constant::new(0xFFFF.into()),
         }
     }
 }
@@ -154,20 +168,20 @@ impl Logic for VCtl {
         self.row_done.next = self.step.val() & (self.rkcol.q.val() == self.c_w1.val());
         self.advance.next = self.row_done.val() & (self.rho.q.val() >= self.c_dv.val());
         if self.rphase.q.val() == self.c_m1.val() {
-            self.nphase.next = 0.into();
-            self.nlens.next = self.rlens.q.val() + 1;
+            self.nphase.next = self.c_zero5.val();
+            self.nlens.next = self.rlens.q.val() + self.c_one12.val();
         } else {
-            self.nphase.next = self.rphase.q.val() + 1;
+            self.nphase.next = self.rphase.q.val() + self.c_one5.val();
             self.nlens.next = self.rlens.q.val();
         }
         self.frame_reset.next = false;
         // Line period, measured between the starts of input rows.
-        if self.cyc.q.val() != 0xFFFF {
-            self.cyc.d.next = self.cyc.q.val() + 1;
+        if self.cyc.q.val() != self.c_max16.val() {
+            self.cyc.d.next = self.cyc.q.val() + self.c_one16.val();
         }
-        if self.step.val() & (self.rkcol.q.val() == 0) {
-            self.cyc.d.next = 1.into();
-            if self.in_step.val() & (self.rho.q.val() != 0) {
+        if self.step.val() & (self.rkcol.q.val() == self.c_zero16.val()) {
+            self.cyc.d.next = self.c_one16.val();
+            if self.in_step.val() & (self.rho.q.val() != self.c_zero12.val()) {
                 self.period.d.next = self.cyc.q.val();
             }
         }
@@ -179,21 +193,21 @@ impl Logic for VCtl {
             self.fl_active.d.next = true;
         }
         if self.step.val() {
-            self.rkcol.d.next = self.rkcol.q.val() + 1;
+            self.rkcol.d.next = self.rkcol.q.val() + self.c_one16.val();
             if self.rho.q.val() >= self.c_dv.val() {
                 self.vpipe[0].d.next = true;
-                self.spipe[0].d.next =
-                    (self.rho.q.val() == self.c_dv.val()) & (self.rkcol.q.val() == 0);
+                self.spipe[0].d.next = (self.rho.q.val() == self.c_dv.val())
+                    & (self.rkcol.q.val() == self.c_zero16.val());
             }
         }
         if self.row_done.val() {
-            self.rkcol.d.next = 0.into();
+            self.rkcol.d.next = self.c_zero16.val();
             self.fl_active.d.next = false;
-            self.rho.d.next = self.rho.q.val() + 1;
+            self.rho.d.next = self.rho.q.val() + self.c_one12.val();
             if self.rvrow.q.val() == self.c_m1.val() {
-                self.rvrow.d.next = 0.into();
+                self.rvrow.d.next = self.c_zero5.val();
             } else {
-                self.rvrow.d.next = self.rvrow.q.val() + 1;
+                self.rvrow.d.next = self.rvrow.q.val() + self.c_one5.val();
             }
             if self.advance.val() {
                 self.rphase.d.next = self.nphase.val();
@@ -222,11 +236,11 @@ impl Logic for VCtl {
             self.armed.d.next = false;
             self.flushing.d.next = false;
             self.fl_active.d.next = false;
-            self.rkcol.d.next = 0.into();
-            self.rho.d.next = 0.into();
-            self.rvrow.d.next = 0.into();
-            self.rphase.d.next = 0.into();
-            self.rlens.d.next = 0.into();
+            self.rkcol.d.next = self.c_zero16.val();
+            self.rho.d.next = self.c_zero12.val();
+            self.rvrow.d.next = self.c_zero5.val();
+            self.rphase.d.next = self.c_zero5.val();
+            self.rlens.d.next = self.c_zero12.val();
         }
         self.out_valid.next = self.vpipe[7].q.val();
         self.out_sof.next = self.spipe[7].q.val();
@@ -261,6 +275,8 @@ pub struct VTap {
     c_phase: Vec<Constant<Bits<5>>>,
     c_lo: Vec<Constant<Bits<12>>>,
     c_hi: Vec<Constant<Bits<12>>>,
+    c_sidx: Vec<Constant<Bits<4>>>,
+    c_zero16: Constant<Bits<16>>,
     _nshift: usize,
 }
 
@@ -301,6 +317,8 @@ impl VTap {
             c_hi: (0..n)
                 .map(|q| Constant::new((plan.taps[q][g].hi as u64).into()))
                 .collect(),
+            c_sidx: (0..n).map(|q| Constant::new((q as u64).into())).collect(),
+            c_zero16: Constant::new(0.into()),
             _nshift: n,
         }
     }
@@ -315,30 +333,30 @@ impl Logic for VTap {
         self.rbase.next = self.rr.q.val();
         if self.wen.val() & self.row_done.val() {
             if self.rw.q.val() == self.c_wrap.val() {
-                self.rw.d.next = 0.into();
+                self.rw.d.next = self.c_zero16.val();
             } else {
                 self.rw.d.next = self.rw.q.val() + self.c_w.val();
             }
         }
         for q in 0..self._nshift {
-            if (self.sel.val().index() == q)
+            if (self.sel.val() == self.c_sidx[q].val())
                 & self.advance.val()
                 & (self.nphase.val() == self.c_phase[q].val())
                 & (self.nlens.val() >= self.c_lo[q].val())
                 & (self.nlens.val() <= self.c_hi[q].val())
             {
                 if self.rr.q.val() == self.c_wrap.val() {
-                    self.rr.d.next = 0.into();
+                    self.rr.d.next = self.c_zero16.val();
                 } else {
                     self.rr.d.next = self.rr.q.val() + self.c_w.val();
                 }
             }
-            if self.frame_start.val() & (self.sel_in.val().index() == q) {
+            if self.frame_start.val() & (self.sel_in.val() == self.c_sidx[q].val()) {
                 self.rr.d.next = self.c_base0[q].val();
             }
         }
         if self.frame_reset.val() {
-            self.rw.d.next = 0.into();
+            self.rw.d.next = self.c_zero16.val();
         }
     }
 }
@@ -380,6 +398,8 @@ pub struct VChan {
     c_round: Constant<Bits<WORD>>,
     c_fbits: Constant<Bits<WORD>>,
     c_exact: Constant<Bit>,
+    c_255: Constant<Bits<WORD>>,
+    c_zero5: Constant<Bits<5>>,
     _m: usize,
 }
 
@@ -428,6 +448,8 @@ impl VChan {
             c_round: Constant::new(round.into()),
             c_fbits: Constant::new(fbits.into()),
             c_exact: Constant::new(exact),
+            c_255: Constant::new(255.into()),
+            c_zero5: Constant::new(0.into()),
             _m: plan.m,
         })
     }
@@ -465,7 +487,8 @@ impl Logic for VChan {
             if self.byp[g].q.val() {
                 self.word[g].next = self.wreg.q.val();
             }
-            self.roms[g].address.next = self.word[g].val().get_bits::<8>(0);
+            self.roms[g].address.next =
+                self.word[g].val().get_bits::<8>(self.c_zero5.val().index());
         }
         for i in 0..TREE {
             self.prod[i].clock.next = self.clock.val();
@@ -493,8 +516,8 @@ impl Logic for VChan {
         self.l4.d.next = self.l3[0].q.val() + self.l3[1].q.val();
         self.rounded.next = (self.l4.q.val() + self.c_round.val()) >> self.c_fbits.val();
         self.lut1.d.next = self.rounded.val();
-        if self.rounded.val() > 255 {
-            self.lut1.d.next = 255.into();
+        if self.rounded.val() > self.c_255.val() {
+            self.lut1.d.next = self.c_255.val();
         }
         self.lut2.d.next = self.lut1.q.val();
         self.div.sum.next = self.l4.q.val();

@@ -1,0 +1,288 @@
+//! The checked-in generated files: they equal a fresh generation, they are
+//! deterministic, and what they claim holds — the core is lint-clean for width,
+//! synthesises for the XC6SLX45 without latches, runs two full 720p frames in
+//! Verilator bit-exact against the reference, and the ISE script names only
+//! files that exist.
+
+use clap::Parser;
+use refocus_hdl::cli::generate::{generate_files, Args};
+use refocus_hdl::cli::{Cli, Command as Sub};
+use refocus_hdl::gen::core::{core_verilog, CORE_TOP};
+use refocus_hdl::gen::testbench::write_tb_data;
+use refocus_hdl::hdl::core::CoreConfig;
+use refocus_hdl::sim::tools::{require, run, scratch};
+use refocus_hdl::sim::yosys::{synth_xc6s, XC6SLX45};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn default_args() -> Args {
+    match Cli::parse_from(["refocus-hdl", "generate", "--no-synth"]).command {
+        Sub::Generate(a) => a,
+        _ => unreachable!(),
+    }
+}
+
+fn tmp(name: &str) -> PathBuf {
+    scratch(
+        PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+            .join("generated")
+            .join(name),
+    )
+    .unwrap()
+}
+
+#[test]
+fn checked_in_files_equal_a_fresh_generation() {
+    let files = generate_files(&default_args()).unwrap();
+    assert!(files.len() >= 7);
+    for f in &files {
+        let p = root().join(&f.path);
+        let on_disk = std::fs::read_to_string(&p).unwrap_or_else(|e| {
+            panic!(
+                "{} is not checked in ({e}): run `cargo run --release -- generate`",
+                p.display()
+            )
+        });
+        assert!(
+            on_disk == f.text,
+            "{} differs from a fresh generation: run `cargo run --release -- generate`",
+            f.path.display()
+        );
+        // Every file says how to regenerate it.
+        assert!(
+            f.text.lines().take(8).any(|l| l.contains("egenerate")),
+            "{} has no regeneration header",
+            f.path.display()
+        );
+    }
+    // Same parameters, same bytes.
+    let again = generate_files(&default_args()).unwrap();
+    for (a, b) in files.iter().zip(&again) {
+        assert_eq!(a.text, b.text, "{} is not deterministic", a.path.display());
+    }
+}
+
+#[test]
+fn generate_refuses_bad_configurations_with_exit_code_2() {
+    let exe = env!("CARGO_BIN_EXE_refocus-hdl");
+    let out = tmp("bad");
+    for args in [
+        vec!["--m", "1"],
+        vec!["--m", "17"],
+        vec!["--channels", "2"],
+        vec!["--shifts=-40"],
+        vec!["--model", "float"],
+        vec!["--frac-bits", "13"],
+        vec!["--lenses", "190"],
+        vec!["--board-shifts", "0,7"],
+    ] {
+        let o = Command::new(exe)
+            .args(["generate", "--no-synth", "--out"])
+            .arg(&out)
+            .args(&args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.starts_with("error: ") && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
+        assert!(
+            std::fs::read_dir(&out).unwrap().next().is_none(),
+            "{args:?} wrote files"
+        );
+    }
+}
+
+fn core_path() -> PathBuf {
+    root().join("hdl_out").join(format!("{CORE_TOP}.v"))
+}
+
+fn lint_width(verilog: &Path, name: &str) {
+    let dir = tmp(name);
+    // Waived, with reasons: DECLFILENAME (module names are the generator's),
+    // UNUSEDSIGNAL/UNUSEDPARAM (rust-hdl declares every child port and
+    // constant, used or not), UNSIGNED (generation-time constants make some
+    // bounds checks constant, e.g. lens >= 0). WIDTH is never waived.
+    let o = Command::new("verilator")
+        .args([
+            "--lint-only",
+            "-Wall",
+            "-Wno-DECLFILENAME",
+            "-Wno-UNUSEDSIGNAL",
+            "-Wno-UNUSEDPARAM",
+            "-Wno-UNSIGNED",
+        ])
+        .args(["--top-module", CORE_TOP])
+        .arg(verilog)
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let log = String::from_utf8_lossy(&o.stderr);
+    let warnings: Vec<&str> = log.lines().filter(|l| l.starts_with("%Warning")).collect();
+    assert!(
+        warnings.is_empty(),
+        "{name}: lint warnings:\n{}",
+        warnings.join("\n")
+    );
+    assert!(o.status.success() && !log.contains("%Error"), "{log}");
+}
+
+#[test]
+fn cores_are_lint_clean_for_width() {
+    if !require("verilator").unwrap() {
+        return;
+    }
+    lint_width(&core_path(), "lint_default");
+    // Mono, exact (divider, 12-bit banks), several shifts (shift_sel).
+    let cfg = CoreConfig {
+        m: 7,
+        lenses: (4, 3),
+        channels: 1,
+        shifts: vec![-3, 0, 5],
+        model: refocus_hdl::reference::Model::Exact,
+    };
+    let dir = tmp("lint_exact_src");
+    let p = dir.join("core.v");
+    std::fs::write(&p, core_verilog(&cfg).unwrap().0).unwrap();
+    lint_width(&p, "lint_exact");
+}
+
+#[test]
+fn default_core_synthesises_for_xc6slx45() {
+    if !require("yosys").unwrap() {
+        return;
+    }
+    let v = std::fs::read_to_string(core_path()).unwrap();
+    let r = synth_xc6s(&v, CORE_TOP, &tmp("synth"), &[]).unwrap();
+    eprintln!("{}", r.summary(&XC6SLX45));
+    assert_eq!(r.latches, 0, "latches: {:?}", r.cells);
+    assert_eq!(r.undriven, 0);
+    assert!(r.does_not_fit(&XC6SLX45).is_none());
+    // 74.25 MHz on a -3 part: at most 6 LUT levels between registers.
+    assert!(r.lut_levels <= 6, "{} LUT levels", r.lut_levels);
+    assert_eq!(r.dsp, 0, "the lut model needs no multiplier");
+    assert!(r.ramb16 + r.ramb8 > 0, "row buffers must be block RAM");
+}
+
+/// The paper's configuration, 1140 × 720 RGB at real 720p timing (1650 × 750
+/// cycles a frame), two frames, through the checked-in testbench and core.
+#[test]
+fn default_core_two_720p_frames_in_verilator() {
+    if !require("verilator").unwrap() {
+        return;
+    }
+    let dir = tmp("full_frame");
+    write_tb_data(&CoreConfig::paper(), &dir).unwrap();
+    let tb = root().join("testbench").join(format!("{CORE_TOP}_tb.v"));
+    run(
+        Command::new("verilator")
+            .args([
+                "--binary",
+                "--timing",
+                "-O2",
+                "-Wno-fatal",
+                "-Wno-lint",
+                "-Wno-style",
+                "-j",
+                "2",
+            ])
+            .args(["--top-module", &format!("{CORE_TOP}_tb"), "-Mdir", "obj"])
+            .arg(&tb)
+            .arg(core_path()),
+        &dir,
+    )
+    .unwrap();
+    let log = run(
+        Command::new(format!("./obj/V{CORE_TOP}_tb"))
+            .args(["+input=input.hex", "+golden=golden.hex"]),
+        &dir,
+    )
+    .unwrap();
+    assert!(
+        log.contains("PASS 2 frames, 1641600 pixels bit-exact"),
+        "{log}"
+    );
+}
+
+/// The same testbench catches a wrong golden frame (it can fail).
+#[test]
+fn testbench_detects_a_wrong_pixel() {
+    if !require("iverilog").unwrap() {
+        return;
+    }
+    let cfg = CoreConfig {
+        m: 3,
+        lenses: (4, 3),
+        channels: 3,
+        shifts: vec![2],
+        model: refocus_hdl::reference::Model::Lut { frac_bits: 4 },
+    };
+    let dir = tmp("tb_fail");
+    let (v, t) = core_verilog(&cfg).unwrap();
+    let tb = refocus_hdl::gen::testbench::core_testbench(&cfg, &t, "test").unwrap();
+    std::fs::write(dir.join("core.v"), v).unwrap();
+    std::fs::write(dir.join("tb.v"), tb).unwrap();
+    write_tb_data(&cfg, &dir).unwrap();
+    let sim = |dir: &Path| {
+        run(
+            Command::new("iverilog").args(["-g2005", "-o", "tb.vvp", "tb.v", "core.v"]),
+            dir,
+        )
+        .unwrap();
+        run(Command::new("vvp").args(["-n", "tb.vvp"]), dir).unwrap()
+    };
+    assert!(sim(&dir).contains("PASS 2 frames"));
+    let g = std::fs::read_to_string(dir.join("golden.hex")).unwrap();
+    let mut lines: Vec<String> = g.lines().map(String::from).collect();
+    lines[40] = if lines[40] == "000000" {
+        "000001".into()
+    } else {
+        "000000".into()
+    };
+    std::fs::write(dir.join("golden.hex"), lines.join("\n") + "\n").unwrap();
+    let log = sim(&dir);
+    assert!(log.contains("FAIL frame 0 pixel (x=4, y=3)"), "{log}");
+}
+
+#[test]
+fn ise_script_names_only_existing_files() {
+    if !require("tclsh").unwrap() {
+        return;
+    }
+    let ise = root().join("hdl_out").join("ise");
+    let stub = r#"
+set ::xfiles {}
+proc project {args} { if {[lindex $args 0] eq "set" && [llength $args] < 3} { error "project set: $args" } }
+proc xfile {cmd f} { if {$cmd ne "add"} { error "xfile $cmd" }; if {![file exists $f]} { error "missing file $f" }; lappend ::xfiles $f }
+proc process {cmd step args} { if {$cmd eq "get"} { return "up_to_date" } }
+source build.tcl
+puts "TCL-OK [join $::xfiles ,]"
+"#;
+    let dir = tmp("tcl");
+    std::fs::write(dir.join("stub.tcl"), stub).unwrap();
+    let out = run(Command::new("tclsh").arg(dir.join("stub.tcl")), &ise).unwrap();
+    assert!(
+        out.contains("TCL-OK ../refocus_atlys.v,../../constraints/atlys.ucf"),
+        "{out}"
+    );
+    // Every UCF net is a port of the checked-in top level.
+    let top = std::fs::read_to_string(root().join("hdl_out/refocus_atlys.v")).unwrap();
+    let ucf = std::fs::read_to_string(root().join("constraints/atlys.ucf")).unwrap();
+    let header = top
+        .lines()
+        .find(|l| l.starts_with("module refocus_atlys("))
+        .unwrap();
+    for net in refocus_hdl::gen::ucf::ucf_nets(&ucf) {
+        assert!(
+            header.contains(&net),
+            "UCF net {net} is not a port of refocus_atlys"
+        );
+    }
+    assert!(ucf.contains("CONFIG VCCAUX = \"3.3\";"));
+}
