@@ -10,8 +10,8 @@ use refocus_hdl::hdl::core::CoreConfig;
 use refocus_hdl::reference::Model;
 use refocus_hdl::sim::engine::Engine;
 
-fn sweep(engine: Engine) {
-    for m in 2..=8usize {
+fn sweep(engine: Engine, ms: &[usize]) {
+    for &m in ms {
         let mut models = vec![Model::Exact, Model::Lut { frac_bits: 4 }];
         if m == 3 || m == 6 {
             models.extend([Model::Lut { frac_bits: 0 }, Model::Lut { frac_bits: 8 }]);
@@ -50,12 +50,13 @@ fn specials(engine: Engine) {
 
 #[test]
 fn icarus_shift_sweep() {
-    sweep(Engine::Icarus);
+    // Icarus is ~50x slower than Verilator: a subset of m (odd, even, 2^k).
+    sweep(Engine::Icarus, &[2, 3, 4, 5]);
 }
 
 #[test]
 fn verilator_shift_sweep() {
-    sweep(Engine::Verilator);
+    sweep(Engine::Verilator, &[2, 3, 4, 5, 6, 7, 8]);
 }
 
 #[test]
