@@ -8,6 +8,7 @@
 //! - [`gen`]: Verilog export, testbenches, constraints and ISE scripts.
 //! - [`sim`]: running exported Verilog in Verilator / Icarus, and Yosys synthesis.
 
+pub mod analysis;
 pub mod cli;
 pub mod error;
 pub mod gen;

@@ -1,0 +1,472 @@
+//! The `hdmi` stage of a scene: video timing and three TMDS encoders (DVI mode,
+//! SPEC §5) for a frame of any size, fed from a frame buffer holding the refocused
+//! frame an engine produced, and decoded back with the software decoder.
+//!
+//! The block ([`HdmiStage`]) is the display half of the Atlys `VideoPipe` without
+//! the test source and the core: a [`VideoTiming`] raster for [`stage_mode`]
+//! (the frame as the active area, short porches), its position `x`, `y` on output
+//! ports for the frame buffer, one register stage for `de`, syncs and the pixel the
+//! buffer returns (combinationally, like a dual-port RAM with registered output
+//! counted as this register; `de` is held low during reset, so the encoders
+//! leave reset in blanking with a cleared disparity), then encoders 0 = blue (c0 = hsync, c1 = vsync),
+//! 1 = green, 2 = red. A mono frame is sent as gray (R = G = B).
+//!
+//! The symbols on `tmds*` after clock edge `n + HDMI_DELAY` belong to the raster
+//! position the timing generator showed during cycle `n` (checked against the
+//! software twin symbol by symbol in every run).
+
+use crate::error::{Error, Result};
+use crate::hdl::tmds::{TmdsEncoder, TMDS_LATENCY};
+use crate::hdl::video_timing::{VideoTiming, TIMING_BITS};
+use crate::reference::tmds::{self, Decoded};
+use crate::reference::video_timing::VideoMode;
+use crate::reference::Frame;
+use crate::sim::tools::{run, scratch};
+use crate::sim::verilog_sim::Simulator;
+use rust_hdl::prelude::*;
+use std::fmt::Write as _;
+use std::path::Path;
+use std::process::Command;
+
+/// Name of the exported stage's top module.
+pub const HDMI_TOP: &str = "hdmi_stage";
+
+/// Clock edges from the one that registers a raster position (with its pixel)
+/// to the one after which its TMDS symbols are on `tmds*`: the input register,
+/// then the encoder, whose `TMDS_LATENCY` counts from its own inputs changing
+/// (they are this register's outputs) to its output changing.
+pub const HDMI_DELAY: usize = TMDS_LATENCY;
+
+/// Cycles of reset before the raster runs.
+const RESET_CYCLES: usize = 2;
+
+/// The raster for a `width × height` frame: the frame is the active area,
+/// with 2 + 2 + 2 columns and 1 + 1 + 1 lines of blanking, syncs active high.
+pub fn stage_mode(width: usize, height: usize) -> Result<VideoMode> {
+    let m = VideoMode {
+        h_active: width as u32,
+        h_front: 2,
+        h_sync: 2,
+        h_back: 2,
+        v_active: height as u32,
+        v_front: 1,
+        v_sync: 1,
+        v_back: 1,
+        hsync_pos: true,
+        vsync_pos: true,
+    };
+    m.validate(TIMING_BITS as u32)?;
+    Ok(m)
+}
+
+/// Video timing and three TMDS encoders; the pixel comes from outside for the
+/// raster position on `x`, `y`.
+#[derive(LogicBlock)]
+pub struct HdmiStage {
+    pub clock: Signal<In, Clock>,
+    pub reset: Signal<In, Bit>,
+    /// The frame buffer's pixel at (`x`, `y`) (R in the top byte), don't care in blanking.
+    pub pixel: Signal<In, Bits<24>>,
+    pub x: Signal<Out, Bits<TIMING_BITS>>,
+    pub y: Signal<Out, Bits<TIMING_BITS>>,
+    pub tmds0: Signal<Out, Bits<10>>,
+    pub tmds1: Signal<Out, Bits<10>>,
+    pub tmds2: Signal<Out, Bits<10>>,
+    timing: VideoTiming,
+    de_d: DFF<Bit>,
+    ctrl_d: DFF<Bits<2>>,
+    pix_d: DFF<Bits<24>>,
+    enc0: TmdsEncoder,
+    enc1: TmdsEncoder,
+    enc2: TmdsEncoder,
+    ctrl_c: Signal<Local, Bits<2>>,
+    zero2: Constant<Bits<2>>,
+}
+
+impl HdmiStage {
+    pub fn new(mode: &VideoMode) -> Result<Self> {
+        Ok(HdmiStage {
+            clock: Default::default(),
+            reset: Default::default(),
+            pixel: Default::default(),
+            x: Default::default(),
+            y: Default::default(),
+            tmds0: Default::default(),
+            tmds1: Default::default(),
+            tmds2: Default::default(),
+            timing: VideoTiming::new(mode, 0)?,
+            de_d: Default::default(),
+            ctrl_d: Default::default(),
+            pix_d: Default::default(),
+            enc0: Default::default(),
+            enc1: Default::default(),
+            enc2: Default::default(),
+            ctrl_c: Default::default(),
+            zero2: Constant::new(0.into()),
+        })
+    }
+}
+
+impl Logic for HdmiStage {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(self, clock, de_d, ctrl_d, pix_d);
+        clock!(self, clock, timing, enc0, enc1, enc2);
+        self.timing.reset.next = self.reset.val();
+        self.x.next = self.timing.x.val();
+        self.y.next = self.timing.y.val();
+        // blanking during reset: the encoders' disparity starts from 0
+        self.de_d.d.next = self.timing.de.val() & !self.reset.val();
+        self.ctrl_c.next = self
+            .zero2
+            .val()
+            .replace_bit(0, self.timing.hsync.val())
+            .replace_bit(1, self.timing.vsync.val());
+        self.ctrl_d.d.next = self.ctrl_c.val();
+        self.pix_d.d.next = self.pixel.val();
+        self.enc0.de.next = self.de_d.q.val();
+        self.enc1.de.next = self.de_d.q.val();
+        self.enc2.de.next = self.de_d.q.val();
+        self.enc0.ctrl.next = self.ctrl_d.q.val();
+        self.enc1.ctrl.next = self.zero2.val();
+        self.enc2.ctrl.next = self.zero2.val();
+        self.enc0.data.next = self.pix_d.q.val().get_bits::<8>(0);
+        self.enc1.data.next = self.pix_d.q.val().get_bits::<8>(8);
+        self.enc2.data.next = self.pix_d.q.val().get_bits::<8>(16);
+        self.tmds0.next = self.enc0.tmds.val();
+        self.tmds1.next = self.enc1.tmds.val();
+        self.tmds2.next = self.enc2.tmds.val();
+    }
+}
+
+/// The 24-bit word the frame buffer holds for `(x, y)`: RGB as the bus, gray
+/// replicated into R, G and B.
+pub fn fb_word(f: &Frame, x: usize, y: usize) -> u32 {
+    if f.channels == 3 {
+        f.packed(x, y)
+    } else {
+        let g = f.get(x, y, 0) as u32;
+        (g << 16) | (g << 8) | g
+    }
+}
+
+/// Which of `frames` the raster shows at raster cycle `k` (counted from the
+/// first cycle after reset): one frame after the other, the last one repeated.
+fn frame_at<'a>(frames: &'a [Frame], mode: &VideoMode, k: usize) -> &'a Frame {
+    let i = k / mode.frame_cycles() as usize;
+    &frames[i.min(frames.len() - 1)]
+}
+
+fn fb_at(f: &Frame, x: u64, y: u64) -> u32 {
+    if (x as usize) < f.width && (y as usize) < f.height {
+        fb_word(f, x as usize, y as usize)
+    } else {
+        0
+    }
+}
+
+/// Clock cycles a run of `frames` frames takes (reset, frames, pipeline drain).
+pub fn run_cycles(mode: &VideoMode, frames: usize) -> usize {
+    RESET_CYCLES + frames * mode.frame_cycles() as usize + HDMI_DELAY + 1
+}
+
+/// Exported Verilog of the stage.
+pub fn stage_verilog(mode: &VideoMode) -> Result<String> {
+    let mut s = HdmiStage::new(mode)?;
+    s.connect_all();
+    crate::gen::verilog::export_verilog(
+        &s,
+        HDMI_TOP,
+        &[
+            format!(
+                "{HDMI_TOP}: video timing ({} x {} active, {} x {} total) + 3 TMDS encoders, generated by refocus-hdl",
+                mode.h_active,
+                mode.v_active,
+                mode.h_total(),
+                mode.v_total()
+            ),
+            format!("latency: {HDMI_DELAY} cycles from raster position (x, y) to its tmds words"),
+        ],
+    )
+}
+
+/// Runs the stage in rust-hdl's simulator for `cycles` cycles, the frame buffer
+/// holding `frames[0]` for the first raster frame, then `frames[1]`, ...;
+/// returns the three lanes' symbols after every clock edge.
+pub fn run_rusthdl(frames: &[Frame], mode: &VideoMode, cycles: usize) -> Result<Vec<[u16; 3]>> {
+    let mut s = HdmiStage::new(mode)?;
+    s.connect_all();
+    let mut out = Vec::with_capacity(cycles);
+    for n in 0..cycles {
+        s.reset.next = n < RESET_CYCLES;
+        s.clock.next = Clock::from(false);
+        settle(&mut s)?;
+        let f = frame_at(frames, mode, n.saturating_sub(RESET_CYCLES));
+        s.pixel.next = (fb_at(f, s.x.val().to_u64(), s.y.val().to_u64()) as u64).into();
+        settle(&mut s)?;
+        s.clock.next = Clock::from(true);
+        settle(&mut s)?;
+        out.push([
+            s.tmds0.val().to_u64() as u16,
+            s.tmds1.val().to_u64() as u16,
+            s.tmds2.val().to_u64() as u16,
+        ]);
+    }
+    Ok(out)
+}
+
+fn settle<B: Block>(b: &mut B) -> Result<()> {
+    if simulate(b, 200) {
+        Ok(())
+    } else {
+        Err(Error::Tool(
+            "rust-hdl simulation of the HDMI stage did not settle".into(),
+        ))
+    }
+}
+
+/// Runs the exported stage in Verilator or Icarus (testbench: the frame buffer
+/// as a memory read combinationally at `x`, `y`), frames as in [`run_rusthdl`].
+pub fn run_verilog(
+    sim: Simulator,
+    dir: &Path,
+    frames: &[Frame],
+    mode: &VideoMode,
+    cycles: usize,
+) -> Result<Vec<[u16; 3]>> {
+    let dir = scratch(dir)?;
+    let write = |name: &str, text: &str| -> Result<()> {
+        let p = dir.join(name);
+        std::fs::write(&p, text).map_err(|e| Error::io(&p, e))
+    };
+    write("hdmi_stage.v", &stage_verilog(mode)?)?;
+    let (w, h) = (mode.h_active as usize, mode.v_active as usize);
+    let mut hex = String::with_capacity(frames.len() * w * h * 7);
+    for frame in frames {
+        if (frame.width, frame.height) != (w, h) {
+            return Err(Error::usage("HDMI stage: frame size differs from the mode"));
+        }
+        for y in 0..h {
+            for x in 0..w {
+                let _ = writeln!(hex, "{:06x}", fb_word(frame, x, y));
+            }
+        }
+    }
+    write("fb.hex", &hex)?;
+    let tb = format!(
+        r#"`timescale 1ns / 1ps
+module hdmi_tb;
+  reg clock = 1'b0;
+  reg reset = 1'b1;
+  wire [11:0] x;
+  wire [11:0] y;
+  wire [9:0] t0;
+  wire [9:0] t1;
+  wire [9:0] t2;
+  reg [23:0] fb [0:{n}];
+  integer fi = 0;
+  wire [23:0] pixel = (x < {w} && y < {h}) ? fb[fi * {wh} + y * {w} + x] : 24'd0;
+  {HDMI_TOP} dut (.clock(clock), .reset(reset), .pixel(pixel), .x(x), .y(y),
+                  .tmds0(t0), .tmds1(t1), .tmds2(t2));
+  integer n, f;
+  initial begin
+    $readmemh("fb.hex", fb);
+    f = $fopen("tmds.txt", "w");
+    for (n = 0; n < {cycles}; n = n + 1) begin
+      reset = (n < {RESET_CYCLES});
+      fi = (n < {RESET_CYCLES}) ? 0 : (n - {RESET_CYCLES}) / {fc};
+      if (fi > {last}) fi = {last};
+      #5 clock = 1'b1;
+      #1 $fwrite(f, "%h %h %h\n", t0, t1, t2);
+      #4 clock = 1'b0;
+    end
+    $fclose(f);
+    $display("DONE");
+    $finish;
+  end
+endmodule
+"#,
+        n = frames.len() * w * h - 1,
+        wh = w * h,
+        fc = mode.frame_cycles(),
+        last = frames.len() - 1,
+    );
+    write("tb.v", &tb)?;
+    let log = match sim {
+        Simulator::Verilator => {
+            run(
+                Command::new("verilator").args([
+                    "--binary",
+                    "--timing",
+                    "-O1",
+                    "-Wno-fatal",
+                    "-Wno-lint",
+                    "-Wno-style",
+                    "--top-module",
+                    "hdmi_tb",
+                    "-Mdir",
+                    "obj",
+                    "-j",
+                    "2",
+                    "tb.v",
+                    "hdmi_stage.v",
+                ]),
+                &dir,
+            )?;
+            run(&mut Command::new("./obj/Vhdmi_tb"), &dir)?
+        }
+        Simulator::Icarus => {
+            run(
+                Command::new("iverilog").args([
+                    "-g2005",
+                    "-s",
+                    "hdmi_tb",
+                    "-o",
+                    "sim.vvp",
+                    "tb.v",
+                    "hdmi_stage.v",
+                ]),
+                &dir,
+            )?;
+            run(Command::new("vvp").args(["-n", "sim.vvp"]), &dir)?
+        }
+    };
+    if !log.contains("DONE") {
+        return Err(Error::Tool(format!(
+            "{} HDMI run did not finish:\n{log}",
+            sim.tool()
+        )));
+    }
+    let p = dir.join("tmds.txt");
+    let text = std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?;
+    text.lines()
+        .enumerate()
+        .map(|(i, l)| {
+            let v: Vec<Option<u16>> = l
+                .split_whitespace()
+                .map(|t| u16::from_str_radix(t, 16).ok())
+                .collect();
+            match v.as_slice() {
+                [Some(a), Some(b), Some(c)] => Ok([*a, *b, *c]),
+                _ => Err(Error::Tool(format!(
+                    "{} HDMI output line {}: '{l}' (x or z on a lane?)",
+                    sim.tool(),
+                    i + 1
+                ))),
+            }
+        })
+        .collect()
+}
+
+/// The software twin: the symbols the stage must put out after every clock
+/// edge, from cycle `RESET_CYCLES + HDMI_DELAY` on (`None` before).
+pub fn expected_symbols(
+    frames: &[Frame],
+    mode: &VideoMode,
+    cycles: usize,
+) -> Vec<Option<[u16; 3]>> {
+    let mut enc = [tmds::TmdsEncoder::new(); 3];
+    let first = RESET_CYCLES + HDMI_DELAY;
+    (0..cycles)
+        .map(|c| {
+            if c < first {
+                return None;
+            }
+            let (x, y) = mode.advance((c - first) as u64);
+            let p = mode.at(x, y);
+            let w = fb_at(frame_at(frames, mode, c - first), x as u64, y as u64);
+            let ctrl = (p.vsync as u8) << 1 | p.hsync as u8;
+            Some([
+                enc[0].encode(p.de, ctrl, w as u8),
+                enc[1].encode(p.de, 0, (w >> 8) as u8),
+                enc[2].encode(p.de, 0, (w >> 16) as u8),
+            ])
+        })
+        .collect()
+}
+
+/// The first symbol that differs from the software twin, as a message.
+pub fn first_symbol_mismatch(
+    got: &[[u16; 3]],
+    want: &[Option<[u16; 3]>],
+    mode: &VideoMode,
+) -> Option<String> {
+    if got.len() != want.len() {
+        return Some(format!(
+            "{} cycles of output, expected {}",
+            got.len(),
+            want.len()
+        ));
+    }
+    let first = RESET_CYCLES + HDMI_DELAY;
+    for (c, (g, w)) in got.iter().zip(want).enumerate() {
+        if let Some(w) = w {
+            if let Some(lane) = (0..3).find(|&l| g[l] != w[l]) {
+                let (x, y) = mode.advance((c - first) as u64);
+                return Some(format!(
+                    "cycle {c} (raster x={x}, y={y}) lane {lane}: expected symbol {:010b}, got {:010b}",
+                    w[lane], g[lane]
+                ));
+            }
+        }
+    }
+    None
+}
+
+/// Decodes frame `index` of a run back into pixels with the software decoder,
+/// checking that blanking carries the right control tokens (syncs on lane 0).
+pub fn decode_frame(
+    got: &[[u16; 3]],
+    mode: &VideoMode,
+    index: usize,
+    channels: usize,
+) -> std::result::Result<Frame, String> {
+    let (w, h) = (mode.h_active as usize, mode.v_active as usize);
+    let first = RESET_CYCLES + HDMI_DELAY + index * mode.frame_cycles() as usize;
+    let mut f = Frame::new(w, h, channels);
+    for (k, p) in mode.frame().iter().enumerate() {
+        let c = first + k;
+        let sym = got
+            .get(c)
+            .ok_or_else(|| format!("the run ended before frame {index} did"))?;
+        let d: Vec<Decoded> = sym.iter().map(|&s| tmds::decode(s)).collect();
+        if p.de {
+            let mut rgb = [0u8; 3];
+            for lane in 0..3 {
+                match d[lane] {
+                    Decoded::Data(v) => rgb[2 - lane] = v,
+                    Decoded::Control(t) => {
+                        return Err(format!(
+                            "frame {index} pixel (x={}, y={}) lane {lane}: control token {t} in the active area",
+                            p.x, p.y
+                        ))
+                    }
+                }
+            }
+            let (x, y) = (p.x as usize, p.y as usize);
+            if channels == 3 {
+                for (ch, &v) in rgb.iter().enumerate() {
+                    f.set(x, y, ch, v);
+                }
+            } else {
+                if rgb[0] != rgb[1] || rgb[1] != rgb[2] {
+                    return Err(format!(
+                        "frame {index} pixel (x={x}, y={y}): gray sent as R, G, B = {rgb:?}"
+                    ));
+                }
+                f.set(x, y, 0, rgb[0]);
+            }
+        } else {
+            let want = [(p.vsync as u8) << 1 | p.hsync as u8, 0, 0];
+            for lane in 0..3 {
+                if d[lane] != Decoded::Control(want[lane]) {
+                    return Err(format!(
+                        "frame {index} blanking (x={}, y={}) lane {lane}: {:?}, expected control {}",
+                        p.x, p.y, d[lane], want[lane]
+                    ));
+                }
+            }
+        }
+    }
+    Ok(f)
+}

@@ -1,0 +1,15 @@
+//! Measurements over the whole chain: scenes run end to end through every
+//! engine (`simulate`), and what each arithmetic choice costs (`tradeoff`).
+//!
+//! - [`metrics`]: error statistics (max / mean absolute error, PSNR).
+//! - [`hdmi_stage`]: a video-timing + TMDS stage for any frame size, its
+//!   software twin and lane decoding.
+//! - [`simulate`]: `refocus-hdl simulate SCENE.toml`.
+//! - [`tradeoff`]: `refocus-hdl tradeoff`.
+//! - [`plot`]: the trade-off figure (plotters, bitmap backend).
+
+pub mod hdmi_stage;
+pub mod metrics;
+pub mod plot;
+pub mod simulate;
+pub mod tradeoff;
