@@ -14,6 +14,9 @@ use std::path::Path;
 
 const FONT: &str = "sans-serif";
 
+/// A line of the left panel: name, colour, value of a row.
+type Series = (&'static str, RGBColor, fn(&Row) -> f64);
+
 /// Whether plotters can draw text here (a font is found and rasterised).
 pub fn text_renders() -> bool {
     let (w, h) = (160u32, 40u32);
@@ -98,7 +101,7 @@ fn draw(t: &Tradeoff, path: &Path, text: bool) -> Result<()> {
             mesh.x_labels(0).y_labels(0);
         }
         mesh.draw().map_err(err)?;
-        let series: [(&str, RGBColor, fn(&Row) -> f64); 3] = [
+        let series: [Series; 3] = [
             ("bound (proven)", RGBColor(150, 150, 150), |r| {
                 r.bound.unwrap_or(0.0)
             }),
