@@ -523,6 +523,19 @@ fn verilator_full_frame(
     Ok(((first - run).max(0.0), run, mm.into_iter().collect()))
 }
 
+/// The resource a core uses the largest share of, and that share (0..1).
+pub fn scarcest(x: &Resources) -> (&'static str, f64) {
+    let c = XC6SLX45;
+    [
+        ("LUT", x.lut as f64 / c.lut as f64),
+        ("FF", x.ff as f64 / c.ff as f64),
+        ("block RAM", x.ramb16_equiv() / c.ramb16 as f64),
+        ("DSP48A1", x.dsp as f64 / c.dsp as f64),
+    ]
+    .into_iter()
+    .fold(("LUT", -1.0), |a, b| if b.1 > a.1 { b } else { a })
+}
+
 fn opt_f(v: Option<f64>, digits: usize) -> String {
     v.map_or("n/a".into(), |x| format!("{x:.digits$}"))
 }
@@ -593,17 +606,21 @@ impl Tradeoff {
         s
     }
 
-    /// The variant this measurement recommends: the one with the fewest LUTs
-    /// (block RAM and DSPs as tie-breakers) among those within 1 LSB of float
-    /// on both frames; `None` when nothing was synthesised.
+    /// The variant this measurement recommends: among those within 1 LSB of
+    /// float on both frames, the one using the smallest share of the XC6SLX45's
+    /// scarcest resource for it (LUT, FF, block RAM in RAMB16 equivalents, DSP),
+    /// then the fewest LUTs; `None` when nothing was synthesised.
     pub fn recommended(&self) -> Option<&Row> {
         self.rows
             .iter()
             .filter(|r| r.model != Model::Float && r.resources.is_some())
             .filter(|r| r.scene.max_abs <= 1.0 && r.noise.max_abs <= 1.0)
-            .min_by_key(|r| {
-                let x = r.resources.as_ref().unwrap();
-                (x.lut, 2 * x.ramb16 + x.ramb8, x.dsp)
+            .min_by(|a, b| {
+                let key = |r: &Row| {
+                    let x = r.resources.as_ref().unwrap();
+                    (scarcest(x).1, x.lut)
+                };
+                key(a).partial_cmp(&key(b)).unwrap()
             })
     }
 
@@ -648,18 +665,22 @@ impl Tradeoff {
             let _ = writeln!(s, "\n**Mismatches:** {}", bad.join("; "));
         }
         if let Some(r) = self.recommended() {
+            let x = r.resources.as_ref().unwrap();
+            let (what, share) = scarcest(x);
             let _ = writeln!(
                 s,
-                "\nCheapest variant within 1 LSB of float on both frames (fewest LUTs, then block RAM, then DSP): **{}** \
-                 (max error {:.3} / {:.3}, {} LUT, {} FF, {} RAMB16 + {} RAMB8, {} DSP48A1).",
+                "\nCheapest variant within 1 LSB of float on both frames (smallest share of the scarcest \
+                 XC6SLX45 resource, then fewest LUTs): **{}** (max error {:.3} / {:.3}, {} LUT, {} FF, \
+                 {} RAMB16 + {} RAMB8, {} DSP48A1; scarcest: {what} {:.1}%).",
                 r.name(),
                 r.scene.max_abs,
                 r.noise.max_abs,
-                r.resources.as_ref().unwrap().lut,
-                r.resources.as_ref().unwrap().ff,
-                r.resources.as_ref().unwrap().ramb16,
-                r.resources.as_ref().unwrap().ramb8,
-                r.resources.as_ref().unwrap().dsp
+                x.lut,
+                x.ff,
+                x.ramb16,
+                x.ramb8,
+                x.dsp,
+                100.0 * share
             );
         }
         s
