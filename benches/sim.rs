@@ -16,7 +16,10 @@ fn main() {
     let cfg = CoreConfig::paper();
     let frames = refocus_hdl::gen::testbench::tb_frames(&cfg);
     let stim = build(&frames[..1], &[0], &StreamTiming::hd720());
-    let n: usize = std::env::var("BENCH_CYCLES").ok().and_then(|v| v.parse().ok()).unwrap_or(100_000);
+    let n: usize = std::env::var("BENCH_CYCLES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(100_000);
     let mut core = RefocusCore::<24>::new(&cfg).unwrap();
     core.connect_all();
     let t0 = Instant::now();
@@ -39,15 +42,32 @@ fn main() {
     let t0 = Instant::now();
     run(
         Command::new("verilator")
-            .args(["--binary", "--timing", "-O2", "-Wno-fatal", "-Wno-lint", "-Wno-style", "-j", "2"])
-            .args(["--top-module", &format!("{CORE_TOP}_tb"), "-Mdir", "obj", "tb.v", "core.v"]),
+            .args([
+                "--binary",
+                "--timing",
+                "-O2",
+                "-Wno-fatal",
+                "-Wno-lint",
+                "-Wno-style",
+                "-j",
+                "2",
+            ])
+            .args([
+                "--top-module",
+                &format!("{CORE_TOP}_tb"),
+                "-Mdir",
+                "obj",
+                "tb.v",
+                "core.v",
+            ]),
         &dir,
     )
     .unwrap();
     let build = t0.elapsed().as_secs_f64();
     let t0 = Instant::now();
     let log = run(
-        Command::new(format!("./obj/V{CORE_TOP}_tb")).args(["+input=input.hex", "+golden=golden.hex"]),
+        Command::new(format!("./obj/V{CORE_TOP}_tb"))
+            .args(["+input=input.hex", "+golden=golden.hex"]),
         &dir,
     )
     .unwrap();
