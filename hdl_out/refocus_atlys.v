@@ -819,7 +819,7 @@ module refocus_atlys__video(clock,reset,sw,tmds0,tmds1,tmds2,sync_error,shift_in
         .q(de_m__q),
         .clock(de_m__clock)
     );
-    refocus_atlys__ctrl1 ctrl_m(
+    refocus_atlys__ctrl0 ctrl_m(
         .d(ctrl_m__d),
         .q(ctrl_m__q),
         .clock(ctrl_m__clock)
@@ -6693,7 +6693,7 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,a
 
 endmodule // refocus_atlys__vctl
 
-module refocus_atlys__ctrl1(d,q,clock);
+module refocus_atlys__ctrl0(d,q,clock);
 
     // Module arguments
     input wire  [1:0] d;
@@ -6709,7 +6709,7 @@ module refocus_atlys__ctrl1(d,q,clock);
        q <= d;
     end
 
-endmodule // refocus_atlys__ctrl1
+endmodule // refocus_atlys__ctrl0
 
 module refocus_atlys__disp_timing(clock,reset,hsync,vsync,de,x,y);
 
@@ -6821,6 +6821,18 @@ module refocus_atlys__enc0(clock,de,ctrl,data,tmds);
     localparam  tok3 = 10'b1010101011;
 
     // Stub signals
+    reg  [7:0] d0__d;
+    wire  [7:0] d0__q;
+    reg  d0__clock;
+    reg  [3:0] n1r__d;
+    wire  [3:0] n1r__q;
+    reg  n1r__clock;
+    reg  de0__d;
+    wire  de0__q;
+    reg  de0__clock;
+    reg  [1:0] ctrl0__d;
+    wire  [1:0] ctrl0__q;
+    reg  ctrl0__clock;
     reg  [8:0] qm__d;
     wire  [8:0] qm__q;
     reg  qm__clock;
@@ -6850,6 +6862,26 @@ module refocus_atlys__enc0(clock,de,ctrl,data,tmds);
     reg  [9:0] word;
 
     // Sub module instances
+    refocus_atlys__d0 d0(
+        .d(d0__d),
+        .q(d0__q),
+        .clock(d0__clock)
+    );
+    refocus_atlys__rsel n1r(
+        .d(n1r__d),
+        .q(n1r__q),
+        .clock(n1r__clock)
+    );
+    refocus_atlys__byp de0(
+        .d(de0__d),
+        .q(de0__q),
+        .clock(de0__clock)
+    );
+    refocus_atlys__ctrl0 ctrl0(
+        .d(ctrl0__d),
+        .q(ctrl0__q),
+        .clock(ctrl0__clock)
+    );
     refocus_atlys__qm qm(
         .d(qm__d),
         .q(qm__q),
@@ -6865,7 +6897,7 @@ module refocus_atlys__enc0(clock,de,ctrl,data,tmds);
         .q(de1__q),
         .clock(de1__clock)
     );
-    refocus_atlys__ctrl1 ctrl1(
+    refocus_atlys__ctrl0 ctrl1(
         .d(ctrl1__d),
         .q(ctrl1__q),
         .clock(ctrl1__clock)
@@ -6883,12 +6915,20 @@ module refocus_atlys__enc0(clock,de,ctrl,data,tmds);
 
     // Update code
     always @(*) begin
+        d0__clock = clock;
+        n1r__clock = clock;
+        de0__clock = clock;
+        ctrl0__clock = clock;
         qm__clock = clock;
         n1q__clock = clock;
         de1__clock = clock;
         ctrl1__clock = clock;
         out__clock = clock;
         cnt__clock = clock;
+        d0__d = d0__q;
+        n1r__d = n1r__q;
+        de0__d = de0__q;
+        ctrl0__d = ctrl0__q;
         qm__d = qm__q;
         n1q__d = n1q__q;
         de1__d = de1__q;
@@ -6920,15 +6960,19 @@ module refocus_atlys__enc0(clock,de,ctrl,data,tmds);
         if (data[7]) begin
             n1d = n1d + k1n;
         end
-        px = data;
-        px = (px & ~(1 << (1)) | ((px[1 - 32'h1] ^ data[1]) << (1)));
-        px = (px & ~(1 << (2)) | ((px[2 - 32'h1] ^ data[2]) << (2)));
-        px = (px & ~(1 << (3)) | ((px[3 - 32'h1] ^ data[3]) << (3)));
-        px = (px & ~(1 << (4)) | ((px[4 - 32'h1] ^ data[4]) << (4)));
-        px = (px & ~(1 << (5)) | ((px[5 - 32'h1] ^ data[5]) << (5)));
-        px = (px & ~(1 << (6)) | ((px[6 - 32'h1] ^ data[6]) << (6)));
-        px = (px & ~(1 << (7)) | ((px[7 - 32'h1] ^ data[7]) << (7)));
-        if ((n1d > k4) | ((n1d == k4) & ~data[32'h0])) begin
+        d0__d = data;
+        n1r__d = n1d;
+        de0__d = de;
+        ctrl0__d = ctrl;
+        px = d0__q;
+        px = (px & ~(1 << (1)) | ((px[1 - 32'h1] ^ d0__q[1]) << (1)));
+        px = (px & ~(1 << (2)) | ((px[2 - 32'h1] ^ d0__q[2]) << (2)));
+        px = (px & ~(1 << (3)) | ((px[3 - 32'h1] ^ d0__q[3]) << (3)));
+        px = (px & ~(1 << (4)) | ((px[4 - 32'h1] ^ d0__q[4]) << (4)));
+        px = (px & ~(1 << (5)) | ((px[5 - 32'h1] ^ d0__q[5]) << (5)));
+        px = (px & ~(1 << (6)) | ((px[6 - 32'h1] ^ d0__q[6]) << (6)));
+        px = (px & ~(1 << (7)) | ((px[7 - 32'h1] ^ d0__q[7]) << (7)));
+        if ((n1r__q > k4) | ((n1r__q == k4) & ~d0__q[32'h0])) begin
             qmc = ((px ^ kaa) & 9'h1ff);
         end
         else begin
@@ -6962,8 +7006,8 @@ module refocus_atlys__enc0(clock,de,ctrl,data,tmds);
         end
         qm__d = qmc;
         n1q__d = pc;
-        de1__d = de;
-        ctrl1__d = ctrl;
+        de1__d = de0__q;
+        ctrl1__d = ctrl0__q;
         diff = n1q__q + n1q__q - k8w;
         ndiff = k8w - n1q__q - n1q__q;
         word = ((qm__q[(32'h0)+:(8)]) & 10'h3ff);
@@ -7017,6 +7061,24 @@ module refocus_atlys__enc0(clock,de,ctrl,data,tmds);
     end
 
 endmodule // refocus_atlys__enc0
+
+module refocus_atlys__d0(d,q,clock);
+
+    // Module arguments
+    input wire  [7:0] d;
+    output reg  [7:0] q;
+    input wire  clock;
+
+    // Update code (custom)
+    initial begin
+       q = 8'h0;
+    end
+
+    always @(posedge clock) begin
+       q <= d;
+    end
+
+endmodule // refocus_atlys__d0
 
 module refocus_atlys__qm(d,q,clock);
 
@@ -7116,7 +7178,7 @@ module refocus_atlys__source(clock,reset,frame_reset,valid,out_valid,out_sof,out
         .q(u__q),
         .clock(u__clock)
     );
-    refocus_atlys__s s(
+    refocus_atlys__d0 s(
         .d(s__d),
         .q(s__q),
         .clock(s__clock)
@@ -7126,7 +7188,7 @@ module refocus_atlys__source(clock,reset,frame_reset,valid,out_valid,out_sof,out
         .q(v__q),
         .clock(v__clock)
     );
-    refocus_atlys__s t(
+    refocus_atlys__d0 t(
         .d(t__d),
         .q(t__q),
         .clock(t__clock)
@@ -7262,24 +7324,6 @@ module refocus_atlys__source(clock,reset,frame_reset,valid,out_valid,out_sof,out
     end
 
 endmodule // refocus_atlys__source
-
-module refocus_atlys__s(d,q,clock);
-
-    // Module arguments
-    input wire  [7:0] d;
-    output reg  [7:0] q;
-    input wire  clock;
-
-    // Update code (custom)
-    initial begin
-       q = 8'h0;
-    end
-
-    always @(posedge clock) begin
-       q <= d;
-    end
-
-endmodule // refocus_atlys__s
 
 module refocus_atlys__src_timing(clock,reset,hsync,vsync,de,x,y);
 

@@ -238,22 +238,27 @@ pub fn run(args: Args) -> Result<()> {
         if available("yosys") {
             let dir =
                 std::env::temp_dir().join(format!("refocus-hdl-synth-{}", std::process::id()));
-            let core = &files[0].text;
-            println!("synthesising {CORE_TOP} with yosys synth_xilinx -family xc6s ...");
-            let r = synth_xc6s(core, CORE_TOP, &dir, &[])?;
+            for f in &files {
+                let top = match f.path.file_stem().and_then(|s| s.to_str()) {
+                    Some(t) if t == CORE_TOP || t == "refocus_atlys" => t,
+                    _ => continue,
+                };
+                println!("synthesising {top} with yosys synth_xilinx -flatten -family xc6s ...");
+                let r = synth_xc6s(&f.text, top, &dir, &[])?;
+                println!("  {}", r.summary(&XC6SLX45));
+                if r.latches > 0 || r.undriven > 0 {
+                    return Err(Error::Tool(format!(
+                        "{} latches and {} undriven nets in {top}",
+                        r.latches, r.undriven
+                    )));
+                }
+                if let Some(over) = r.does_not_fit(&XC6SLX45) {
+                    return Err(Error::DoesNotFit(format!(
+                        "{top} does not fit the XC6SLX45: {over}"
+                    )));
+                }
+            }
             let _ = std::fs::remove_dir_all(&dir);
-            println!("  {}", r.summary(&XC6SLX45));
-            if r.latches > 0 || r.undriven > 0 {
-                return Err(Error::Tool(format!(
-                    "{} latches and {} undriven nets in {CORE_TOP}",
-                    r.latches, r.undriven
-                )));
-            }
-            if let Some(over) = r.does_not_fit(&XC6SLX45) {
-                return Err(Error::DoesNotFit(format!(
-                    "{CORE_TOP} does not fit the XC6SLX45: {over}"
-                )));
-            }
         } else {
             println!("(yosys not installed: no resource report; install it or pass --no-synth)");
         }

@@ -1,11 +1,12 @@
 //! DVI 1.0 TMDS encoder (SPEC §5) as a RustHDL block, exported as module `tmds_encoder`.
 //!
 //! Ports: `clock`, `de`, `ctrl[1:0]` (bit 1 = c1, bit 0 = c0), `data[7:0]`,
-//! `tmds[9:0]` (bit 0 is sent first). Two register stages:
-//! stage 1 registers the transition-minimised word q_m and its popcount,
+//! `tmds[9:0]` (bit 0 is sent first). Three register stages (one popcount each,
+//! so no path is two popcounts deep at 74.25 MHz): stage 0 registers the data
+//! and its popcount, stage 1 the transition-minimised word q_m and its popcount,
 //! stage 2 applies the DC balance with the running disparity and registers `tmds`.
-//! The inputs sampled at rising edge k appear on `tmds` after rising edge k + 1, i.e.
-//! [`TMDS_LATENCY`] = 2 clock cycles from input to output.
+//! The inputs sampled at rising edge k appear on `tmds` after rising edge k + 2, i.e.
+//! [`TMDS_LATENCY`] = 3 clock cycles from input to output.
 //!
 //! All disparity arithmetic is modulo 32 in 5 bits: the DVI running disparity stays
 //! within ±8 (checked exhaustively in `reference::tmds`), so 5-bit two's complement
@@ -14,7 +15,7 @@
 use rust_hdl::prelude::*;
 
 /// Clock cycles from the inputs to the `tmds` word they produce.
-pub const TMDS_LATENCY: usize = 2;
+pub const TMDS_LATENCY: usize = 3;
 
 /// Header comment line required by SPEC §5 on the exported module.
 pub fn tmds_header() -> String {
@@ -28,6 +29,11 @@ pub struct TmdsEncoder {
     pub ctrl: Signal<In, Bits<2>>,
     pub data: Signal<In, Bits<8>>,
     pub tmds: Signal<Out, Bits<10>>,
+    // stage 0
+    d0: DFF<Bits<8>>,
+    n1r: DFF<Bits<4>>,
+    de0: DFF<Bit>,
+    ctrl0: DFF<Bits<2>>,
     // stage 1
     qm: DFF<Bits<9>>,
     n1q: DFF<Bits<5>>,
@@ -70,6 +76,10 @@ impl Default for TmdsEncoder {
             ctrl: Default::default(),
             data: Default::default(),
             tmds: Default::default(),
+            d0: Default::default(),
+            n1r: Default::default(),
+            de0: Default::default(),
+            ctrl0: Default::default(),
             qm: Default::default(),
             n1q: Default::default(),
             de1: Default::default(),
@@ -104,25 +114,30 @@ impl Default for TmdsEncoder {
 impl Logic for TmdsEncoder {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, qm, n1q, de1, ctrl1, out, cnt);
-        // ---- stage 1: transition minimising ----
+        dff_setup!(self, clock, d0, n1r, de0, ctrl0, qm, n1q, de1, ctrl1, out, cnt);
+        // ---- stage 0: popcount of the data ----
         self.n1d.next = self.k0n.val();
         for i in 0..8 {
             if self.data.val().get_bit(i) {
                 self.n1d.next = self.n1d.val() + self.k1n.val();
             }
         }
+        self.d0.d.next = self.data.val();
+        self.n1r.d.next = self.n1d.val();
+        self.de0.d.next = self.de.val();
+        self.ctrl0.d.next = self.ctrl.val();
+        // ---- stage 1: transition minimising ----
         // prefix XOR: px[i] = d[0] ^ ... ^ d[i]
-        self.px.next = self.data.val();
+        self.px.next = self.d0.q.val();
         for i in 1..8 {
             self.px.next = self
                 .px
                 .val()
-                .replace_bit(i, self.px.val().get_bit(i - 1) ^ self.data.val().get_bit(i));
+                .replace_bit(i, self.px.val().get_bit(i - 1) ^ self.d0.q.val().get_bit(i));
         }
         // XNOR chain = prefix XOR with the odd bits inverted; q_m[8] = 0
-        if (self.n1d.val() > self.k4.val())
-            | ((self.n1d.val() == self.k4.val()) & !self.data.val().get_bit(0))
+        if (self.n1r.q.val() > self.k4.val())
+            | ((self.n1r.q.val() == self.k4.val()) & !self.d0.q.val().get_bit(0))
         {
             self.qmc.next = bit_cast::<9, 8>(self.px.val() ^ self.kaa.val());
         } else {
@@ -137,8 +152,8 @@ impl Logic for TmdsEncoder {
         }
         self.qm.d.next = self.qmc.val();
         self.n1q.d.next = self.pc.val();
-        self.de1.d.next = self.de.val();
-        self.ctrl1.d.next = self.ctrl.val();
+        self.de1.d.next = self.de0.q.val();
+        self.ctrl1.d.next = self.ctrl0.q.val();
         // ---- stage 2: DC balance ----
         // diff = n1 - n0 = 2 n1 - 8, ndiff = n0 - n1 (mod 32)
         self.diff.next = self.n1q.q.val() + self.n1q.q.val() - self.k8w.val();

@@ -43,6 +43,8 @@ pub struct Resources {
     pub lut_levels: usize,
     /// CARRY4 cells on that path.
     pub carry_on_path: usize,
+    /// Named nets along that path, start to end (where the design names them).
+    pub deepest_path: Vec<String>,
     /// Every cell type and its count.
     pub cells: BTreeMap<String, usize>,
 }
@@ -117,9 +119,10 @@ pub fn synth_xc6s(verilog: &str, top: &str, dir: &Path, lib: &[&str]) -> Result<
     r.undriven = check.matches("has no driver").count() + check.matches("undriven").count();
     let net: Value = serde_json::from_str(&read("net.json")?)
         .map_err(|e| Error::Tool(format!("yosys json: {e}")))?;
-    let (levels, carry) = logic_depth(&net, top)?;
+    let (levels, carry, cell) = logic_depth(&net, top)?;
     r.lut_levels = levels;
     r.carry_on_path = carry;
+    r.deepest_path = cell;
     Ok(r)
 }
 
@@ -164,7 +167,7 @@ fn parse_stat(stat: &str) -> Resources {
 }
 
 /// Longest register-to-register path counted in LUTs (and the CARRY4 cells on it).
-fn logic_depth(net: &Value, top: &str) -> Result<(usize, usize)> {
+fn logic_depth(net: &Value, top: &str) -> Result<(usize, usize, Vec<String>)> {
     let cells = net["modules"][top]["cells"]
         .as_object()
         .ok_or_else(|| Error::Tool(format!("no module {top} in yosys json")))?;
@@ -217,8 +220,10 @@ fn logic_depth(net: &Value, top: &str) -> Result<(usize, usize)> {
     };
     // (luts, carries) of the deepest path ending at each combinational cell.
     let mut memo: Vec<Option<(usize, usize)>> = vec![None; names.len()];
+    let mut pred: Vec<Option<usize>> = vec![None; names.len()];
     let mut state = vec![0u8; names.len()];
     let mut best = (0, 0);
+    let mut best_cell: Option<usize> = None;
     for start in 0..names.len() {
         if !comb(&types[start]) || memo[start].is_some() {
             continue;
@@ -233,6 +238,7 @@ fn logic_depth(net: &Value, top: &str) -> Result<(usize, usize)> {
                         if let Some(pd) = memo[p] {
                             if pd > d {
                                 d = pd;
+                                pred[i] = Some(p);
                             }
                         }
                     }
@@ -247,6 +253,7 @@ fn logic_depth(net: &Value, top: &str) -> Result<(usize, usize)> {
                 state[i] = 2;
                 if d > best {
                     best = d;
+                    best_cell = Some(i);
                 }
                 continue;
             }
@@ -275,5 +282,41 @@ fn logic_depth(net: &Value, top: &str) -> Result<(usize, usize)> {
             }
         }
     }
-    Ok(best)
+    // Name the path by the public nets its cells drive.
+    let mut bit_name: HashMap<i64, String> = HashMap::new();
+    if let Some(nn) = net["modules"][top]["netnames"].as_object() {
+        for (name, n) in nn {
+            if name.starts_with('$') || n["hide_name"].as_i64() == Some(1) {
+                continue;
+            }
+            for b in n["bits"]
+                .as_array()
+                .into_iter()
+                .flatten()
+                .filter_map(|b| b.as_i64())
+            {
+                bit_name.entry(b).or_insert_with(|| name.clone());
+            }
+        }
+    }
+    let mut path = vec![];
+    let mut at = best_cell;
+    while let Some(i) = at {
+        let c = &cells[names[i]];
+        if let Some(conns) = c["connections"].as_object() {
+            let named = conns
+                .values()
+                .flat_map(|b| b.as_array().cloned().unwrap_or_default())
+                .filter_map(|b| b.as_i64())
+                .find_map(|b| bit_name.get(&b).cloned());
+            if let Some(n) = named {
+                if path.last() != Some(&n) {
+                    path.push(n);
+                }
+            }
+        }
+        at = pred[i];
+    }
+    path.reverse();
+    Ok((best.0, best.1, path))
 }
