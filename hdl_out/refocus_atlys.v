@@ -6806,9 +6806,7 @@ module refocus_atlys__enc0(clock,de,ctrl,data,tmds);
 
     // Constant declarations
     localparam  k4 = 4'h4;
-    localparam  k0n = 4'h0;
-    localparam  k1n = 4'h1;
-    localparam  k1w = 5'b1;
+    localparam  k0i = 4'h0;
     localparam  k4w = 5'b100;
     localparam  k8w = 5'b1000;
     localparam  k2w = 5'b10;
@@ -6851,6 +6849,10 @@ module refocus_atlys__enc0(clock,de,ctrl,data,tmds);
     reg  [4:0] cnt__d;
     wire  [4:0] cnt__q;
     reg  cnt__clock;
+    reg  [7:0] pop_d__address;
+    wire  [3:0] pop_d__data;
+    reg  [7:0] pop_q__address;
+    wire  [4:0] pop_q__data;
 
     // Local signals
     reg  [3:0] n1d;
@@ -6912,6 +6914,14 @@ module refocus_atlys__enc0(clock,de,ctrl,data,tmds);
         .q(cnt__q),
         .clock(cnt__clock)
     );
+    refocus_atlys__pop_d pop_d(
+        .address(pop_d__address),
+        .data(pop_d__data)
+    );
+    refocus_atlys__pop_q pop_q(
+        .address(pop_q__address),
+        .data(pop_q__data)
+    );
 
     // Update code
     always @(*) begin
@@ -6935,31 +6945,8 @@ module refocus_atlys__enc0(clock,de,ctrl,data,tmds);
         ctrl1__d = ctrl1__q;
         out__d = out__q;
         cnt__d = cnt__q;
-        n1d = k0n;
-        if (data[0]) begin
-            n1d = n1d + k1n;
-        end
-        if (data[1]) begin
-            n1d = n1d + k1n;
-        end
-        if (data[2]) begin
-            n1d = n1d + k1n;
-        end
-        if (data[3]) begin
-            n1d = n1d + k1n;
-        end
-        if (data[4]) begin
-            n1d = n1d + k1n;
-        end
-        if (data[5]) begin
-            n1d = n1d + k1n;
-        end
-        if (data[6]) begin
-            n1d = n1d + k1n;
-        end
-        if (data[7]) begin
-            n1d = n1d + k1n;
-        end
+        pop_d__address = data;
+        n1d = pop_d__data;
         d0__d = data;
         n1r__d = n1d;
         de0__d = de;
@@ -6979,31 +6966,8 @@ module refocus_atlys__enc0(clock,de,ctrl,data,tmds);
             qmc = ((px) & 9'h1ff);
             qmc = (qmc & ~(1 << (32'h8)) | ((1'b1) << (32'h8)));
         end
-        pc = k0w;
-        if (qmc[0]) begin
-            pc = pc + k1w;
-        end
-        if (qmc[1]) begin
-            pc = pc + k1w;
-        end
-        if (qmc[2]) begin
-            pc = pc + k1w;
-        end
-        if (qmc[3]) begin
-            pc = pc + k1w;
-        end
-        if (qmc[4]) begin
-            pc = pc + k1w;
-        end
-        if (qmc[5]) begin
-            pc = pc + k1w;
-        end
-        if (qmc[6]) begin
-            pc = pc + k1w;
-        end
-        if (qmc[7]) begin
-            pc = pc + k1w;
-        end
+        pop_q__address = qmc[(k0i)+:(8)];
+        pc = pop_q__data;
         qm__d = qmc;
         n1q__d = pc;
         de1__d = de0__q;
@@ -7079,6 +7043,546 @@ module refocus_atlys__d0(d,q,clock);
     end
 
 endmodule // refocus_atlys__d0
+
+module refocus_atlys__pop_d(address,data);
+
+    // Module arguments
+    input wire  [7:0] address;
+    output reg  [3:0] data;
+
+    // Update code (custom)
+    always @*
+    case (address)
+        8'h0: data = 4'h0;
+      8'h1: data = 4'h1;
+      8'h2: data = 4'h1;
+      8'h3: data = 4'h2;
+      8'h4: data = 4'h1;
+      8'h5: data = 4'h2;
+      8'h6: data = 4'h2;
+      8'h7: data = 4'h3;
+      8'h8: data = 4'h1;
+      8'h9: data = 4'h2;
+      8'ha: data = 4'h2;
+      8'hb: data = 4'h3;
+      8'hc: data = 4'h2;
+      8'hd: data = 4'h3;
+      8'he: data = 4'h3;
+      8'hf: data = 4'h4;
+      8'h10: data = 4'h1;
+      8'h11: data = 4'h2;
+      8'h12: data = 4'h2;
+      8'h13: data = 4'h3;
+      8'h14: data = 4'h2;
+      8'h15: data = 4'h3;
+      8'h16: data = 4'h3;
+      8'h17: data = 4'h4;
+      8'h18: data = 4'h2;
+      8'h19: data = 4'h3;
+      8'h1a: data = 4'h3;
+      8'h1b: data = 4'h4;
+      8'h1c: data = 4'h3;
+      8'h1d: data = 4'h4;
+      8'h1e: data = 4'h4;
+      8'h1f: data = 4'h5;
+      8'h20: data = 4'h1;
+      8'h21: data = 4'h2;
+      8'h22: data = 4'h2;
+      8'h23: data = 4'h3;
+      8'h24: data = 4'h2;
+      8'h25: data = 4'h3;
+      8'h26: data = 4'h3;
+      8'h27: data = 4'h4;
+      8'h28: data = 4'h2;
+      8'h29: data = 4'h3;
+      8'h2a: data = 4'h3;
+      8'h2b: data = 4'h4;
+      8'h2c: data = 4'h3;
+      8'h2d: data = 4'h4;
+      8'h2e: data = 4'h4;
+      8'h2f: data = 4'h5;
+      8'h30: data = 4'h2;
+      8'h31: data = 4'h3;
+      8'h32: data = 4'h3;
+      8'h33: data = 4'h4;
+      8'h34: data = 4'h3;
+      8'h35: data = 4'h4;
+      8'h36: data = 4'h4;
+      8'h37: data = 4'h5;
+      8'h38: data = 4'h3;
+      8'h39: data = 4'h4;
+      8'h3a: data = 4'h4;
+      8'h3b: data = 4'h5;
+      8'h3c: data = 4'h4;
+      8'h3d: data = 4'h5;
+      8'h3e: data = 4'h5;
+      8'h3f: data = 4'h6;
+      8'h40: data = 4'h1;
+      8'h41: data = 4'h2;
+      8'h42: data = 4'h2;
+      8'h43: data = 4'h3;
+      8'h44: data = 4'h2;
+      8'h45: data = 4'h3;
+      8'h46: data = 4'h3;
+      8'h47: data = 4'h4;
+      8'h48: data = 4'h2;
+      8'h49: data = 4'h3;
+      8'h4a: data = 4'h3;
+      8'h4b: data = 4'h4;
+      8'h4c: data = 4'h3;
+      8'h4d: data = 4'h4;
+      8'h4e: data = 4'h4;
+      8'h4f: data = 4'h5;
+      8'h50: data = 4'h2;
+      8'h51: data = 4'h3;
+      8'h52: data = 4'h3;
+      8'h53: data = 4'h4;
+      8'h54: data = 4'h3;
+      8'h55: data = 4'h4;
+      8'h56: data = 4'h4;
+      8'h57: data = 4'h5;
+      8'h58: data = 4'h3;
+      8'h59: data = 4'h4;
+      8'h5a: data = 4'h4;
+      8'h5b: data = 4'h5;
+      8'h5c: data = 4'h4;
+      8'h5d: data = 4'h5;
+      8'h5e: data = 4'h5;
+      8'h5f: data = 4'h6;
+      8'h60: data = 4'h2;
+      8'h61: data = 4'h3;
+      8'h62: data = 4'h3;
+      8'h63: data = 4'h4;
+      8'h64: data = 4'h3;
+      8'h65: data = 4'h4;
+      8'h66: data = 4'h4;
+      8'h67: data = 4'h5;
+      8'h68: data = 4'h3;
+      8'h69: data = 4'h4;
+      8'h6a: data = 4'h4;
+      8'h6b: data = 4'h5;
+      8'h6c: data = 4'h4;
+      8'h6d: data = 4'h5;
+      8'h6e: data = 4'h5;
+      8'h6f: data = 4'h6;
+      8'h70: data = 4'h3;
+      8'h71: data = 4'h4;
+      8'h72: data = 4'h4;
+      8'h73: data = 4'h5;
+      8'h74: data = 4'h4;
+      8'h75: data = 4'h5;
+      8'h76: data = 4'h5;
+      8'h77: data = 4'h6;
+      8'h78: data = 4'h4;
+      8'h79: data = 4'h5;
+      8'h7a: data = 4'h5;
+      8'h7b: data = 4'h6;
+      8'h7c: data = 4'h5;
+      8'h7d: data = 4'h6;
+      8'h7e: data = 4'h6;
+      8'h7f: data = 4'h7;
+      8'h80: data = 4'h1;
+      8'h81: data = 4'h2;
+      8'h82: data = 4'h2;
+      8'h83: data = 4'h3;
+      8'h84: data = 4'h2;
+      8'h85: data = 4'h3;
+      8'h86: data = 4'h3;
+      8'h87: data = 4'h4;
+      8'h88: data = 4'h2;
+      8'h89: data = 4'h3;
+      8'h8a: data = 4'h3;
+      8'h8b: data = 4'h4;
+      8'h8c: data = 4'h3;
+      8'h8d: data = 4'h4;
+      8'h8e: data = 4'h4;
+      8'h8f: data = 4'h5;
+      8'h90: data = 4'h2;
+      8'h91: data = 4'h3;
+      8'h92: data = 4'h3;
+      8'h93: data = 4'h4;
+      8'h94: data = 4'h3;
+      8'h95: data = 4'h4;
+      8'h96: data = 4'h4;
+      8'h97: data = 4'h5;
+      8'h98: data = 4'h3;
+      8'h99: data = 4'h4;
+      8'h9a: data = 4'h4;
+      8'h9b: data = 4'h5;
+      8'h9c: data = 4'h4;
+      8'h9d: data = 4'h5;
+      8'h9e: data = 4'h5;
+      8'h9f: data = 4'h6;
+      8'ha0: data = 4'h2;
+      8'ha1: data = 4'h3;
+      8'ha2: data = 4'h3;
+      8'ha3: data = 4'h4;
+      8'ha4: data = 4'h3;
+      8'ha5: data = 4'h4;
+      8'ha6: data = 4'h4;
+      8'ha7: data = 4'h5;
+      8'ha8: data = 4'h3;
+      8'ha9: data = 4'h4;
+      8'haa: data = 4'h4;
+      8'hab: data = 4'h5;
+      8'hac: data = 4'h4;
+      8'had: data = 4'h5;
+      8'hae: data = 4'h5;
+      8'haf: data = 4'h6;
+      8'hb0: data = 4'h3;
+      8'hb1: data = 4'h4;
+      8'hb2: data = 4'h4;
+      8'hb3: data = 4'h5;
+      8'hb4: data = 4'h4;
+      8'hb5: data = 4'h5;
+      8'hb6: data = 4'h5;
+      8'hb7: data = 4'h6;
+      8'hb8: data = 4'h4;
+      8'hb9: data = 4'h5;
+      8'hba: data = 4'h5;
+      8'hbb: data = 4'h6;
+      8'hbc: data = 4'h5;
+      8'hbd: data = 4'h6;
+      8'hbe: data = 4'h6;
+      8'hbf: data = 4'h7;
+      8'hc0: data = 4'h2;
+      8'hc1: data = 4'h3;
+      8'hc2: data = 4'h3;
+      8'hc3: data = 4'h4;
+      8'hc4: data = 4'h3;
+      8'hc5: data = 4'h4;
+      8'hc6: data = 4'h4;
+      8'hc7: data = 4'h5;
+      8'hc8: data = 4'h3;
+      8'hc9: data = 4'h4;
+      8'hca: data = 4'h4;
+      8'hcb: data = 4'h5;
+      8'hcc: data = 4'h4;
+      8'hcd: data = 4'h5;
+      8'hce: data = 4'h5;
+      8'hcf: data = 4'h6;
+      8'hd0: data = 4'h3;
+      8'hd1: data = 4'h4;
+      8'hd2: data = 4'h4;
+      8'hd3: data = 4'h5;
+      8'hd4: data = 4'h4;
+      8'hd5: data = 4'h5;
+      8'hd6: data = 4'h5;
+      8'hd7: data = 4'h6;
+      8'hd8: data = 4'h4;
+      8'hd9: data = 4'h5;
+      8'hda: data = 4'h5;
+      8'hdb: data = 4'h6;
+      8'hdc: data = 4'h5;
+      8'hdd: data = 4'h6;
+      8'hde: data = 4'h6;
+      8'hdf: data = 4'h7;
+      8'he0: data = 4'h3;
+      8'he1: data = 4'h4;
+      8'he2: data = 4'h4;
+      8'he3: data = 4'h5;
+      8'he4: data = 4'h4;
+      8'he5: data = 4'h5;
+      8'he6: data = 4'h5;
+      8'he7: data = 4'h6;
+      8'he8: data = 4'h4;
+      8'he9: data = 4'h5;
+      8'hea: data = 4'h5;
+      8'heb: data = 4'h6;
+      8'hec: data = 4'h5;
+      8'hed: data = 4'h6;
+      8'hee: data = 4'h6;
+      8'hef: data = 4'h7;
+      8'hf0: data = 4'h4;
+      8'hf1: data = 4'h5;
+      8'hf2: data = 4'h5;
+      8'hf3: data = 4'h6;
+      8'hf4: data = 4'h5;
+      8'hf5: data = 4'h6;
+      8'hf6: data = 4'h6;
+      8'hf7: data = 4'h7;
+      8'hf8: data = 4'h5;
+      8'hf9: data = 4'h6;
+      8'hfa: data = 4'h6;
+      8'hfb: data = 4'h7;
+      8'hfc: data = 4'h6;
+      8'hfd: data = 4'h7;
+      8'hfe: data = 4'h7;
+      8'hff: data = 4'h8;
+      default: data = 4'h0;
+    endcase
+
+endmodule // refocus_atlys__pop_d
+
+module refocus_atlys__pop_q(address,data);
+
+    // Module arguments
+    input wire  [7:0] address;
+    output reg  [4:0] data;
+
+    // Update code (custom)
+    always @*
+    case (address)
+        8'h0: data = 5'b0;
+      8'h1: data = 5'b1;
+      8'h2: data = 5'b1;
+      8'h3: data = 5'b10;
+      8'h4: data = 5'b1;
+      8'h5: data = 5'b10;
+      8'h6: data = 5'b10;
+      8'h7: data = 5'b11;
+      8'h8: data = 5'b1;
+      8'h9: data = 5'b10;
+      8'ha: data = 5'b10;
+      8'hb: data = 5'b11;
+      8'hc: data = 5'b10;
+      8'hd: data = 5'b11;
+      8'he: data = 5'b11;
+      8'hf: data = 5'b100;
+      8'h10: data = 5'b1;
+      8'h11: data = 5'b10;
+      8'h12: data = 5'b10;
+      8'h13: data = 5'b11;
+      8'h14: data = 5'b10;
+      8'h15: data = 5'b11;
+      8'h16: data = 5'b11;
+      8'h17: data = 5'b100;
+      8'h18: data = 5'b10;
+      8'h19: data = 5'b11;
+      8'h1a: data = 5'b11;
+      8'h1b: data = 5'b100;
+      8'h1c: data = 5'b11;
+      8'h1d: data = 5'b100;
+      8'h1e: data = 5'b100;
+      8'h1f: data = 5'b101;
+      8'h20: data = 5'b1;
+      8'h21: data = 5'b10;
+      8'h22: data = 5'b10;
+      8'h23: data = 5'b11;
+      8'h24: data = 5'b10;
+      8'h25: data = 5'b11;
+      8'h26: data = 5'b11;
+      8'h27: data = 5'b100;
+      8'h28: data = 5'b10;
+      8'h29: data = 5'b11;
+      8'h2a: data = 5'b11;
+      8'h2b: data = 5'b100;
+      8'h2c: data = 5'b11;
+      8'h2d: data = 5'b100;
+      8'h2e: data = 5'b100;
+      8'h2f: data = 5'b101;
+      8'h30: data = 5'b10;
+      8'h31: data = 5'b11;
+      8'h32: data = 5'b11;
+      8'h33: data = 5'b100;
+      8'h34: data = 5'b11;
+      8'h35: data = 5'b100;
+      8'h36: data = 5'b100;
+      8'h37: data = 5'b101;
+      8'h38: data = 5'b11;
+      8'h39: data = 5'b100;
+      8'h3a: data = 5'b100;
+      8'h3b: data = 5'b101;
+      8'h3c: data = 5'b100;
+      8'h3d: data = 5'b101;
+      8'h3e: data = 5'b101;
+      8'h3f: data = 5'b110;
+      8'h40: data = 5'b1;
+      8'h41: data = 5'b10;
+      8'h42: data = 5'b10;
+      8'h43: data = 5'b11;
+      8'h44: data = 5'b10;
+      8'h45: data = 5'b11;
+      8'h46: data = 5'b11;
+      8'h47: data = 5'b100;
+      8'h48: data = 5'b10;
+      8'h49: data = 5'b11;
+      8'h4a: data = 5'b11;
+      8'h4b: data = 5'b100;
+      8'h4c: data = 5'b11;
+      8'h4d: data = 5'b100;
+      8'h4e: data = 5'b100;
+      8'h4f: data = 5'b101;
+      8'h50: data = 5'b10;
+      8'h51: data = 5'b11;
+      8'h52: data = 5'b11;
+      8'h53: data = 5'b100;
+      8'h54: data = 5'b11;
+      8'h55: data = 5'b100;
+      8'h56: data = 5'b100;
+      8'h57: data = 5'b101;
+      8'h58: data = 5'b11;
+      8'h59: data = 5'b100;
+      8'h5a: data = 5'b100;
+      8'h5b: data = 5'b101;
+      8'h5c: data = 5'b100;
+      8'h5d: data = 5'b101;
+      8'h5e: data = 5'b101;
+      8'h5f: data = 5'b110;
+      8'h60: data = 5'b10;
+      8'h61: data = 5'b11;
+      8'h62: data = 5'b11;
+      8'h63: data = 5'b100;
+      8'h64: data = 5'b11;
+      8'h65: data = 5'b100;
+      8'h66: data = 5'b100;
+      8'h67: data = 5'b101;
+      8'h68: data = 5'b11;
+      8'h69: data = 5'b100;
+      8'h6a: data = 5'b100;
+      8'h6b: data = 5'b101;
+      8'h6c: data = 5'b100;
+      8'h6d: data = 5'b101;
+      8'h6e: data = 5'b101;
+      8'h6f: data = 5'b110;
+      8'h70: data = 5'b11;
+      8'h71: data = 5'b100;
+      8'h72: data = 5'b100;
+      8'h73: data = 5'b101;
+      8'h74: data = 5'b100;
+      8'h75: data = 5'b101;
+      8'h76: data = 5'b101;
+      8'h77: data = 5'b110;
+      8'h78: data = 5'b100;
+      8'h79: data = 5'b101;
+      8'h7a: data = 5'b101;
+      8'h7b: data = 5'b110;
+      8'h7c: data = 5'b101;
+      8'h7d: data = 5'b110;
+      8'h7e: data = 5'b110;
+      8'h7f: data = 5'b111;
+      8'h80: data = 5'b1;
+      8'h81: data = 5'b10;
+      8'h82: data = 5'b10;
+      8'h83: data = 5'b11;
+      8'h84: data = 5'b10;
+      8'h85: data = 5'b11;
+      8'h86: data = 5'b11;
+      8'h87: data = 5'b100;
+      8'h88: data = 5'b10;
+      8'h89: data = 5'b11;
+      8'h8a: data = 5'b11;
+      8'h8b: data = 5'b100;
+      8'h8c: data = 5'b11;
+      8'h8d: data = 5'b100;
+      8'h8e: data = 5'b100;
+      8'h8f: data = 5'b101;
+      8'h90: data = 5'b10;
+      8'h91: data = 5'b11;
+      8'h92: data = 5'b11;
+      8'h93: data = 5'b100;
+      8'h94: data = 5'b11;
+      8'h95: data = 5'b100;
+      8'h96: data = 5'b100;
+      8'h97: data = 5'b101;
+      8'h98: data = 5'b11;
+      8'h99: data = 5'b100;
+      8'h9a: data = 5'b100;
+      8'h9b: data = 5'b101;
+      8'h9c: data = 5'b100;
+      8'h9d: data = 5'b101;
+      8'h9e: data = 5'b101;
+      8'h9f: data = 5'b110;
+      8'ha0: data = 5'b10;
+      8'ha1: data = 5'b11;
+      8'ha2: data = 5'b11;
+      8'ha3: data = 5'b100;
+      8'ha4: data = 5'b11;
+      8'ha5: data = 5'b100;
+      8'ha6: data = 5'b100;
+      8'ha7: data = 5'b101;
+      8'ha8: data = 5'b11;
+      8'ha9: data = 5'b100;
+      8'haa: data = 5'b100;
+      8'hab: data = 5'b101;
+      8'hac: data = 5'b100;
+      8'had: data = 5'b101;
+      8'hae: data = 5'b101;
+      8'haf: data = 5'b110;
+      8'hb0: data = 5'b11;
+      8'hb1: data = 5'b100;
+      8'hb2: data = 5'b100;
+      8'hb3: data = 5'b101;
+      8'hb4: data = 5'b100;
+      8'hb5: data = 5'b101;
+      8'hb6: data = 5'b101;
+      8'hb7: data = 5'b110;
+      8'hb8: data = 5'b100;
+      8'hb9: data = 5'b101;
+      8'hba: data = 5'b101;
+      8'hbb: data = 5'b110;
+      8'hbc: data = 5'b101;
+      8'hbd: data = 5'b110;
+      8'hbe: data = 5'b110;
+      8'hbf: data = 5'b111;
+      8'hc0: data = 5'b10;
+      8'hc1: data = 5'b11;
+      8'hc2: data = 5'b11;
+      8'hc3: data = 5'b100;
+      8'hc4: data = 5'b11;
+      8'hc5: data = 5'b100;
+      8'hc6: data = 5'b100;
+      8'hc7: data = 5'b101;
+      8'hc8: data = 5'b11;
+      8'hc9: data = 5'b100;
+      8'hca: data = 5'b100;
+      8'hcb: data = 5'b101;
+      8'hcc: data = 5'b100;
+      8'hcd: data = 5'b101;
+      8'hce: data = 5'b101;
+      8'hcf: data = 5'b110;
+      8'hd0: data = 5'b11;
+      8'hd1: data = 5'b100;
+      8'hd2: data = 5'b100;
+      8'hd3: data = 5'b101;
+      8'hd4: data = 5'b100;
+      8'hd5: data = 5'b101;
+      8'hd6: data = 5'b101;
+      8'hd7: data = 5'b110;
+      8'hd8: data = 5'b100;
+      8'hd9: data = 5'b101;
+      8'hda: data = 5'b101;
+      8'hdb: data = 5'b110;
+      8'hdc: data = 5'b101;
+      8'hdd: data = 5'b110;
+      8'hde: data = 5'b110;
+      8'hdf: data = 5'b111;
+      8'he0: data = 5'b11;
+      8'he1: data = 5'b100;
+      8'he2: data = 5'b100;
+      8'he3: data = 5'b101;
+      8'he4: data = 5'b100;
+      8'he5: data = 5'b101;
+      8'he6: data = 5'b101;
+      8'he7: data = 5'b110;
+      8'he8: data = 5'b100;
+      8'he9: data = 5'b101;
+      8'hea: data = 5'b101;
+      8'heb: data = 5'b110;
+      8'hec: data = 5'b101;
+      8'hed: data = 5'b110;
+      8'hee: data = 5'b110;
+      8'hef: data = 5'b111;
+      8'hf0: data = 5'b100;
+      8'hf1: data = 5'b101;
+      8'hf2: data = 5'b101;
+      8'hf3: data = 5'b110;
+      8'hf4: data = 5'b101;
+      8'hf5: data = 5'b110;
+      8'hf6: data = 5'b110;
+      8'hf7: data = 5'b111;
+      8'hf8: data = 5'b101;
+      8'hf9: data = 5'b110;
+      8'hfa: data = 5'b110;
+      8'hfb: data = 5'b111;
+      8'hfc: data = 5'b110;
+      8'hfd: data = 5'b111;
+      8'hfe: data = 5'b111;
+      8'hff: data = 5'b1000;
+      default: data = 5'b0;
+    endcase
+
+endmodule // refocus_atlys__pop_q
 
 module refocus_atlys__qm(d,q,clock);
 

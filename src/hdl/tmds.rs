@@ -51,9 +51,11 @@ pub struct TmdsEncoder {
     ndiff: Signal<Local, Bits<5>>,
     word: Signal<Local, Bits<10>>,
     k4: Constant<Bits<4>>,
-    k0n: Constant<Bits<4>>,
-    k1n: Constant<Bits<4>>,
-    k1w: Constant<Bits<5>>,
+    k0i: Constant<Bits<4>>,
+    /// Popcount ROMs: one LUT level each (a chain of 8 increments was 8 carry
+    /// chains deep).
+    pop_d: ROM<Bits<4>, 8>,
+    pop_q: ROM<Bits<5>, 8>,
     k4w: Constant<Bits<5>>,
     k8w: Constant<Bits<5>>,
     k2w: Constant<Bits<5>>,
@@ -94,9 +96,17 @@ impl Default for TmdsEncoder {
             ndiff: Default::default(),
             word: Default::default(),
             k4: Constant::new(4.into()),
-            k0n: Constant::new(0.into()),
-            k1n: Constant::new(1.into()),
-            k1w: Constant::new(1.into()),
+            k0i: Constant::new(0.into()),
+            pop_d: ROM::new(
+                (0..256u64)
+                    .map(|x| (x.into(), (x.count_ones() as u64).into()))
+                    .collect(),
+            ),
+            pop_q: ROM::new(
+                (0..256u64)
+                    .map(|x| (x.into(), (x.count_ones() as u64).into()))
+                    .collect(),
+            ),
             k4w: Constant::new(4.into()),
             k8w: Constant::new(8.into()),
             k2w: Constant::new(2.into()),
@@ -116,12 +126,8 @@ impl Logic for TmdsEncoder {
     fn update(&mut self) {
         dff_setup!(self, clock, d0, n1r, de0, ctrl0, qm, n1q, de1, ctrl1, out, cnt);
         // ---- stage 0: popcount of the data ----
-        self.n1d.next = self.k0n.val();
-        for i in 0..8 {
-            if self.data.val().get_bit(i) {
-                self.n1d.next = self.n1d.val() + self.k1n.val();
-            }
-        }
+        self.pop_d.address.next = self.data.val();
+        self.n1d.next = self.pop_d.data.val();
         self.d0.d.next = self.data.val();
         self.n1r.d.next = self.n1d.val();
         self.de0.d.next = self.de.val();
@@ -144,12 +150,8 @@ impl Logic for TmdsEncoder {
             self.qmc.next = bit_cast::<9, 8>(self.px.val());
             self.qmc.next = self.qmc.val().replace_bit(8, true);
         }
-        self.pc.next = self.k0w.val();
-        for i in 0..8 {
-            if self.qmc.val().get_bit(i) {
-                self.pc.next = self.pc.val() + self.k1w.val();
-            }
-        }
+        self.pop_q.address.next = self.qmc.val().get_bits::<8>(self.k0i.val().index());
+        self.pc.next = self.pop_q.data.val();
         self.qm.d.next = self.qmc.val();
         self.n1q.d.next = self.pc.val();
         self.de1.d.next = self.de0.q.val();
