@@ -152,7 +152,7 @@ module refocus_core(clock,reset,in_valid,in_sof,in_data,out_valid,out_sof,out_da
         .q(isof__q),
         .clock(isof__clock)
     );
-    refocus_core__hold idata(
+    refocus_core__l1 idata(
         .d(idata__d),
         .q(idata__q),
         .clock(idata__clock)
@@ -646,51 +646,24 @@ module refocus_core__h(clock,step,first,sel,u,s,data_in,data_out);
     reg  [23:0] hold__15__d;
     wire  [23:0] hold__15__q;
     reg  hold__15__clock;
-    reg  [23:0] l1__0__d;
-    wire  [23:0] l1__0__q;
-    reg  l1__0__clock;
-    reg  [23:0] l1__1__d;
-    wire  [23:0] l1__1__q;
-    reg  l1__1__clock;
-    reg  [23:0] l1__2__d;
-    wire  [23:0] l1__2__q;
-    reg  l1__2__clock;
-    reg  [23:0] l1__3__d;
-    wire  [23:0] l1__3__q;
-    reg  l1__3__clock;
-    reg  [23:0] l1__4__d;
-    wire  [23:0] l1__4__q;
-    reg  l1__4__clock;
-    reg  [23:0] l1__5__d;
-    wire  [23:0] l1__5__q;
-    reg  l1__5__clock;
-    reg  [23:0] l1__6__d;
-    wire  [23:0] l1__6__q;
-    reg  l1__6__clock;
-    reg  [23:0] l1__7__d;
-    wire  [23:0] l1__7__q;
-    reg  l1__7__clock;
-    reg  [23:0] l2__0__d;
-    wire  [23:0] l2__0__q;
-    reg  l2__0__clock;
-    reg  [23:0] l2__1__d;
-    wire  [23:0] l2__1__q;
-    reg  l2__1__clock;
-    reg  [23:0] l2__2__d;
-    wire  [23:0] l2__2__q;
-    reg  l2__2__clock;
-    reg  [23:0] l2__3__d;
-    wire  [23:0] l2__3__q;
-    reg  l2__3__clock;
-    reg  [23:0] l3__0__d;
-    wire  [23:0] l3__0__q;
-    reg  l3__0__clock;
-    reg  [23:0] l3__1__d;
-    wire  [23:0] l3__1__q;
-    reg  l3__1__clock;
-    reg  [23:0] l4__d;
-    wire  [23:0] l4__q;
-    reg  l4__clock;
+    reg  tree__clock;
+    reg  [23:0] tree__x__0;
+    reg  [23:0] tree__x__1;
+    reg  [23:0] tree__x__2;
+    reg  [23:0] tree__x__3;
+    reg  [23:0] tree__x__4;
+    reg  [23:0] tree__x__5;
+    reg  [23:0] tree__x__6;
+    reg  [23:0] tree__x__7;
+    reg  [23:0] tree__x__8;
+    reg  [23:0] tree__x__9;
+    reg  [23:0] tree__x__10;
+    reg  [23:0] tree__x__11;
+    reg  [23:0] tree__x__12;
+    reg  [23:0] tree__x__13;
+    reg  [23:0] tree__x__14;
+    reg  [23:0] tree__x__15;
+    wire  [23:0] tree__sum;
     reg  [23:0] out__d;
     wire  [23:0] out__q;
     reg  out__clock;
@@ -751,247 +724,192 @@ module refocus_core__h(clock,step,first,sel,u,s,data_in,data_out);
         .pos_start(taps__5__pos_start),
         .load_event(taps__5__load_event)
     );
-    refocus_core__hold line__0(
+    refocus_core__l1 line__0(
         .d(line__0__d),
         .q(line__0__q),
         .clock(line__0__clock)
     );
-    refocus_core__hold line__1(
+    refocus_core__l1 line__1(
         .d(line__1__d),
         .q(line__1__q),
         .clock(line__1__clock)
     );
-    refocus_core__hold line__2(
+    refocus_core__l1 line__2(
         .d(line__2__d),
         .q(line__2__q),
         .clock(line__2__clock)
     );
-    refocus_core__hold line__3(
+    refocus_core__l1 line__3(
         .d(line__3__d),
         .q(line__3__q),
         .clock(line__3__clock)
     );
-    refocus_core__hold line__4(
+    refocus_core__l1 line__4(
         .d(line__4__d),
         .q(line__4__q),
         .clock(line__4__clock)
     );
-    refocus_core__hold line__5(
+    refocus_core__l1 line__5(
         .d(line__5__d),
         .q(line__5__q),
         .clock(line__5__clock)
     );
-    refocus_core__hold line__6(
+    refocus_core__l1 line__6(
         .d(line__6__d),
         .q(line__6__q),
         .clock(line__6__clock)
     );
-    refocus_core__hold line__7(
+    refocus_core__l1 line__7(
         .d(line__7__d),
         .q(line__7__q),
         .clock(line__7__clock)
     );
-    refocus_core__hold line__8(
+    refocus_core__l1 line__8(
         .d(line__8__d),
         .q(line__8__q),
         .clock(line__8__clock)
     );
-    refocus_core__hold line__9(
+    refocus_core__l1 line__9(
         .d(line__9__d),
         .q(line__9__q),
         .clock(line__9__clock)
     );
-    refocus_core__hold line__10(
+    refocus_core__l1 line__10(
         .d(line__10__d),
         .q(line__10__q),
         .clock(line__10__clock)
     );
-    refocus_core__hold line__11(
+    refocus_core__l1 line__11(
         .d(line__11__d),
         .q(line__11__q),
         .clock(line__11__clock)
     );
-    refocus_core__hold line__12(
+    refocus_core__l1 line__12(
         .d(line__12__d),
         .q(line__12__q),
         .clock(line__12__clock)
     );
-    refocus_core__hold line__13(
+    refocus_core__l1 line__13(
         .d(line__13__d),
         .q(line__13__q),
         .clock(line__13__clock)
     );
-    refocus_core__hold line__14(
+    refocus_core__l1 line__14(
         .d(line__14__d),
         .q(line__14__q),
         .clock(line__14__clock)
     );
-    refocus_core__hold line__15(
+    refocus_core__l1 line__15(
         .d(line__15__d),
         .q(line__15__q),
         .clock(line__15__clock)
     );
-    refocus_core__hold line__16(
+    refocus_core__l1 line__16(
         .d(line__16__d),
         .q(line__16__q),
         .clock(line__16__clock)
     );
-    refocus_core__hold hold__0(
+    refocus_core__l1 hold__0(
         .d(hold__0__d),
         .q(hold__0__q),
         .clock(hold__0__clock)
     );
-    refocus_core__hold hold__1(
+    refocus_core__l1 hold__1(
         .d(hold__1__d),
         .q(hold__1__q),
         .clock(hold__1__clock)
     );
-    refocus_core__hold hold__2(
+    refocus_core__l1 hold__2(
         .d(hold__2__d),
         .q(hold__2__q),
         .clock(hold__2__clock)
     );
-    refocus_core__hold hold__3(
+    refocus_core__l1 hold__3(
         .d(hold__3__d),
         .q(hold__3__q),
         .clock(hold__3__clock)
     );
-    refocus_core__hold hold__4(
+    refocus_core__l1 hold__4(
         .d(hold__4__d),
         .q(hold__4__q),
         .clock(hold__4__clock)
     );
-    refocus_core__hold hold__5(
+    refocus_core__l1 hold__5(
         .d(hold__5__d),
         .q(hold__5__q),
         .clock(hold__5__clock)
     );
-    refocus_core__hold hold__6(
+    refocus_core__l1 hold__6(
         .d(hold__6__d),
         .q(hold__6__q),
         .clock(hold__6__clock)
     );
-    refocus_core__hold hold__7(
+    refocus_core__l1 hold__7(
         .d(hold__7__d),
         .q(hold__7__q),
         .clock(hold__7__clock)
     );
-    refocus_core__hold hold__8(
+    refocus_core__l1 hold__8(
         .d(hold__8__d),
         .q(hold__8__q),
         .clock(hold__8__clock)
     );
-    refocus_core__hold hold__9(
+    refocus_core__l1 hold__9(
         .d(hold__9__d),
         .q(hold__9__q),
         .clock(hold__9__clock)
     );
-    refocus_core__hold hold__10(
+    refocus_core__l1 hold__10(
         .d(hold__10__d),
         .q(hold__10__q),
         .clock(hold__10__clock)
     );
-    refocus_core__hold hold__11(
+    refocus_core__l1 hold__11(
         .d(hold__11__d),
         .q(hold__11__q),
         .clock(hold__11__clock)
     );
-    refocus_core__hold hold__12(
+    refocus_core__l1 hold__12(
         .d(hold__12__d),
         .q(hold__12__q),
         .clock(hold__12__clock)
     );
-    refocus_core__hold hold__13(
+    refocus_core__l1 hold__13(
         .d(hold__13__d),
         .q(hold__13__q),
         .clock(hold__13__clock)
     );
-    refocus_core__hold hold__14(
+    refocus_core__l1 hold__14(
         .d(hold__14__d),
         .q(hold__14__q),
         .clock(hold__14__clock)
     );
-    refocus_core__hold hold__15(
+    refocus_core__l1 hold__15(
         .d(hold__15__d),
         .q(hold__15__q),
         .clock(hold__15__clock)
     );
-    refocus_core__hold l1__0(
-        .d(l1__0__d),
-        .q(l1__0__q),
-        .clock(l1__0__clock)
+    refocus_core__tree tree(
+        .clock(tree__clock),
+        .x__0(tree__x__0),
+        .x__1(tree__x__1),
+        .x__2(tree__x__2),
+        .x__3(tree__x__3),
+        .x__4(tree__x__4),
+        .x__5(tree__x__5),
+        .x__6(tree__x__6),
+        .x__7(tree__x__7),
+        .x__8(tree__x__8),
+        .x__9(tree__x__9),
+        .x__10(tree__x__10),
+        .x__11(tree__x__11),
+        .x__12(tree__x__12),
+        .x__13(tree__x__13),
+        .x__14(tree__x__14),
+        .x__15(tree__x__15),
+        .sum(tree__sum)
     );
-    refocus_core__hold l1__1(
-        .d(l1__1__d),
-        .q(l1__1__q),
-        .clock(l1__1__clock)
-    );
-    refocus_core__hold l1__2(
-        .d(l1__2__d),
-        .q(l1__2__q),
-        .clock(l1__2__clock)
-    );
-    refocus_core__hold l1__3(
-        .d(l1__3__d),
-        .q(l1__3__q),
-        .clock(l1__3__clock)
-    );
-    refocus_core__hold l1__4(
-        .d(l1__4__d),
-        .q(l1__4__q),
-        .clock(l1__4__clock)
-    );
-    refocus_core__hold l1__5(
-        .d(l1__5__d),
-        .q(l1__5__q),
-        .clock(l1__5__clock)
-    );
-    refocus_core__hold l1__6(
-        .d(l1__6__d),
-        .q(l1__6__q),
-        .clock(l1__6__clock)
-    );
-    refocus_core__hold l1__7(
-        .d(l1__7__d),
-        .q(l1__7__q),
-        .clock(l1__7__clock)
-    );
-    refocus_core__hold l2__0(
-        .d(l2__0__d),
-        .q(l2__0__q),
-        .clock(l2__0__clock)
-    );
-    refocus_core__hold l2__1(
-        .d(l2__1__d),
-        .q(l2__1__q),
-        .clock(l2__1__clock)
-    );
-    refocus_core__hold l2__2(
-        .d(l2__2__d),
-        .q(l2__2__q),
-        .clock(l2__2__clock)
-    );
-    refocus_core__hold l2__3(
-        .d(l2__3__d),
-        .q(l2__3__q),
-        .clock(l2__3__clock)
-    );
-    refocus_core__hold l3__0(
-        .d(l3__0__d),
-        .q(l3__0__q),
-        .clock(l3__0__clock)
-    );
-    refocus_core__hold l3__1(
-        .d(l3__1__d),
-        .q(l3__1__q),
-        .clock(l3__1__clock)
-    );
-    refocus_core__hold l4(
-        .d(l4__d),
-        .q(l4__q),
-        .clock(l4__clock)
-    );
-    refocus_core__hold out(
+    refocus_core__l1 out(
         .d(out__d),
         .q(out__q),
         .clock(out__clock)
@@ -999,9 +917,7 @@ module refocus_core__h(clock,step,first,sel,u,s,data_in,data_out);
 
     // Update code
     always @(*) begin
-        l4__clock = clock;
         out__clock = clock;
-        l4__d = l4__q;
         out__d = out__q;
         rom__address = data_in;
         taps__0__sel = sel;
@@ -1719,36 +1635,24 @@ module refocus_core__h(clock,step,first,sel,u,s,data_in,data_out);
                 hold__5__d = line__16__q;
             end
         end
-        l1__0__clock = clock;
-        l1__0__d = hold__0__q + hold__1__q;
-        l1__1__clock = clock;
-        l1__1__d = hold__2__q + hold__3__q;
-        l1__2__clock = clock;
-        l1__2__d = hold__4__q + hold__5__q;
-        l1__3__clock = clock;
-        l1__3__d = hold__6__q + hold__7__q;
-        l1__4__clock = clock;
-        l1__4__d = hold__8__q + hold__9__q;
-        l1__5__clock = clock;
-        l1__5__d = hold__10__q + hold__11__q;
-        l1__6__clock = clock;
-        l1__6__d = hold__12__q + hold__13__q;
-        l1__7__clock = clock;
-        l1__7__d = hold__14__q + hold__15__q;
-        l2__0__clock = clock;
-        l2__0__d = l1__0__q + l1__1__q;
-        l2__1__clock = clock;
-        l2__1__d = l1__2__q + l1__3__q;
-        l2__2__clock = clock;
-        l2__2__d = l1__4__q + l1__5__q;
-        l2__3__clock = clock;
-        l2__3__d = l1__6__q + l1__7__q;
-        l3__0__clock = clock;
-        l3__0__d = l2__0__q + l2__1__q;
-        l3__1__clock = clock;
-        l3__1__d = l2__2__q + l2__3__q;
-        l4__d = l3__0__q + l3__1__q;
-        rounded = (l4__q + c_round) >> c_fbits;
+        tree__clock = clock;
+        tree__x__0 = hold__0__q;
+        tree__x__1 = hold__1__q;
+        tree__x__2 = hold__2__q;
+        tree__x__3 = hold__3__q;
+        tree__x__4 = hold__4__q;
+        tree__x__5 = hold__5__q;
+        tree__x__6 = hold__6__q;
+        tree__x__7 = hold__7__q;
+        tree__x__8 = hold__8__q;
+        tree__x__9 = hold__9__q;
+        tree__x__10 = hold__10__q;
+        tree__x__11 = hold__11__q;
+        tree__x__12 = hold__12__q;
+        tree__x__13 = hold__13__q;
+        tree__x__14 = hold__14__q;
+        tree__x__15 = hold__15__q;
+        rounded = (tree__sum + c_round) >> c_fbits;
         out__d = rounded;
         if (c_saturate & (rounded > c_255)) begin
             out__d = c_255;
@@ -1758,7 +1662,7 @@ module refocus_core__h(clock,step,first,sel,u,s,data_in,data_out);
 
 endmodule // refocus_core__h
 
-module refocus_core__hold(d,q,clock);
+module refocus_core__l1(d,q,clock);
 
     // Module arguments
     input wire  [23:0] d;
@@ -1774,7 +1678,7 @@ module refocus_core__hold(d,q,clock);
        q <= d;
     end
 
-endmodule // refocus_core__hold
+endmodule // refocus_core__l1
 
 module refocus_core__roms(address,data);
 
@@ -2238,6 +2142,190 @@ module refocus_core__taps_6(sel,u,s,pos_event,pos_start,load_event);
 
 endmodule // refocus_core__taps_6
 
+module refocus_core__tree(clock,x__0,x__1,x__2,x__3,x__4,x__5,x__6,x__7,x__8,x__9,x__10,x__11,x__12,x__13,x__14,x__15,sum);
+
+    // Module arguments
+    input wire  clock;
+    input wire  [23:0] x__0;
+    input wire  [23:0] x__1;
+    input wire  [23:0] x__2;
+    input wire  [23:0] x__3;
+    input wire  [23:0] x__4;
+    input wire  [23:0] x__5;
+    input wire  [23:0] x__6;
+    input wire  [23:0] x__7;
+    input wire  [23:0] x__8;
+    input wire  [23:0] x__9;
+    input wire  [23:0] x__10;
+    input wire  [23:0] x__11;
+    input wire  [23:0] x__12;
+    input wire  [23:0] x__13;
+    input wire  [23:0] x__14;
+    input wire  [23:0] x__15;
+    output reg  [23:0] sum;
+
+    // Stub signals
+    reg  [23:0] l1__0__d;
+    wire  [23:0] l1__0__q;
+    reg  l1__0__clock;
+    reg  [23:0] l1__1__d;
+    wire  [23:0] l1__1__q;
+    reg  l1__1__clock;
+    reg  [23:0] l1__2__d;
+    wire  [23:0] l1__2__q;
+    reg  l1__2__clock;
+    reg  [23:0] l1__3__d;
+    wire  [23:0] l1__3__q;
+    reg  l1__3__clock;
+    reg  [23:0] l1__4__d;
+    wire  [23:0] l1__4__q;
+    reg  l1__4__clock;
+    reg  [23:0] l1__5__d;
+    wire  [23:0] l1__5__q;
+    reg  l1__5__clock;
+    reg  [23:0] l1__6__d;
+    wire  [23:0] l1__6__q;
+    reg  l1__6__clock;
+    reg  [23:0] l1__7__d;
+    wire  [23:0] l1__7__q;
+    reg  l1__7__clock;
+    reg  [23:0] l2__0__d;
+    wire  [23:0] l2__0__q;
+    reg  l2__0__clock;
+    reg  [23:0] l2__1__d;
+    wire  [23:0] l2__1__q;
+    reg  l2__1__clock;
+    reg  [23:0] l2__2__d;
+    wire  [23:0] l2__2__q;
+    reg  l2__2__clock;
+    reg  [23:0] l2__3__d;
+    wire  [23:0] l2__3__q;
+    reg  l2__3__clock;
+    reg  [23:0] l3__0__d;
+    wire  [23:0] l3__0__q;
+    reg  l3__0__clock;
+    reg  [23:0] l3__1__d;
+    wire  [23:0] l3__1__q;
+    reg  l3__1__clock;
+    reg  [23:0] l4__d;
+    wire  [23:0] l4__q;
+    reg  l4__clock;
+
+    // Sub module instances
+    refocus_core__l1 l1__0(
+        .d(l1__0__d),
+        .q(l1__0__q),
+        .clock(l1__0__clock)
+    );
+    refocus_core__l1 l1__1(
+        .d(l1__1__d),
+        .q(l1__1__q),
+        .clock(l1__1__clock)
+    );
+    refocus_core__l1 l1__2(
+        .d(l1__2__d),
+        .q(l1__2__q),
+        .clock(l1__2__clock)
+    );
+    refocus_core__l1 l1__3(
+        .d(l1__3__d),
+        .q(l1__3__q),
+        .clock(l1__3__clock)
+    );
+    refocus_core__l1 l1__4(
+        .d(l1__4__d),
+        .q(l1__4__q),
+        .clock(l1__4__clock)
+    );
+    refocus_core__l1 l1__5(
+        .d(l1__5__d),
+        .q(l1__5__q),
+        .clock(l1__5__clock)
+    );
+    refocus_core__l1 l1__6(
+        .d(l1__6__d),
+        .q(l1__6__q),
+        .clock(l1__6__clock)
+    );
+    refocus_core__l1 l1__7(
+        .d(l1__7__d),
+        .q(l1__7__q),
+        .clock(l1__7__clock)
+    );
+    refocus_core__l1 l2__0(
+        .d(l2__0__d),
+        .q(l2__0__q),
+        .clock(l2__0__clock)
+    );
+    refocus_core__l1 l2__1(
+        .d(l2__1__d),
+        .q(l2__1__q),
+        .clock(l2__1__clock)
+    );
+    refocus_core__l1 l2__2(
+        .d(l2__2__d),
+        .q(l2__2__q),
+        .clock(l2__2__clock)
+    );
+    refocus_core__l1 l2__3(
+        .d(l2__3__d),
+        .q(l2__3__q),
+        .clock(l2__3__clock)
+    );
+    refocus_core__l1 l3__0(
+        .d(l3__0__d),
+        .q(l3__0__q),
+        .clock(l3__0__clock)
+    );
+    refocus_core__l1 l3__1(
+        .d(l3__1__d),
+        .q(l3__1__q),
+        .clock(l3__1__clock)
+    );
+    refocus_core__l1 l4(
+        .d(l4__d),
+        .q(l4__q),
+        .clock(l4__clock)
+    );
+
+    // Update code
+    always @(*) begin
+        l4__clock = clock;
+        l4__d = l4__q;
+        l1__0__clock = clock;
+        l1__0__d = x__0 + x__1;
+        l1__1__clock = clock;
+        l1__1__d = x__2 + x__3;
+        l1__2__clock = clock;
+        l1__2__d = x__4 + x__5;
+        l1__3__clock = clock;
+        l1__3__d = x__6 + x__7;
+        l1__4__clock = clock;
+        l1__4__d = x__8 + x__9;
+        l1__5__clock = clock;
+        l1__5__d = x__10 + x__11;
+        l1__6__clock = clock;
+        l1__6__d = x__12 + x__13;
+        l1__7__clock = clock;
+        l1__7__d = x__14 + x__15;
+        l2__0__clock = clock;
+        l2__0__d = l1__0__q + l1__1__q;
+        l2__1__clock = clock;
+        l2__1__d = l1__2__q + l1__3__q;
+        l2__2__clock = clock;
+        l2__2__d = l1__4__q + l1__5__q;
+        l2__3__clock = clock;
+        l2__3__d = l1__6__q + l1__7__q;
+        l3__0__clock = clock;
+        l3__0__d = l2__0__q + l2__1__q;
+        l3__1__clock = clock;
+        l3__1__d = l2__2__q + l2__3__q;
+        l4__d = l3__0__q + l3__1__q;
+        sum = l4__q;
+    end
+
+endmodule // refocus_core__tree
+
 module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,frame_start,frame_reset,sel,sel_in,data_in,data_out);
 
     // Module arguments
@@ -2472,51 +2560,24 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
     reg  [23:0] prod__15__d;
     wire  [23:0] prod__15__q;
     reg  prod__15__clock;
-    reg  [23:0] l1__0__d;
-    wire  [23:0] l1__0__q;
-    reg  l1__0__clock;
-    reg  [23:0] l1__1__d;
-    wire  [23:0] l1__1__q;
-    reg  l1__1__clock;
-    reg  [23:0] l1__2__d;
-    wire  [23:0] l1__2__q;
-    reg  l1__2__clock;
-    reg  [23:0] l1__3__d;
-    wire  [23:0] l1__3__q;
-    reg  l1__3__clock;
-    reg  [23:0] l1__4__d;
-    wire  [23:0] l1__4__q;
-    reg  l1__4__clock;
-    reg  [23:0] l1__5__d;
-    wire  [23:0] l1__5__q;
-    reg  l1__5__clock;
-    reg  [23:0] l1__6__d;
-    wire  [23:0] l1__6__q;
-    reg  l1__6__clock;
-    reg  [23:0] l1__7__d;
-    wire  [23:0] l1__7__q;
-    reg  l1__7__clock;
-    reg  [23:0] l2__0__d;
-    wire  [23:0] l2__0__q;
-    reg  l2__0__clock;
-    reg  [23:0] l2__1__d;
-    wire  [23:0] l2__1__q;
-    reg  l2__1__clock;
-    reg  [23:0] l2__2__d;
-    wire  [23:0] l2__2__q;
-    reg  l2__2__clock;
-    reg  [23:0] l2__3__d;
-    wire  [23:0] l2__3__q;
-    reg  l2__3__clock;
-    reg  [23:0] l3__0__d;
-    wire  [23:0] l3__0__q;
-    reg  l3__0__clock;
-    reg  [23:0] l3__1__d;
-    wire  [23:0] l3__1__q;
-    reg  l3__1__clock;
-    reg  [23:0] l4__d;
-    wire  [23:0] l4__q;
-    reg  l4__clock;
+    reg  tree__clock;
+    reg  [23:0] tree__x__0;
+    reg  [23:0] tree__x__1;
+    reg  [23:0] tree__x__2;
+    reg  [23:0] tree__x__3;
+    reg  [23:0] tree__x__4;
+    reg  [23:0] tree__x__5;
+    reg  [23:0] tree__x__6;
+    reg  [23:0] tree__x__7;
+    reg  [23:0] tree__x__8;
+    reg  [23:0] tree__x__9;
+    reg  [23:0] tree__x__10;
+    reg  [23:0] tree__x__11;
+    reg  [23:0] tree__x__12;
+    reg  [23:0] tree__x__13;
+    reg  [23:0] tree__x__14;
+    reg  [23:0] tree__x__15;
+    wire  [23:0] tree__sum;
     reg  [23:0] lut1__d;
     wire  [23:0] lut1__q;
     reg  lut1__clock;
@@ -2711,7 +2772,7 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
         .address(roms__5__address),
         .data(roms__5__data)
     );
-    refocus_core__hold wreg(
+    refocus_core__l1 wreg(
         .d(wreg__d),
         .q(wreg__q),
         .clock(wreg__clock)
@@ -2746,167 +2807,112 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
         .q(byp__5__q),
         .clock(byp__5__clock)
     );
-    refocus_core__hold prod__0(
+    refocus_core__l1 prod__0(
         .d(prod__0__d),
         .q(prod__0__q),
         .clock(prod__0__clock)
     );
-    refocus_core__hold prod__1(
+    refocus_core__l1 prod__1(
         .d(prod__1__d),
         .q(prod__1__q),
         .clock(prod__1__clock)
     );
-    refocus_core__hold prod__2(
+    refocus_core__l1 prod__2(
         .d(prod__2__d),
         .q(prod__2__q),
         .clock(prod__2__clock)
     );
-    refocus_core__hold prod__3(
+    refocus_core__l1 prod__3(
         .d(prod__3__d),
         .q(prod__3__q),
         .clock(prod__3__clock)
     );
-    refocus_core__hold prod__4(
+    refocus_core__l1 prod__4(
         .d(prod__4__d),
         .q(prod__4__q),
         .clock(prod__4__clock)
     );
-    refocus_core__hold prod__5(
+    refocus_core__l1 prod__5(
         .d(prod__5__d),
         .q(prod__5__q),
         .clock(prod__5__clock)
     );
-    refocus_core__hold prod__6(
+    refocus_core__l1 prod__6(
         .d(prod__6__d),
         .q(prod__6__q),
         .clock(prod__6__clock)
     );
-    refocus_core__hold prod__7(
+    refocus_core__l1 prod__7(
         .d(prod__7__d),
         .q(prod__7__q),
         .clock(prod__7__clock)
     );
-    refocus_core__hold prod__8(
+    refocus_core__l1 prod__8(
         .d(prod__8__d),
         .q(prod__8__q),
         .clock(prod__8__clock)
     );
-    refocus_core__hold prod__9(
+    refocus_core__l1 prod__9(
         .d(prod__9__d),
         .q(prod__9__q),
         .clock(prod__9__clock)
     );
-    refocus_core__hold prod__10(
+    refocus_core__l1 prod__10(
         .d(prod__10__d),
         .q(prod__10__q),
         .clock(prod__10__clock)
     );
-    refocus_core__hold prod__11(
+    refocus_core__l1 prod__11(
         .d(prod__11__d),
         .q(prod__11__q),
         .clock(prod__11__clock)
     );
-    refocus_core__hold prod__12(
+    refocus_core__l1 prod__12(
         .d(prod__12__d),
         .q(prod__12__q),
         .clock(prod__12__clock)
     );
-    refocus_core__hold prod__13(
+    refocus_core__l1 prod__13(
         .d(prod__13__d),
         .q(prod__13__q),
         .clock(prod__13__clock)
     );
-    refocus_core__hold prod__14(
+    refocus_core__l1 prod__14(
         .d(prod__14__d),
         .q(prod__14__q),
         .clock(prod__14__clock)
     );
-    refocus_core__hold prod__15(
+    refocus_core__l1 prod__15(
         .d(prod__15__d),
         .q(prod__15__q),
         .clock(prod__15__clock)
     );
-    refocus_core__hold l1__0(
-        .d(l1__0__d),
-        .q(l1__0__q),
-        .clock(l1__0__clock)
+    refocus_core__tree tree(
+        .clock(tree__clock),
+        .x__0(tree__x__0),
+        .x__1(tree__x__1),
+        .x__2(tree__x__2),
+        .x__3(tree__x__3),
+        .x__4(tree__x__4),
+        .x__5(tree__x__5),
+        .x__6(tree__x__6),
+        .x__7(tree__x__7),
+        .x__8(tree__x__8),
+        .x__9(tree__x__9),
+        .x__10(tree__x__10),
+        .x__11(tree__x__11),
+        .x__12(tree__x__12),
+        .x__13(tree__x__13),
+        .x__14(tree__x__14),
+        .x__15(tree__x__15),
+        .sum(tree__sum)
     );
-    refocus_core__hold l1__1(
-        .d(l1__1__d),
-        .q(l1__1__q),
-        .clock(l1__1__clock)
-    );
-    refocus_core__hold l1__2(
-        .d(l1__2__d),
-        .q(l1__2__q),
-        .clock(l1__2__clock)
-    );
-    refocus_core__hold l1__3(
-        .d(l1__3__d),
-        .q(l1__3__q),
-        .clock(l1__3__clock)
-    );
-    refocus_core__hold l1__4(
-        .d(l1__4__d),
-        .q(l1__4__q),
-        .clock(l1__4__clock)
-    );
-    refocus_core__hold l1__5(
-        .d(l1__5__d),
-        .q(l1__5__q),
-        .clock(l1__5__clock)
-    );
-    refocus_core__hold l1__6(
-        .d(l1__6__d),
-        .q(l1__6__q),
-        .clock(l1__6__clock)
-    );
-    refocus_core__hold l1__7(
-        .d(l1__7__d),
-        .q(l1__7__q),
-        .clock(l1__7__clock)
-    );
-    refocus_core__hold l2__0(
-        .d(l2__0__d),
-        .q(l2__0__q),
-        .clock(l2__0__clock)
-    );
-    refocus_core__hold l2__1(
-        .d(l2__1__d),
-        .q(l2__1__q),
-        .clock(l2__1__clock)
-    );
-    refocus_core__hold l2__2(
-        .d(l2__2__d),
-        .q(l2__2__q),
-        .clock(l2__2__clock)
-    );
-    refocus_core__hold l2__3(
-        .d(l2__3__d),
-        .q(l2__3__q),
-        .clock(l2__3__clock)
-    );
-    refocus_core__hold l3__0(
-        .d(l3__0__d),
-        .q(l3__0__q),
-        .clock(l3__0__clock)
-    );
-    refocus_core__hold l3__1(
-        .d(l3__1__d),
-        .q(l3__1__q),
-        .clock(l3__1__clock)
-    );
-    refocus_core__hold l4(
-        .d(l4__d),
-        .q(l4__q),
-        .clock(l4__clock)
-    );
-    refocus_core__hold lut1(
+    refocus_core__l1 lut1(
         .d(lut1__d),
         .q(lut1__q),
         .clock(lut1__clock)
     );
-    refocus_core__hold lut2(
+    refocus_core__l1 lut2(
         .d(lut2__d),
         .q(lut2__q),
         .clock(lut2__clock)
@@ -2920,11 +2926,9 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
     // Update code
     always @(*) begin
         wreg__clock = clock;
-        l4__clock = clock;
         lut1__clock = clock;
         lut2__clock = clock;
         wreg__d = wreg__q;
-        l4__d = l4__q;
         lut1__d = lut1__q;
         lut2__d = lut2__q;
         wreg__d = data_in;
@@ -3141,42 +3145,30 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
         else begin
             prod__5__d = roms__5__data;
         end
-        l1__0__clock = clock;
-        l1__0__d = prod__0__q + prod__1__q;
-        l1__1__clock = clock;
-        l1__1__d = prod__2__q + prod__3__q;
-        l1__2__clock = clock;
-        l1__2__d = prod__4__q + prod__5__q;
-        l1__3__clock = clock;
-        l1__3__d = prod__6__q + prod__7__q;
-        l1__4__clock = clock;
-        l1__4__d = prod__8__q + prod__9__q;
-        l1__5__clock = clock;
-        l1__5__d = prod__10__q + prod__11__q;
-        l1__6__clock = clock;
-        l1__6__d = prod__12__q + prod__13__q;
-        l1__7__clock = clock;
-        l1__7__d = prod__14__q + prod__15__q;
-        l2__0__clock = clock;
-        l2__0__d = l1__0__q + l1__1__q;
-        l2__1__clock = clock;
-        l2__1__d = l1__2__q + l1__3__q;
-        l2__2__clock = clock;
-        l2__2__d = l1__4__q + l1__5__q;
-        l2__3__clock = clock;
-        l2__3__d = l1__6__q + l1__7__q;
-        l3__0__clock = clock;
-        l3__0__d = l2__0__q + l2__1__q;
-        l3__1__clock = clock;
-        l3__1__d = l2__2__q + l2__3__q;
-        l4__d = l3__0__q + l3__1__q;
-        rounded = (l4__q + c_round) >> c_fbits;
+        tree__clock = clock;
+        tree__x__0 = prod__0__q;
+        tree__x__1 = prod__1__q;
+        tree__x__2 = prod__2__q;
+        tree__x__3 = prod__3__q;
+        tree__x__4 = prod__4__q;
+        tree__x__5 = prod__5__q;
+        tree__x__6 = prod__6__q;
+        tree__x__7 = prod__7__q;
+        tree__x__8 = prod__8__q;
+        tree__x__9 = prod__9__q;
+        tree__x__10 = prod__10__q;
+        tree__x__11 = prod__11__q;
+        tree__x__12 = prod__12__q;
+        tree__x__13 = prod__13__q;
+        tree__x__14 = prod__14__q;
+        tree__x__15 = prod__15__q;
+        rounded = (tree__sum + c_round) >> c_fbits;
         lut1__d = rounded;
         if (rounded > c_255) begin
             lut1__d = c_255;
         end
         lut2__d = lut1__q;
-        div__sum = l4__q;
+        div__sum = tree__sum;
         if (c_exact) begin
             data_out = div__quotient;
         end
@@ -3294,7 +3286,7 @@ module refocus_core__div(clock,sum,quotient);
         .q(prod__q),
         .clock(prod__clock)
     );
-    refocus_core__hold out(
+    refocus_core__l1 out(
         .d(out__d),
         .q(out__q),
         .clock(out__clock)

@@ -10,6 +10,8 @@
 //! Blocks: [`HCtl`] (counters, shared by the channels), [`HTap`] (one tap's
 //! constants and load condition), [`HChan`] (one colour channel's datapath).
 
+use super::adder_tree::AdderTree;
+pub use super::adder_tree::TREE;
 use super::lut_rom::{lut_rom, WORD};
 use super::plan::HPlan;
 use crate::reference::Model;
@@ -17,8 +19,6 @@ use rust_hdl::prelude::*;
 
 /// Cycles from a step to its product's stage output: hold, 4 tree levels, round.
 pub const H_PIPE: usize = 6;
-/// Widest adder tree (m ≤ 16).
-pub const TREE: usize = 16;
 
 /// One tap's constants for every generated shift, and its load condition.
 #[derive(LogicBlock)]
@@ -238,10 +238,7 @@ pub struct HChan {
     taps: Vec<HTap>,
     line: Vec<DFF<Bits<WORD>>>,
     hold: Vec<DFF<Bits<WORD>>>,
-    l1: Vec<DFF<Bits<WORD>>>,
-    l2: Vec<DFF<Bits<WORD>>>,
-    l3: Vec<DFF<Bits<WORD>>>,
-    l4: DFF<Bits<WORD>>,
+    tree: AdderTree,
     rounded: Signal<Local, Bits<WORD>>,
     out: DFF<Bits<WORD>>,
     c_round: Constant<Bits<WORD>>,
@@ -280,10 +277,7 @@ impl HChan {
             taps: (0..plan.m).map(|i| HTap::new(plan, i)).collect(),
             line: regs(plan.depth),
             hold: regs(TREE),
-            l1: regs(8),
-            l2: regs(4),
-            l3: regs(2),
-            l4: Default::default(),
+            tree: AdderTree::default(),
             rounded: Default::default(),
             out: Default::default(),
             c_round: Constant::new(round.into()),
@@ -302,7 +296,7 @@ impl HChan {
 impl Logic for HChan {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, l4, out);
+        dff_setup!(self, clock, out);
         self.rom.address.next = self.data_in.val();
         for i in 0..self._m {
             self.taps[i].sel.next = self.sel.val();
@@ -336,21 +330,12 @@ impl Logic for HChan {
             }
         }
         // Pipelined adder tree over the (zero-padded) 16 holds.
-        for i in 0..8 {
-            self.l1[i].clock.next = self.clock.val();
-            self.l1[i].d.next = self.hold[2 * i].q.val() + self.hold[2 * i + 1].q.val();
+        self.tree.clock.next = self.clock.val();
+        for i in 0..TREE {
+            self.tree.x[i].next = self.hold[i].q.val();
         }
-        for i in 0..4 {
-            self.l2[i].clock.next = self.clock.val();
-            self.l2[i].d.next = self.l1[2 * i].q.val() + self.l1[2 * i + 1].q.val();
-        }
-        for i in 0..2 {
-            self.l3[i].clock.next = self.clock.val();
-            self.l3[i].d.next = self.l2[2 * i].q.val() + self.l2[2 * i + 1].q.val();
-        }
-        self.l4.d.next = self.l3[0].q.val() + self.l3[1].q.val();
         // LUT stage: min(255, (Σ + 2^(F−1)) >> F); exact: the sum itself.
-        self.rounded.next = (self.l4.q.val() + self.c_round.val()) >> self.c_fbits.val();
+        self.rounded.next = (self.tree.sum.val() + self.c_round.val()) >> self.c_fbits.val();
         self.out.d.next = self.rounded.val();
         if self.c_saturate.val() & (self.rounded.val() > self.c_255.val()) {
             self.out.d.next = self.c_255.val();

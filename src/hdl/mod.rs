@@ -1,6 +1,7 @@
 //! The hardware, as RustHDL modules. One block a file; each block's software twin
 //! (where it has one) is in `reference/` under the same name.
 
+pub mod adder_tree;
 pub mod atlys;
 pub mod channel;
 pub mod clocking;

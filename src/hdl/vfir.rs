@@ -17,6 +17,7 @@
 //! Blocks: [`VCtl`] (row and column counters, flush), [`VTap`] (one bank's write
 //! and read row bases), [`VChan`] (one colour channel's banks and datapath).
 
+use super::adder_tree::AdderTree;
 use super::divider::{ExactDiv, Reciprocal};
 use super::hfir::{stage_rounding, TREE};
 use super::lut_rom::{lut_rom, WORD};
@@ -387,10 +388,7 @@ pub struct VChan {
     byp: Vec<DFF<Bit>>,
     word: Vec<Signal<Local, Bits<WORD>>>,
     prod: Vec<DFF<Bits<WORD>>>,
-    l1: Vec<DFF<Bits<WORD>>>,
-    l2: Vec<DFF<Bits<WORD>>>,
-    l3: Vec<DFF<Bits<WORD>>>,
-    l4: DFF<Bits<WORD>>,
+    tree: AdderTree,
     rounded: Signal<Local, Bits<WORD>>,
     lut1: DFF<Bits<WORD>>,
     lut2: DFF<Bits<WORD>>,
@@ -437,10 +435,7 @@ impl VChan {
             byp: (0..plan.m).map(|_| DFF::default()).collect(),
             word: (0..plan.m).map(|_| Default::default()).collect(),
             prod: regs(TREE),
-            l1: regs(8),
-            l2: regs(4),
-            l3: regs(2),
-            l4: Default::default(),
+            tree: AdderTree::default(),
             rounded: Default::default(),
             lut1: Default::default(),
             lut2: Default::default(),
@@ -458,7 +453,7 @@ impl VChan {
 impl Logic for VChan {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, wreg, l4, lut1, lut2);
+        dff_setup!(self, clock, wreg, lut1, lut2);
         self.wreg.d.next = self.data_in.val();
         self.div.clock.next = self.clock.val();
         for g in 0..self._m {
@@ -501,26 +496,18 @@ impl Logic for VChan {
                 self.prod[g].d.next = self.roms[g].data.val();
             }
         }
-        for i in 0..8 {
-            self.l1[i].clock.next = self.clock.val();
-            self.l1[i].d.next = self.prod[2 * i].q.val() + self.prod[2 * i + 1].q.val();
+        // Pipelined adder tree over the (zero-padded) 16 products.
+        self.tree.clock.next = self.clock.val();
+        for i in 0..TREE {
+            self.tree.x[i].next = self.prod[i].q.val();
         }
-        for i in 0..4 {
-            self.l2[i].clock.next = self.clock.val();
-            self.l2[i].d.next = self.l1[2 * i].q.val() + self.l1[2 * i + 1].q.val();
-        }
-        for i in 0..2 {
-            self.l3[i].clock.next = self.clock.val();
-            self.l3[i].d.next = self.l2[2 * i].q.val() + self.l2[2 * i + 1].q.val();
-        }
-        self.l4.d.next = self.l3[0].q.val() + self.l3[1].q.val();
-        self.rounded.next = (self.l4.q.val() + self.c_round.val()) >> self.c_fbits.val();
+        self.rounded.next = (self.tree.sum.val() + self.c_round.val()) >> self.c_fbits.val();
         self.lut1.d.next = self.rounded.val();
         if self.rounded.val() > self.c_255.val() {
             self.lut1.d.next = self.c_255.val();
         }
         self.lut2.d.next = self.lut1.q.val();
-        self.div.sum.next = self.l4.q.val();
+        self.div.sum.next = self.tree.sum.val();
         if self.c_exact.val() {
             self.data_out.next = self.div.quotient.val();
         } else {
