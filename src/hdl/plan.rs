@@ -362,18 +362,3 @@ mod tests {
         assert!(h.dh <= 32 && v.dv <= 29, "dh={} dv={}", h.dh, v.dv);
     }
 }
-#[cfg(test)]
-mod print {
-    #[test]
-    #[ignore]
-    fn show() {
-        for a in [-12i64, -6, -4, 0, 1, 4, 6, 8, 12] {
-            let h = super::HPlan::new(6, 190, &[a]).unwrap();
-            let v = super::VPlan::new(6, 120, 1140, &[a]).unwrap();
-            println!(
-                "a={a} dh={} depth={} dv={} slots={:?}",
-                h.dh, h.depth, v.dv, v.slots
-            );
-        }
-    }
-}
