@@ -3,6 +3,7 @@
 pub mod bound;
 pub mod clock_plan;
 pub mod frame;
+pub mod interp;
 pub mod lut;
 pub mod model;
 pub mod refocus;
@@ -13,5 +14,6 @@ pub mod video_timing;
 
 pub use bound::{exact_error_bound, lut_error_bound};
 pub use frame::Frame;
+pub use interp::Interp;
 pub use model::{Model, ModelKind};
 pub use refocus::{check_geometry, check_model, hstage_lut, refocus, refocus_float, refocus_sums};
