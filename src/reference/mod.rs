@@ -4,6 +4,7 @@ pub mod bound;
 pub mod clock_plan;
 pub mod frame;
 pub mod interp;
+pub mod linear;
 pub mod lut;
 pub mod model;
 pub mod refocus;
@@ -12,8 +13,11 @@ pub mod test_source;
 pub mod tmds;
 pub mod video_timing;
 
-pub use bound::{exact_error_bound, lut_error_bound};
+pub use bound::{exact_error_bound, linear_lut_error_bound, lut_error_bound};
 pub use frame::Frame;
 pub use interp::Interp;
+pub use linear::{
+    linear_lut_table, linear_taps, refocus_interp, refocus_linear, refocus_linear_float,
+};
 pub use model::{Model, ModelKind};
 pub use refocus::{check_geometry, check_model, hstage_lut, refocus, refocus_float, refocus_sums};
