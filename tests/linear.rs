@@ -328,3 +328,22 @@ fn dispatcher_and_bad_input() {
     let bad = vec![[(0usize, 12u32), (0, 0)]; 17];
     assert!(refocus_taps(&f, 6, &bad, &bad, Model::Exact).is_err());
 }
+
+/// Frames of 2 and 4 channels take the generic loops: same rules.
+#[test]
+fn other_channel_counts_equal_brute_force() {
+    for (m, c) in [(2usize, 2usize), (5, 4), (6, 2)] {
+        let f = Frame::from_fn(m * 3, m * 2, c, |x, y, ch| {
+            ((x * 31 + y * 17 + ch * 101) % 256) as u8
+        });
+        for a in [-(m as i64) - 1, 0, 1, 2 * m as i64 + 1] {
+            check_all(
+                &f,
+                m,
+                a,
+                (m as u32 + a.unsigned_abs() as u32) % 13,
+                "channels",
+            );
+        }
+    }
+}
