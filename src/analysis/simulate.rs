@@ -27,7 +27,7 @@ use super::metrics::{compare_masked, fmt_psnr, ErrorStats};
 use crate::error::{Error, Result};
 use crate::gen::core::core_verilog;
 use crate::hdl::core::{plan, CoreConfig};
-use crate::reference::{self, Frame, Model};
+use crate::reference::{self, Frame, Interp, Model};
 use crate::scene::{self, Scene, Stage};
 use crate::sim::engine::{run_hw, Engine, Job};
 use crate::sim::stimulus::{assemble, StreamTiming};
@@ -305,6 +305,7 @@ pub fn simulate_file(path: &Path, opt: &Options) -> Result<Report> {
 pub fn simulate_scene(sc: &Scene, opt: &Options) -> Result<Report> {
     let cam = &sc.camera;
     let model = sc.simulate.model();
+    let interp = sc.simulate.interp;
     reference::check_model(model)?;
     let shifts = sc.simulate.shifts.clone();
     let engines: Vec<Engine> = sc.simulate.engines.iter().map(|&e| engine_of(e)).collect();
@@ -327,6 +328,14 @@ pub fn simulate_scene(sc: &Scene, opt: &Options) -> Result<Report> {
         if model == Model::Float {
             return Err(Error::usage(format!(
                 "{}: model = \"float\" has no hardware (engines {}): use exact or lut, or only the reference",
+                sc.name,
+                hw.iter().map(|e| e.name()).collect::<Vec<_>>().join(", ")
+            )));
+        }
+        if interp != Interp::Nearest {
+            // The refocusing core (design refocus_core) has no `interp` yet.
+            return Err(Error::usage(format!(
+                "{}: the refocusing core (refocus_core, engines {}) does not support interp = \"{interp}\" yet: use nearest, or only the reference engine",
                 sc.name,
                 hw.iter().map(|e| e.name()).collect::<Vec<_>>().join(", ")
             )));
@@ -356,7 +365,7 @@ pub fn simulate_scene(sc: &Scene, opt: &Options) -> Result<Report> {
     let expected: Vec<Frame> = if has_refocus {
         shifts
             .iter()
-            .map(|&a| reference::refocus(raw, cam.m, a, model))
+            .map(|&a| reference::refocus_interp(raw, cam.m, a, model, interp))
             .collect::<Result<_>>()?
     } else {
         vec![raw.clone(); shifts.len()]
@@ -370,7 +379,10 @@ pub fn simulate_scene(sc: &Scene, opt: &Options) -> Result<Report> {
     if has_refocus {
         for t in &rendered.truth {
             if let Some(i) = shifts.iter().position(|&a| a == t.shift) {
-                let fl = reference::refocus_float(raw, cam.m, t.shift)?;
+                let fl = match interp {
+                    Interp::Nearest => reference::refocus_float(raw, cam.m, t.shift)?,
+                    Interp::Linear => reference::refocus_linear_float(raw, cam.m, t.shift)?,
+                };
                 let float = compare_masked_f(&fl, &t.values, &t.mask, cam.channels);
                 truth.push(TruthError {
                     layer: t.layer,

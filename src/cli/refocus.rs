@@ -1,9 +1,9 @@
-//! `refocus-hdl refocus IN -o OUT --m M --shift A [--model M] [--frac-bits F]`.
+//! `refocus-hdl refocus IN -o OUT --m M --shift A [--model M] [--frac-bits F] [--interp I]`.
 
 use super::render::{check_png_path, shift_name};
 use crate::error::{Error, Result};
 use crate::imageio;
-use crate::reference::{self, Model, ModelKind};
+use crate::reference::{self, Interp, Model, ModelKind};
 use std::path::PathBuf;
 
 /// Refocus a raw micro-image frame (PNG or TIFF, 8 or 16 bit, gray or RGB) with
@@ -31,6 +31,9 @@ pub struct Args {
     /// Fraction bits F of the lut model's 1/m table (0..=12).
     #[arg(long, default_value_t = 4)]
     pub frac_bits: u32,
+    /// Upsampling between lenses: nearest (the paper's, SPEC §2) or linear (SPEC §9).
+    #[arg(long, default_value = "nearest")]
+    pub interp: Interp,
 }
 
 /// `A`, `A0..=A1` or `A0..A1` (exclusive end).
@@ -84,26 +87,28 @@ pub fn run(args: Args) -> Result<()> {
         )));
     }
     if !is_range {
-        let o = reference::refocus(&frame, args.m, shifts[0], model)?;
+        let o = reference::refocus_interp(&frame, args.m, shifts[0], model, args.interp)?;
         imageio::save_png(&o, &args.output)?;
         eprintln!(
-            "refocused {} at a' = {} ({model}) -> {}",
+            "refocused {} at a' = {} ({model}, {}) -> {}",
             args.input.display(),
             shifts[0],
+            args.interp,
             args.output.display()
         );
         return Ok(());
     }
     std::fs::create_dir_all(&args.output).map_err(|e| Error::io(&args.output, e))?;
     for &a in &shifts {
-        let o = reference::refocus(&frame, args.m, a, model)?;
+        let o = reference::refocus_interp(&frame, args.m, a, model, args.interp)?;
         imageio::save_png(&o, &args.output.join(format!("{}.png", shift_name(a))))?;
     }
     eprintln!(
-        "focal stack of {} shifts ({}..={}, {model}) -> {}",
+        "focal stack of {} shifts ({}..={}, {model}, {}) -> {}",
         shifts.len(),
         shifts[0],
         shifts[shifts.len() - 1],
+        args.interp,
         args.output.display()
     );
     Ok(())

@@ -27,7 +27,7 @@ pub use render::{render, RenderReport, Rendered};
 pub use texture::Texture;
 pub use truth::Truth;
 
-use crate::reference::{Model, ModelKind};
+use crate::reference::{Interp, Model, ModelKind};
 
 /// The camera of SPEC §1.
 #[derive(Clone, Debug, PartialEq)]
@@ -141,6 +141,8 @@ pub struct Simulate {
     pub model: ModelKind,
     /// Default 4.
     pub frac_bits: u32,
+    /// Default nearest (SPEC §2); linear is SPEC §9.
+    pub interp: Interp,
     /// Default `["refocus"]`: the HDMI stage only runs when named.
     pub stages: Vec<Stage>,
     /// Default `["reference", "rusthdl"]` (both in-process; the Verilog simulators

@@ -18,14 +18,15 @@
 //!   `noise = { sigma, seed }` with sigma in 0..=255.
 //! - `[simulate]` (optional): `shifts` (non-empty, default: each layer's integer
 //!   shift, or the two integers around a fractional one), `model` (default `lut`),
-//!   `frac_bits` 0..=12 (default 4), `stages` ⊆ {refocus, hdmi} (default
+//!   `frac_bits` 0..=12 (default 4), `interp` nearest | linear (default nearest,
+//!   SPEC §9), `stages` ⊆ {refocus, hdmi} (default
 //!   `["refocus"]`), `engines` ⊆ {reference, rusthdl, verilator, iverilog}
 //!   (default `["reference", "rusthdl"]`); lists may not repeat an entry.
 
 use super::texture::{Direction, Texture};
 use super::{Camera, Effects, Engine, Layer, Noise, Region, Scene, Simulate, Stage, Vignetting};
 use crate::error::{Error, Result};
-use crate::reference::{Model, ModelKind};
+use crate::reference::{Interp, Model, ModelKind};
 use serde::Deserialize;
 use std::ops::Range;
 use std::path::Path;
@@ -117,6 +118,8 @@ struct RawSimulate {
     model: Option<ModelKind>,
     #[serde(default)]
     frac_bits: Option<Spanned<i64>>,
+    #[serde(default)]
+    interp: Option<Interp>,
     #[serde(default)]
     stages: Option<Spanned<Vec<Stage>>>,
     #[serde(default)]
@@ -281,6 +284,7 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         shifts: default_shifts(&layers),
         model: ModelKind::Lut,
         frac_bits: 4,
+        interp: Interp::Nearest,
         stages: vec![Stage::Refocus],
         engines: vec![Engine::Reference, Engine::Rusthdl],
     };
@@ -313,6 +317,9 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
                 ));
             }
             simulate.frac_bits = v as u32;
+        }
+        if let Some(i) = s.interp {
+            simulate.interp = i;
         }
         if let Some(st) = &s.stages {
             simulate.stages = nonempty_unique(&cx, st, "stages")?;
