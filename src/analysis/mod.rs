@@ -7,7 +7,9 @@
 //! - [`simulate`]: `refocus-hdl simulate SCENE.toml`.
 //! - [`tradeoff`]: `refocus-hdl tradeoff`.
 //! - [`plot`]: the trade-off figure (plotters, bitmap backend).
+//! - [`focus_sweep`]: sharpness (gradient energy) of a frame refocused at many shifts.
 
+pub mod focus_sweep;
 pub mod hdmi_stage;
 pub mod metrics;
 pub mod plot;
