@@ -12,8 +12,7 @@
 use crate::error::{Error, Result};
 use crate::reference::Frame;
 use image::DynamicImage;
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// `round(v · 255 / 65535)`, halves up.
 pub fn reduce16(v: u16) -> u8 {
@@ -37,8 +36,17 @@ pub fn load(path: &Path) -> Result<Frame> {
 /// Loads an image; conversion notes are returned instead of printed.
 pub fn load_quiet(path: &Path) -> Result<(Frame, Vec<String>)> {
     let shown = path.display();
+    if path.is_dir() {
+        return Err(Error::input(format!(
+            "{shown}: is a directory, not an image file"
+        )));
+    }
     if !path.is_file() {
         return Err(Error::input(format!("{shown}: no such image file")));
+    }
+    // Refuse a frame beyond the memory budget from its header, before decoding.
+    if let Ok((w, h)) = image::image_dimensions(path) {
+        crate::cli::args::check_frame_budget(w as u64, h as u64, 3, &shown.to_string())?;
     }
     let reader = image::ImageReader::open(path)
         .map_err(|e| Error::input(format!("{shown}: cannot open: {e}")))?
@@ -150,30 +158,10 @@ pub fn save_png(frame: &Frame, path: &Path) -> Result<()> {
     write_atomic(path, &bytes)
 }
 
-/// A temporary name in the same directory as `path`.
-fn temp_beside(path: &Path) -> PathBuf {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    path.with_file_name(format!(".{name}.partial-{}", std::process::id()))
-}
-
 /// Writes `bytes` to `path` through a temporary file and a rename: `path` either
-/// gets the whole content or is left as it was.
+/// gets the whole content or is left as it was (see [`crate::output::write_atomic`]).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let tmp = temp_beside(path);
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(Error::io(path, e));
-    }
-    Ok(())
+    crate::output::write_atomic(path, bytes)
 }
 
 #[cfg(test)]

@@ -14,6 +14,7 @@ pub mod error;
 pub mod gen;
 pub mod hdl;
 pub mod imageio;
+pub mod output;
 pub mod reference;
 pub mod scene;
 pub mod sim;

@@ -25,6 +25,7 @@ fn run_scene(name: &str) -> Report {
     let opt = Options {
         work: work(),
         progress: false,
+        ..Options::default()
     };
     let r = simulate_file(&path, &opt).unwrap_or_else(|e| panic!("{name}: {e}"));
     let text = r.text();

@@ -44,13 +44,62 @@ pub struct Options {
     pub work: PathBuf,
     /// Print a line as each step starts (to stderr).
     pub progress: bool,
+    /// Test only: a fault flipped into one engine's refocus output.
+    pub inject_fault: Option<Fault>,
 }
 
 impl Default for Options {
     fn default() -> Self {
         Options {
-            work: std::env::temp_dir().join("refocus-hdl-simulate"),
+            // Unique per run: concurrent runs never share scratch files.
+            work: std::env::temp_dir().join(crate::output::unique_name("refocus-hdl-simulate")),
             progress: false,
+            inject_fault: None,
+        }
+    }
+}
+
+/// Bit 0 of pixel (x, y), every channel, of output frame `frame` of engine
+/// `engine`'s refocus stage is flipped: the comparison must report it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Fault {
+    pub engine: String,
+    pub frame: usize,
+    pub x: usize,
+    pub y: usize,
+}
+
+impl Fault {
+    /// Refuses a fault that cannot land (engine not run, frame or pixel outside).
+    fn check(
+        &self,
+        hw: &[Engine],
+        has_refocus: bool,
+        frames: usize,
+        w: usize,
+        h: usize,
+    ) -> Result<()> {
+        if !has_refocus || !hw.iter().any(|e| e.name() == self.engine) {
+            return Err(Error::usage(format!(
+                "--inject-fault: engine {} does not run a refocus stage in this scene",
+                self.engine
+            )));
+        }
+        if self.frame >= frames || self.x >= w || self.y >= h {
+            return Err(Error::usage(format!(
+                "--inject-fault: frame {} pixel ({}, {}) is outside the {frames} frame(s) of {w} x {h}",
+                self.frame, self.x, self.y
+            )));
+        }
+        Ok(())
+    }
+    fn apply(&self, frames: &mut [Frame]) {
+        if let Some(f) = frames.get_mut(self.frame) {
+            let c = f.channels;
+            let i = (self.y * f.width + self.x) * c;
+            for v in &mut f.data[i..i + c] {
+                *v ^= 1;
+            }
         }
     }
 }
@@ -334,6 +383,9 @@ pub fn simulate_scene(sc: &Scene, opt: &Options) -> Result<Report> {
         // Refuse configurations the generator refuses, before any work.
         plan(&cfg)?;
     }
+    if let Some(f) = &opt.inject_fault {
+        f.check(&hw, has_refocus, shifts.len(), cam.width(), cam.height())?;
+    }
     let stem = Path::new(&sc.name)
         .file_stem()
         .and_then(|s| s.to_str())
@@ -432,7 +484,8 @@ pub fn simulate_scene(sc: &Scene, opt: &Options) -> Result<Report> {
                     format!("refocus / {} ({cycles} cycles)", e.name()),
                     run.time,
                 ));
-                let got = check_core(e, &cfg, &job, &out, &expected, &shifts, &mut run);
+                let fault = opt.inject_fault.as_ref().filter(|f| f.engine == e.name());
+                let got = check_core(e, &cfg, &job, &out, &expected, &shifts, &mut run, fault);
                 produced.push((e, got));
                 runs.push(run);
             }
@@ -559,6 +612,7 @@ fn compare_masked_f(got: &[f64], want: &[f64], mask: &[bool], channels: usize) -
 /// Compares a core's outputs with the reference: latency at every `in_sof`,
 /// frame count and size, then every pixel. Returns the frames it produced
 /// (the reference's where it produced none, so the HDMI stage can still run).
+#[allow(clippy::too_many_arguments)]
 fn check_core(
     e: Engine,
     cfg: &CoreConfig,
@@ -567,6 +621,7 @@ fn check_core(
     expected: &[Frame],
     shifts: &[i64],
     run: &mut EngineRun,
+    fault: Option<&Fault>,
 ) -> Vec<Frame> {
     let fail = |frame: usize, detail: String| Mismatch {
         stage: "refocus",
@@ -602,7 +657,12 @@ fn check_core(
         }
     }
     let got = match assemble(out, cfg.width(), cfg.height(), cfg.channels) {
-        Ok(g) => g,
+        Ok(mut g) => {
+            if let Some(f) = fault {
+                f.apply(&mut g);
+            }
+            g
+        }
         Err(msg) => {
             run.mismatch = Some(fail(0, msg));
             return expected.to_vec();

@@ -1,5 +1,6 @@
 //! The `refocus-hdl` command line: one file per subcommand.
 
+pub mod args;
 pub mod clocks;
 pub mod generate;
 pub mod refocus;

@@ -3,7 +3,7 @@
 use super::render::{check_png_path, shift_name};
 use crate::error::{Error, Result};
 use crate::imageio;
-use crate::reference::{self, Model, ModelKind};
+use crate::reference::{self, ModelKind};
 use std::path::PathBuf;
 
 /// Refocus a raw micro-image frame (PNG or TIFF, 8 or 16 bit, gray or RGB) with
@@ -28,61 +28,46 @@ pub struct Args {
     /// Arithmetic model (SPEC §3): float, exact or lut (the paper's).
     #[arg(long, default_value = "lut")]
     pub model: ModelKind,
-    /// Fraction bits F of the lut model's 1/m table (0..=12).
-    #[arg(long, default_value_t = 4)]
-    pub frac_bits: u32,
+    /// Fraction bits F of the lut model's 1/m table (0..=12, default 4; lut only).
+    #[arg(long)]
+    pub frac_bits: Option<u32>,
 }
 
-/// `A`, `A0..=A1` or `A0..A1` (exclusive end).
-pub fn parse_shifts(s: &str) -> Result<Vec<i64>> {
-    let bad = || {
-        Error::usage(format!(
-            "--shift '{s}': expected an integer or a range A0..=A1 (A0 <= A1, at most 4096 shifts)"
-        ))
-    };
-    let int = |t: &str| t.trim().parse::<i64>().map_err(|_| bad());
-    let v: Vec<i64> = if let Some((a, b)) = s.split_once("..=") {
-        (int(a)?..=int(b)?).collect()
-    } else if let Some((a, b)) = s.split_once("..") {
-        (int(a)?..int(b)?).collect()
-    } else {
-        return Ok(vec![int(s)?]);
-    };
-    if v.is_empty() || v.len() > 4096 {
-        return Err(bad());
-    }
-    Ok(v)
-}
+pub use super::args::parse_shifts;
 
 pub fn run(args: Args) -> Result<()> {
     let shifts = parse_shifts(&args.shift)?;
-    let is_range = args.shift.contains("..");
-    let model = Model::new(args.model, args.frac_bits);
-    reference::check_model(model)?;
+    let is_range = super::args::is_multi(&args.shift);
+    let model = super::args::model(args.model, args.frac_bits)?;
     if !(reference::refocus::M_MIN..=reference::refocus::M_MAX).contains(&args.m) {
         return Err(Error::usage(format!(
             "--m {} is out of range 2..=16",
             args.m
         )));
     }
+    let names: Vec<PathBuf> = shifts
+        .iter()
+        .map(|&a| PathBuf::from(format!("{}.png", shift_name(a))))
+        .collect();
     if is_range {
         if args.output.exists() && !args.output.is_dir() {
             return Err(Error::usage(format!(
-                "{}: a shift range writes a directory, but this is a file",
+                "{}: a shift range or list writes a directory, but this is a file",
                 args.output.display()
             )));
         }
+        crate::output::validate(&args.output, "-o", &names)?;
+        for n in &names {
+            crate::output::check_not_input(&args.output.join(n), &[&args.input])?;
+        }
     } else {
         check_png_path(&args.output)?;
+        crate::output::check_not_input(&args.output, &[&args.input])?;
     }
     let frame = imageio::load(&args.input)?;
     reference::check_geometry(frame.width, frame.height, args.m)?;
-    let limit = (args.m * (frame.width.max(frame.height) / args.m)) as i64;
-    if let Some(a) = shifts.iter().find(|a| a.abs() > limit) {
-        return Err(Error::usage(format!(
-            "--shift {a} is out of range -{limit}..={limit} for this image"
-        )));
-    }
+    let limit = (args.m * (frame.width.max(frame.height) / args.m)) as u64;
+    super::args::check_shift_limit(&shifts, limit, "--shift", "this image")?;
     if !is_range {
         let o = reference::refocus(&frame, args.m, shifts[0], model)?;
         imageio::save_png(&o, &args.output)?;
@@ -94,11 +79,13 @@ pub fn run(args: Args) -> Result<()> {
         );
         return Ok(());
     }
-    std::fs::create_dir_all(&args.output).map_err(|e| Error::io(&args.output, e))?;
-    for &a in &shifts {
+    // All or nothing: each image is staged as it is made, then all move in.
+    let mut stack = crate::output::Staged::begin(&args.output, "-o", &names)?;
+    for (&a, n) in shifts.iter().zip(&names) {
         let o = reference::refocus(&frame, args.m, a, model)?;
-        imageio::save_png(&o, &args.output.join(format!("{}.png", shift_name(a))))?;
+        stack.put(n, &imageio::encode_png(&o)?)?;
     }
+    stack.commit()?;
     eprintln!(
         "focal stack of {} shifts ({}..={}, {model}) -> {}",
         shifts.len(),

@@ -38,8 +38,7 @@ pub fn shift_name(a: i64) -> String {
 
 pub fn run(args: Args) -> Result<()> {
     if args.print_builtin {
-        print!("{}", scene::builtin_default());
-        return Ok(());
+        return crate::output::out(scene::builtin_default());
     }
     let sc = match (&args.scene, args.builtin) {
         (_, true) => scene::default_scene(),
@@ -54,33 +53,38 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(dir) = &args.truth {
         if dir.exists() && !dir.is_dir() {
             return Err(Error::usage(format!(
-                "--truth {}: exists and is not a directory",
+                "--truth {}: is a file, but a directory is to be written there",
                 dir.display()
             )));
         }
+        crate::output::check_dir_target(dir, "--truth")?;
     }
+    // The scene file and its image textures must survive the outputs.
+    let inputs = scene_inputs(&args, &sc);
+    let inputs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+    crate::output::check_not_input(out, &inputs)?;
     let r = scene::render(&sc);
     // Encode everything before writing anything.
     let raw = imageio::encode_png(&r.raw)?;
-    let mut files = vec![];
+    let mut truth = None;
     if let Some(dir) = &args.truth {
-        for t in &r.truth {
-            let n = format!("layer{}_{}.png", t.layer, shift_name(t.shift));
-            files.push((
-                dir.join(format!("truth_{n}")),
-                imageio::encode_png(&t.frame)?,
-            ));
-            files.push((
-                dir.join(format!("mask_{n}")),
-                imageio::encode_png(&t.mask_frame())?,
-            ));
+        let mut t = crate::output::Tree::new(dir, "--truth");
+        for tr in &r.truth {
+            let n = format!("layer{}_{}.png", tr.layer, shift_name(tr.shift));
+            t.add(format!("truth_{n}"), imageio::encode_png(&tr.frame)?);
+            t.add(format!("mask_{n}"), imageio::encode_png(&tr.mask_frame())?);
         }
-        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+        t.validate()?;
+        for p in t.paths() {
+            crate::output::check_not_input(&p, &inputs)?;
+        }
+        truth = Some(t);
+    }
+    // The ground truth is complete before the raw frame moves in.
+    if let Some(t) = truth {
+        t.commit()?;
     }
     imageio::write_atomic(out, &raw)?;
-    for (p, bytes) in &files {
-        imageio::write_atomic(p, bytes)?;
-    }
     let (w, h) = (r.raw.width, r.raw.height);
     eprintln!(
         "rendered {} ({w} x {h} x {}, m = {}, {} layer(s)) -> {}",
@@ -108,6 +112,21 @@ pub fn run(args: Args) -> Result<()> {
     Ok(())
 }
 
+/// The files a render reads: the scene file and its image textures.
+fn scene_inputs(args: &Args, sc: &scene::Scene) -> Vec<PathBuf> {
+    let Some(p) = &args.scene else {
+        return vec![];
+    };
+    let base = p.parent().unwrap_or(Path::new("."));
+    let mut v = vec![p.clone()];
+    for l in &sc.layers {
+        if let scene::texture::Texture::Image { path, .. } = &l.texture {
+            v.push(base.join(path));
+        }
+    }
+    v
+}
+
 /// Output images must be `.png` files in an existing directory.
 pub fn check_png_path(p: &Path) -> Result<()> {
     let ext = p
@@ -121,10 +140,20 @@ pub fn check_png_path(p: &Path) -> Result<()> {
         )));
     }
     if p.is_dir() {
-        return Err(Error::usage(format!("{}: is a directory", p.display())));
+        return Err(Error::usage(format!(
+            "{}: is a directory, but a PNG file is to be written there",
+            p.display()
+        )));
     }
     let parent = p.parent().filter(|d| !d.as_os_str().is_empty());
     if let Some(d) = parent {
+        if d.exists() && !d.is_dir() {
+            return Err(Error::usage(format!(
+                "{}: {} is a file, not a directory",
+                p.display(),
+                d.display()
+            )));
+        }
         if !d.is_dir() {
             return Err(Error::usage(format!(
                 "{}: directory {} does not exist",

@@ -1,7 +1,7 @@
 //! `refocus-hdl simulate SCENE.toml [--work DIR]`: a scene end to end through
 //! the stages and engines it lists (see [`crate::analysis::simulate`]).
 
-use crate::analysis::simulate::{simulate_file, Options};
+use crate::analysis::simulate::{simulate_file, Fault, Options};
 use crate::error::{Error, Result};
 use std::path::PathBuf;
 
@@ -15,21 +15,59 @@ use std::path::PathBuf;
 pub struct Args {
     /// The scene file (TOML, SPEC §7).
     pub scene: PathBuf,
-    /// Scratch directory for the Verilog simulators.
+    /// Scratch directory for the Verilog simulators (kept). Default: a fresh
+    /// directory of this run in $TMPDIR, removed at the end.
     #[arg(long, value_name = "DIR")]
     pub work: Option<PathBuf>,
+    /// Test only: flip bit 0 of one pixel of one engine's refocus output
+    /// (`ENGINE:FRAME:X,Y`), to show the comparison catches it.
+    #[arg(long, value_name = "ENGINE:FRAME:X,Y", hide = true, value_parser = parse_fault)]
+    pub inject_fault: Option<Fault>,
+}
+
+/// `rusthdl:0:3,2`.
+pub fn parse_fault(s: &str) -> std::result::Result<Fault, String> {
+    let bad = || format!("'{s}': expected ENGINE:FRAME:X,Y (e.g. rusthdl:0:3,2)");
+    let mut it = s.splitn(3, ':');
+    let (e, f, xy) = match (it.next(), it.next(), it.next()) {
+        (Some(e), Some(f), Some(xy)) => (e, f, xy),
+        _ => return Err(bad()),
+    };
+    let engine = match e {
+        "rusthdl" | "verilator" | "iverilog" => e.to_string(),
+        _ => {
+            return Err(format!(
+                "'{s}': engine must be rusthdl, verilator or iverilog"
+            ))
+        }
+    };
+    let (x, y) = xy.split_once(',').ok_or_else(bad)?;
+    let n = |t: &str| t.trim().parse::<usize>().map_err(|_| bad());
+    Ok(Fault {
+        engine,
+        frame: n(f)?,
+        x: n(x)?,
+        y: n(y)?,
+    })
 }
 
 pub fn run(args: Args) -> Result<()> {
-    let mut opt = Options {
-        progress: true,
-        ..Options::default()
+    // A run of its own: concurrent runs never share a scratch directory.
+    let (work, _scratch) = match &args.work {
+        Some(w) => (w.clone(), None),
+        None => {
+            let t = crate::output::TempDir::new("refocus-hdl-simulate")?;
+            (t.path().to_path_buf(), Some(t))
+        }
     };
-    if let Some(w) = args.work {
-        opt.work = w;
-    }
+    let opt = Options {
+        progress: true,
+        work,
+        inject_fault: args.inject_fault.clone(),
+    };
     let report = simulate_file(&args.scene, &opt)?;
-    print!("{}", report.text());
+    // A closed stdout does not change the verdict (exit 1 on a mismatch).
+    crate::output::out(&report.text())?;
     match report.first_mismatch() {
         None => Ok(()),
         Some(m) => Err(Error::Tool(format!("mismatch: {m}"))),

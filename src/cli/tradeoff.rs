@@ -37,10 +37,7 @@ pub struct Args {
 }
 
 pub fn parse_lenses(s: &str) -> Result<(usize, usize)> {
-    let bad = || Error::usage(format!("--lenses '{s}': expected N_S,N_T (e.g. 190,120)"));
-    let (a, b) = s.split_once(',').ok_or_else(bad)?;
-    let n = |t: &str| t.trim().parse::<usize>().map_err(|_| bad());
-    Ok((n(a)?, n(b)?))
+    super::args::parse_lenses(s, "--lenses")
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -48,14 +45,44 @@ pub fn run(args: Args) -> Result<()> {
     opt.m = args.m;
     opt.shift = args.shift;
     opt.lenses = parse_lenses(&args.lenses)?;
+    super::args::check_shift_limit(
+        &[args.shift],
+        super::args::SHIFT_ABS_MAX,
+        "--shift",
+        "any camera",
+    )?;
+    super::args::check_core_frame(args.m, opt.lenses, "--lenses")?;
+    // --out is checked before the (long) measurement, not after it.
+    let names = ["tradeoff.md", "tradeoff.csv", "tradeoff.png"].map(PathBuf::from);
+    crate::output::validate(&args.out, "--out", &names)?;
+    // Accuracy is measured on the scene: its camera must be the one labelled.
+    let sc = match &args.scene {
+        Some(p) => crate::scene::load_scene(p)?,
+        None => crate::scene::default_scene(),
+    };
+    if (sc.camera.m, sc.camera.channels) != (args.m, args.channels) {
+        return Err(Error::usage(format!(
+            "--m {} --channels {}: the scene {} has m = {}, {} channel(s), and accuracy is measured on it; pass matching --m/--channels or a --scene with this camera",
+            args.m, args.channels, sc.name, sc.camera.m, sc.camera.channels
+        )));
+    }
     opt.channels = args.channels;
     opt.scene = args.scene.clone();
     if args.quick {
         opt = opt.quick();
     }
-    if let Some(w) = &args.work {
-        opt.work = w.clone();
-    }
+    // Without --work, a scratch directory of this run only, removed at the end.
+    let _scratch = match &args.work {
+        Some(w) => {
+            opt.work = w.clone();
+            None
+        }
+        None => {
+            let t = crate::output::TempDir::new("refocus-hdl-tradeoff")?;
+            opt.work = t.path().to_path_buf();
+            Some(t)
+        }
+    };
     let mut command = format!(
         "refocus-hdl tradeoff --m {} --shift {} --lenses {},{}",
         opt.m, opt.shift, opt.lenses.0, opt.lenses.1
@@ -70,8 +97,16 @@ pub fn run(args: Args) -> Result<()> {
         command.push_str(" --quick");
     }
     let t = measure(&opt)?;
-    let files = t.write(&args.out, &command)?;
-    print!("{}", t.markdown(&command));
+    // Written into scratch, then moved in all or nothing.
+    let scratch = crate::output::TempDir::new("refocus-hdl-tradeoff-out")?;
+    let staged = t.write(scratch.path(), &command)?;
+    let mut tree = crate::output::Tree::new(&args.out, "--out");
+    for f in &staged {
+        let rel = f.strip_prefix(scratch.path()).unwrap_or(f);
+        tree.add(rel, std::fs::read(f).map_err(|e| Error::io(f, e))?);
+    }
+    let files = tree.commit()?;
+    crate::output::out(&t.markdown(&command))?;
     for f in files {
         eprintln!("wrote {}", f.display());
     }

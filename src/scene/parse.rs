@@ -47,7 +47,7 @@ struct RawScene {
 #[serde(deny_unknown_fields)]
 struct RawCamera {
     m: Spanned<i64>,
-    lenses: Spanned<[i64; 2]>,
+    lenses: Spanned<Vec<i64>>,
     #[serde(default)]
     channels: Option<Spanned<i64>>,
 }
@@ -58,7 +58,7 @@ struct RawLayer {
     shift: Spanned<f64>,
     texture: Spanned<RawTexture>,
     #[serde(default)]
-    region: Option<Spanned<[i64; 4]>>,
+    region: Option<Spanned<Vec<i64>>>,
 }
 
 #[derive(Deserialize)]
@@ -188,7 +188,7 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         ));
     }
     let m = m as usize;
-    let [ns, nt] = *cam.lenses.get_ref();
+    let [ns, nt] = exactly::<2>(&cx, &cam.lenses, "lenses = [n_s, n_t]")?;
     if ns < 1 || nt < 1 || ns > 4096 || nt > 4096 {
         return Err(cx.err(
             Some(cam.lenses.span()),
@@ -210,6 +210,12 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         lenses: (ns as usize, nt as usize),
         channels,
     };
+    crate::cli::args::check_frame_budget(
+        camera.width() as u64,
+        camera.height() as u64,
+        channels as u64,
+        &format!("{name}: [camera]"),
+    )?;
     let (w, h) = (camera.width() as i64, camera.height() as i64);
     let max_shift = (m as i64) * ns.max(nt);
 
@@ -230,7 +236,7 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         let region = match &l.region {
             None => None,
             Some(r) => {
-                let [x0, y0, x1, y1] = *r.get_ref();
+                let [x0, y0, x1, y1] = exactly::<4>(&cx, r, "region = [x0, y0, x1, y1]")?;
                 if !(0 <= x0 && x0 < x1 && x1 <= w && 0 <= y0 && y0 < y1 && y1 <= h) {
                     return Err(cx.err(
                         Some(r.span()),
@@ -290,11 +296,14 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
             if v.is_empty() {
                 return Err(cx.err(Some(sh.span()), "shifts = [] lists no shift"));
             }
-            if let Some(bad) = v.iter().find(|a| a.abs() > max_shift) {
+            if let Some(bad) = v.iter().find(|a| a.unsigned_abs() > max_shift as u64) {
                 return Err(cx.err(
                     Some(sh.span()),
                     format!("shift {bad} is out of range -{max_shift}..={max_shift}"),
                 ));
+            }
+            if let Some(i) = (1..v.len()).find(|&i| v[..i].contains(&v[i])) {
+                return Err(cx.err(Some(sh.span()), format!("shifts lists {} twice", v[i])));
             }
             simulate.shifts = v.clone();
         }
@@ -328,6 +337,17 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         layers,
         effects,
         simulate,
+    })
+}
+
+/// A list that must have exactly `N` values (TOML arrays of another length
+/// are refused, not truncated).
+fn exactly<const N: usize>(cx: &Ctx, v: &Spanned<Vec<i64>>, what: &str) -> Result<[i64; N]> {
+    <[i64; N]>::try_from(v.get_ref().as_slice()).map_err(|_| {
+        cx.err(
+            Some(v.span()),
+            format!("{what} needs exactly {N} values, got {}", v.get_ref().len()),
+        )
     })
 }
 
