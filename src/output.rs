@@ -288,6 +288,11 @@ pub struct Staged {
     made: Vec<PathBuf>,
     new_root: bool,
     delay: Option<u64>,
+    /// SIGINT/SIGTERM/SIGHUP are noted, not fatal, while a tree is staged:
+    /// [`Staged::put`] stops at the next file, the staging is removed, then
+    /// the signal is re-raised (so an interrupt leaves nothing behind), and
+    /// one arriving during the renames waits until they are done.
+    _held: HeldSignals,
 }
 
 impl Staged {
@@ -301,6 +306,7 @@ impl Staged {
             made: vec![],
             new_root: !root.is_dir(),
             delay: hook("REFOCUS_TEST_WRITE_DELAY_MS"),
+            _held: HeldSignals::hold(),
         };
         if st.new_root {
             let parent = parent_of(root).to_path_buf();
@@ -327,6 +333,9 @@ impl Staged {
     /// Stages the file `rel` (one of the paths given to `begin`).
     pub fn put(&mut self, rel: impl AsRef<Path>, bytes: &[u8]) -> Result<()> {
         let rel = rel.as_ref();
+        if PENDING.load(Ordering::SeqCst) != 0 {
+            return Err(Error::Tool("interrupted".into()));
+        }
         let i = self
             .rels
             .iter()
@@ -352,6 +361,10 @@ impl Staged {
 
     /// Moves every staged file into place; returns the target paths.
     pub fn commit(mut self) -> Result<Vec<PathBuf>> {
+        if PENDING.load(Ordering::SeqCst) != 0 {
+            // Interrupted while staging: drop (clean up), then the signal acts.
+            return Err(Error::Tool("interrupted".into()));
+        }
         if let Some(i) = self.put.iter().position(|p| !p) {
             return Err(Error::usage(format!(
                 "{}: planned but never written",
@@ -375,9 +388,7 @@ impl Staged {
         let j = staging.path().join(JOURNAL);
         write_new(&j, journal.as_bytes()).map_err(|e| Error::io(&j, e))?;
         sync_dir(staging.path());
-        let held = HeldSignals::hold();
         let r = roll_forward(&self.root, staging.path());
-        drop(held);
         if r.is_err() {
             // Keep the journal: the next commit to this root finishes the job.
             staging.keep();
@@ -462,8 +473,8 @@ fn recover(root: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Holds SIGINT, SIGTERM and SIGHUP while alive; re-raises the first one that
-/// arrived when dropped, so an interrupt never lands between two renames.
+/// Notes SIGINT, SIGTERM and SIGHUP instead of dying while alive; re-raises
+/// the first one that arrived when dropped (with the old disposition).
 struct HeldSignals {
     old: Vec<(libc::c_int, libc::sighandler_t)>,
 }

@@ -5,25 +5,14 @@
 use refocus_hdl::imageio;
 use refocus_hdl::reference::{refocus, Frame, Model};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
-const BIN: &str = env!("CARGO_BIN_EXE_refocus-hdl");
+#[path = "common/cli.rs"]
+mod cli_common;
+use cli_common::{run, s};
 
 fn dir(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("cli")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(BIN).args(args).output().unwrap()
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
+    cli_common::dir("cli", name)
 }
 
 /// Exit code 2, one line on stderr mentioning `what`, and `dir` holds only `keep`.

@@ -206,6 +206,12 @@ fn tree(out: &Path, files: &[Generated]) -> crate::output::Tree {
 
 pub fn run(args: Args) -> Result<()> {
     let cfg = args.core_config()?;
+    // Checked even when no board uses them: a bad value is never ignored.
+    super::args::shifts(
+        &args.board_shifts,
+        "--board-shifts",
+        super::args::MAX_CORE_SHIFTS,
+    )?;
     let (_, vp, t) = plan(&cfg)?;
     // Everything is built in memory first: a bad configuration writes nothing.
     let files = generate_files(&args)?;
