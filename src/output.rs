@@ -315,7 +315,9 @@ impl Staged {
                 .file_name()
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_else(|| "out".into());
-            st.staging = Some(TempDir::new_in(&parent, &format!(".{name}{STAGING}"))?);
+            let prefix = format!(".{name}{STAGING}");
+            discard_dead(&parent, &prefix);
+            st.staging = Some(TempDir::new_in(&parent, &prefix)?);
         } else {
             recover(root)?;
             st.staging = Some(TempDir::new_in(root, STAGING)?);
@@ -441,6 +443,29 @@ fn roll_forward(root: &Path, staging: &Path) -> Result<()> {
     std::fs::remove_dir_all(staging).map_err(|e| Error::io(staging, e))?;
     sync_dir(root);
     Ok(())
+}
+
+/// Whether the process that made staging directory `name` (`PREFIX-pid-…`)
+/// is gone (so what it left may be cleaned up).
+fn is_dead(name: &str, prefix: &str) -> bool {
+    let pid: Option<u32> = name
+        .strip_prefix(prefix)
+        .and_then(|r| r.trim_start_matches('-').split('-').next())
+        .and_then(|p| p.parse().ok());
+    pid.is_some_and(|p| p != std::process::id() && !Path::new(&format!("/proc/{p}")).exists())
+}
+
+/// Removes staging a killed writer of a new root left beside it.
+fn discard_dead(parent: &Path, prefix: &str) {
+    let Ok(rd) = std::fs::read_dir(parent) else {
+        return;
+    };
+    for e in rd.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        if name.starts_with(prefix) && e.path().is_dir() && is_dead(&name, prefix) {
+            let _ = std::fs::remove_dir_all(e.path());
+        }
+    }
 }
 
 /// Finishes (journal present) or discards (absent) what an earlier, killed

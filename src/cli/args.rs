@@ -21,10 +21,14 @@ pub const MAX_CORE_SHIFTS: usize = 16;
 pub const LENSES_MAX: usize = 4096;
 
 /// Largest frame any command builds, in samples (width · height · channels):
-/// 32 Mi samples, e.g. 4096 × 2730 RGB or 5792 × 5792 mono. Commands hold a
-/// few frames plus `f64` ground truth at once — measured at most ~24 bytes per
-/// sample (docs/notes/harden.md) — so this keeps a run under ~1 GiB.
+/// 32 Mi samples, e.g. 4096 × 2730 RGB or 5792 × 5792 mono.
 pub const MAX_FRAME_SAMPLES: u64 = 1 << 25;
+
+/// Scenes also keep `f64` ground truth and a mask per layer: measured peak
+/// memory is about `samples · (15 + 11 · layers)` bytes (`simulate`; `render`
+/// less, docs/notes/harden.md), so a scene needs `samples · (2 + layers)` within
+/// this: at most ~1.5 GB for any layer count.
+pub const MAX_SCENE_WORK: u64 = 1 << 27;
 
 /// A shift argument: `A`, a list `A,B,C`, a range `A0..=A1` or `A0..A1`
 /// (exclusive end). At most `max` values, no duplicates, each within
@@ -151,6 +155,26 @@ pub fn check_frame_budget(width: u64, height: u64, channels: u64, what: &str) ->
     }
 }
 
+/// [`check_frame_budget`], and the scene's ground truth of `layers` layers
+/// within [`MAX_SCENE_WORK`].
+pub fn check_scene_budget(
+    width: u64,
+    height: u64,
+    channels: u64,
+    layers: u64,
+    what: &str,
+) -> Result<()> {
+    check_frame_budget(width, height, channels, what)?;
+    let samples = width * height * channels; // bounded by the check above
+    let work = samples.saturating_mul(layers.saturating_add(2));
+    if work > MAX_SCENE_WORK {
+        return Err(Error::DoesNotFit(format!(
+            "{what}: {samples} samples with {layers} layer(s) need samples x (2 + layers) = {work} within the memory budget of {MAX_SCENE_WORK} (~1.5 GB): use fewer lenses or layers"
+        )));
+    }
+    Ok(())
+}
+
 /// Refuses a core frame wider or taller than the core's 12-bit counters
 /// before any plan is built: `m · n ≤ 4095`.
 pub fn check_core_frame(m: usize, lenses: (usize, usize), opt: &str) -> Result<()> {
@@ -266,6 +290,11 @@ mod tests {
             "{e}"
         );
         assert!(check_frame_budget(u64::MAX, 2, 3, "x").is_err());
+        assert!(check_scene_budget(4096, 2730, 3, 2, "x").is_ok());
+        let e = check_scene_budget(4096, 2730, 3, 3, "x")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("3 layer(s)") && e.contains("134217728"), "{e}");
         assert!(check_core_frame(6, (682, 120), "--lenses").is_ok());
         assert!(check_core_frame(6, (683, 120), "--lenses").is_err());
     }

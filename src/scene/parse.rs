@@ -210,10 +210,11 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         lenses: (ns as usize, nt as usize),
         channels,
     };
-    crate::cli::args::check_frame_budget(
+    crate::cli::args::check_scene_budget(
         camera.width() as u64,
         camera.height() as u64,
         channels as u64,
+        raw.layers.len() as u64,
         &format!("{name}: [camera]"),
     )?;
     let (w, h) = (camera.width() as i64, camera.height() as i64);
