@@ -145,6 +145,7 @@ fn simulate_linear_reference_runs_and_hardware_refuses() {
     let opt = Options {
         work: Path::new(env!("CARGO_TARGET_TMPDIR")).join("linear_cli_sim"),
         progress: false,
+        inject_fault: None,
     };
     let run_scene = |extra: &str| {
         let sc = parse_scene(&scene(extra), "t.toml", p).unwrap();
