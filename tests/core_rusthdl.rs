@@ -19,6 +19,7 @@ fn sweep_single_shift_cores() {
                     channels,
                     shifts: vec![a],
                     model: *model,
+                    interp: Default::default(),
                 };
                 let job = frames_job(&cfg, (m * 100 + mi * 10) as u32 + a.unsigned_abs() as u32);
                 run(Engine::RustHdl, &cfg, &job, &format!("m{m}_{mi}_{a}"));
@@ -39,6 +40,7 @@ fn sweep_multi_shift_cores() {
                     channels: 3,
                     shifts,
                     model: *model,
+                    interp: Default::default(),
                 };
                 let job = frames_job(&cfg, (m + mi + gi) as u32);
                 run(

@@ -25,6 +25,7 @@ fn sweep(engine: Engine, ms: &[usize]) {
                     channels,
                     shifts,
                     model,
+                    interp: Default::default(),
                 };
                 let job = frames_job(&cfg, (m * 7 + mi * 3 + gi) as u32);
                 run(engine, &cfg, &job, &format!("sweep_m{m}_{mi}_{gi}"));

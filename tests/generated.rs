@@ -146,6 +146,7 @@ fn cores_are_lint_clean_for_width() {
         channels: 1,
         shifts: vec![-3, 0, 5],
         model: refocus_hdl::reference::Model::Exact,
+        interp: Default::default(),
     };
     let dir = tmp("lint_exact_src");
     let p = dir.join("core.v");
@@ -222,6 +223,7 @@ fn testbench_detects_a_wrong_pixel() {
         channels: 3,
         shifts: vec![2],
         model: refocus_hdl::reference::Model::Lut { frac_bits: 4 },
+        interp: Default::default(),
     };
     let dir = tmp("tb_fail");
     let (v, t) = core_verilog(&cfg).unwrap();

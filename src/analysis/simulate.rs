@@ -322,6 +322,7 @@ pub fn simulate_scene(sc: &Scene, opt: &Options) -> Result<Report> {
         channels: cam.channels,
         shifts: shifts.clone(),
         model,
+        interp: Default::default(),
     };
     if has_refocus && !hw.is_empty() {
         if model == Model::Float {

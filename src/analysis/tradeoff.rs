@@ -99,6 +99,7 @@ impl Options {
             channels: self.channels,
             shifts: vec![self.shift],
             model,
+            interp: Default::default(),
         }
     }
     /// The reduced core rust-hdl simulates (and, with `quick`, every tool).

@@ -9,7 +9,7 @@ use crate::gen::testbench::{core_testbench, write_tb_data};
 use crate::hdl::atlys::{AtlysConfig, RefocusAtlys};
 use crate::hdl::core::{plan, CoreConfig};
 use crate::hdl::tmds::{tmds_header, TmdsEncoder};
-use crate::reference::{Model, ModelKind};
+use crate::reference::{Interp, Model, ModelKind};
 use crate::sim::tools::available;
 use crate::sim::yosys::{synth_xc6s, XC6SLX45};
 use rust_hdl::prelude::*;
@@ -52,6 +52,9 @@ pub struct Args {
     /// Fraction bits F of the lut model (0..=12).
     #[arg(long, default_value_t = 4)]
     pub frac_bits: u32,
+    /// Upsampling between lenses: nearest (the paper's) or linear (SPEC §9).
+    #[arg(long, default_value = "nearest")]
+    pub interp: Interp,
     /// Board top level to generate as well.
     #[arg(long, value_enum, default_value = "atlys")]
     pub board: Board,
@@ -101,6 +104,7 @@ impl Args {
             channels: self.channels,
             shifts: parse_shift_list(&self.shifts)?,
             model: Model::new(self.model, self.frac_bits),
+            interp: self.interp,
         };
         cfg.validate()?;
         Ok(cfg)
@@ -116,6 +120,12 @@ pub struct Generated {
 /// Every file `generate` writes for these arguments (nothing is written).
 pub fn generate_files(args: &Args) -> Result<Vec<Generated>> {
     let cfg = args.core_config()?;
+    if args.board == Board::Atlys && args.interp != Interp::Nearest {
+        return Err(Error::usage(format!(
+            "the Atlys top (refocus_atlys) does not support --interp {} yet: use --board none for the core alone",
+            args.interp
+        )));
+    }
     let regen = regenerate_command(&cfg);
     let (core, t) = core_verilog(&cfg)?;
     let mut files = vec![

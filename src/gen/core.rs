@@ -18,13 +18,14 @@ pub fn regenerate_command(cfg: &CoreConfig) -> String {
         other => format!("--model {}", other.kind()),
     };
     format!(
-        "refocus-hdl generate --m {} --lenses {},{} --channels {} --shifts={} {}",
+        "refocus-hdl generate --m {} --lenses {},{} --channels {} --shifts={} {} --interp {}",
         cfg.m,
         cfg.lenses.0,
         cfg.lenses.1,
         cfg.channels,
         shifts.join(","),
-        model
+        model,
+        cfg.interp
     )
 }
 
@@ -37,8 +38,8 @@ pub fn header(cfg: &CoreConfig, t: &CoreTiming) -> Vec<String> {
         format!("  {}", regenerate_command(cfg)),
         String::new(),
         format!(
-            "m = {}, lenses = {} x {}, input = output = {} x {} pixels, channels = {}, model = {}",
-            cfg.m, cfg.lenses.0, cfg.lenses.1, cfg.width(), cfg.height(), cfg.channels, cfg.model
+            "m = {}, lenses = {} x {}, input = output = {} x {} pixels, channels = {}, model = {}, interp = {}",
+            cfg.m, cfg.lenses.0, cfg.lenses.1, cfg.width(), cfg.height(), cfg.channels, cfg.model, cfg.interp
         ),
         format!(
             "shifts a' = [{}]{}",

@@ -115,6 +115,7 @@ pub fn core_config(cfg: &AtlysConfig) -> CoreConfig {
         channels: 3,
         shifts: cfg.shifts.clone(),
         model: cfg.model,
+        interp: Default::default(),
     }
 }
 

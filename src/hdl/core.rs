@@ -1,15 +1,17 @@
 //! `refocus_core`: the SPEC §4 streaming core — input registers, the shared
 //! horizontal and vertical control, and one [`Channel`] per colour channel.
 
-use super::channel::Channel;
+use super::channel::{Channel, LinChannel};
 use super::hfir::{HCtl, H_PIPE};
+use super::hlin::H_PIPE_LIN;
+use super::vlin::{lin_word_bits, V_PIPE_LIN};
 use super::lut_rom::WORD;
 use super::plan::{HPlan, VPlan};
 use super::resize::Resize;
 use super::vfir::{VCtl, V_PIPE};
 use crate::error::{Error, Result};
 use crate::reference::refocus::{M_MAX, M_MIN};
-use crate::reference::Model;
+use crate::reference::{Interp, Model};
 use rust_hdl::prelude::*;
 
 /// Generation-time parameters of a core.
@@ -23,6 +25,8 @@ pub struct CoreConfig {
     /// Shifts `a'` selectable at run time through `shift_sel` (one: no `shift_sel`).
     pub shifts: Vec<i64>,
     pub model: Model,
+    /// Upsampling between lenses: nearest (SPEC §2, the paper's) or linear (§9).
+    pub interp: Interp,
 }
 
 impl CoreConfig {
@@ -34,6 +38,7 @@ impl CoreConfig {
             channels: 3,
             shifts: vec![4],
             model: Model::Lut { frac_bits: 4 },
+            interp: Interp::Nearest,
         }
     }
     pub fn width(&self) -> usize {
@@ -80,6 +85,13 @@ impl CoreConfig {
             }
             _ => {}
         }
+        if self.interp == Interp::Linear && self.model == Model::Exact && self.m > 11 {
+            return Err(Error::DoesNotFit(format!(
+                "exact linear keeps 16-bit row sums (510·m² ≤ 65535) and a 24-bit 4m⁴ sum: m = {} \
+                 exceeds 11 (use --model lut or a smaller m)",
+                self.m
+            )));
+        }
         Ok(())
     }
 }
@@ -117,8 +129,8 @@ impl CoreTiming {
 /// Plans and timing for a configuration, without building the hardware.
 pub fn plan(cfg: &CoreConfig) -> Result<(HPlan, VPlan, CoreTiming)> {
     cfg.validate()?;
-    let hp = HPlan::new(cfg.m, cfg.lenses.0, &cfg.shifts)?;
-    let vp = VPlan::new(cfg.m, cfg.lenses.1, cfg.width(), &cfg.shifts)?;
+    let hp = HPlan::with_interp(cfg.m, cfg.lenses.0, &cfg.shifts, cfg.interp)?;
+    let vp = VPlan::with_interp(cfg.m, cfg.lenses.1, cfg.width(), &cfg.shifts, cfg.interp)?;
     if cfg.width() + hp.dh > 4095 || cfg.height() + vp.dv > 4095 {
         return Err(Error::DoesNotFit(format!(
             "{} x {} plus the filter leads ({} columns, {} rows) exceeds the 12-bit counters",
@@ -147,9 +159,17 @@ pub fn plan(cfg: &CoreConfig) -> Result<(HPlan, VPlan, CoreTiming)> {
         dv: vp.dv,
         min_line_idle: hp.dh,
         min_frame_idle_lines: vp.dv,
-        pixel_latency: hp.dh + H_PIPE + V_PIPE,
+        pixel_latency: hp.dh + pipes(cfg).0 + pipes(cfg).1,
     };
     Ok((hp, vp, timing))
+}
+
+/// Pipeline lengths `(horizontal, vertical)` of the channels for `cfg.interp`.
+pub fn pipes(cfg: &CoreConfig) -> (usize, usize) {
+    match cfg.interp {
+        Interp::Nearest => (H_PIPE, V_PIPE),
+        Interp::Linear => (H_PIPE_LIN, V_PIPE_LIN),
+    }
 }
 
 /// RAMB16 blocks of the XC6SLX45 (SPEC §6).
@@ -157,13 +177,20 @@ pub const XC6SLX45_RAMB16: usize = 116;
 
 /// Block RAM the row banks take, in RAMB16 equivalents: each bank is packed in
 /// RAMB8BWER halves (1024 × 9 or 512 × 18), as Yosys and XST map them.
+/// Linear banks are two halves (even / odd slots) of half the words each.
 pub fn bram_estimate(vp: &VPlan, cfg: &CoreConfig) -> f64 {
-    let per_half = if matches!(cfg.model, Model::Exact) {
-        512
-    } else {
-        1024
+    let bits = match cfg.interp {
+        Interp::Nearest if matches!(cfg.model, Model::Exact) => 12,
+        Interp::Nearest => 8,
+        Interp::Linear => lin_word_bits(cfg.m, cfg.model),
     };
-    let halves: usize = vp.bank_words().iter().map(|w| w.div_ceil(per_half)).sum();
+    let per_half = if bits > 9 { 512 } else { 1024 };
+    let parts = if cfg.interp == Interp::Linear { 2 } else { 1 };
+    let halves: usize = vp
+        .bank_words()
+        .iter()
+        .map(|w| parts * (w / parts).div_ceil(per_half))
+        .sum();
     (halves * cfg.channels) as f64 / 2.0
 }
 
@@ -174,7 +201,7 @@ fn largest_fitting_shift(cfg: &CoreConfig) -> Option<i64> {
     let mut best = None;
     for mag in 0..=worst.abs() {
         let a = sign * mag;
-        let vp = VPlan::new(cfg.m, cfg.lenses.1, cfg.width(), &[a]).ok()?;
+        let vp = VPlan::with_interp(cfg.m, cfg.lenses.1, cfg.width(), &[a], cfg.interp).ok()?;
         if bram_estimate(&vp, cfg) <= XC6SLX45_RAMB16 as f64 {
             best = Some(a);
         }
@@ -201,12 +228,18 @@ pub struct RefocusCore<const DW: usize> {
     outw: Resize<WORD, DW>,
     hctl: HCtl,
     vctl: VCtl,
+    /// Nearest channels, or (linear) none and `lchan` instead.
     chan: Vec<Channel>,
+    lchan: Vec<LinChannel>,
     cat: Signal<Local, Bits<WORD>>,
     c_off: Vec<Constant<Bits<5>>>,
     c_last: Vec<Constant<Bit>>,
     c_zero: Constant<Bits<WORD>>,
     _nch: usize,
+    _nlin: usize,
+    /// 1 if `chan` (`lchan`) is not empty: its first channel starts the byte chain.
+    _nch1: usize,
+    _nlin1: usize,
     _timing: CoreTiming,
 }
 
@@ -215,6 +248,9 @@ impl<const DW: usize> RefocusCore<DW> {
         assert_eq!(DW, 8 * cfg.channels, "bus width must be 8 x channels");
         let (hp, vp, timing) = plan(cfg)?;
         let c = cfg.channels;
+        let lin = cfg.interp == Interp::Linear;
+        let (hpipe, vpipe) = pipes(cfg);
+        let (nch, nlin) = if lin { (0, c) } else { (c, 0) };
         Ok(RefocusCore {
             clock: Default::default(),
             reset: Default::default(),
@@ -230,10 +266,13 @@ impl<const DW: usize> RefocusCore<DW> {
             idata: Default::default(),
             inw: Default::default(),
             outw: Default::default(),
-            hctl: HCtl::new(&hp),
-            vctl: VCtl::new(&vp),
-            chan: (0..c)
+            hctl: HCtl::new(&hp, hpipe),
+            vctl: VCtl::new(&vp, vpipe),
+            chan: (0..nch)
                 .map(|_| Channel::new(&hp, &vp, cfg.model))
+                .collect::<Result<_>>()?,
+            lchan: (0..nlin)
+                .map(|_| LinChannel::new(&hp, &vp, cfg.model))
                 .collect::<Result<_>>()?,
             // Channel 0 (R) is the top byte of the bus.
             cat: Default::default(),
@@ -242,7 +281,10 @@ impl<const DW: usize> RefocusCore<DW> {
                 .collect(),
             c_last: (0..c).map(|i| Constant::new(i == c - 1)).collect(),
             c_zero: Constant::new(0.into()),
-            _nch: c,
+            _nch: nch,
+            _nlin: nlin,
+            _nch1: nch.min(1),
+            _nlin1: nlin.min(1),
             _timing: timing,
         })
     }
@@ -301,9 +343,45 @@ impl<const DW: usize> Logic for RefocusCore<DW> {
                 self.cat.next = self.chan[c].cat_out.val();
             }
         }
-        self.chan[0].cat_in.next = self.c_zero.val();
+        for c in 0..self._nlin {
+            self.lchan[c].clock.next = self.clock.val();
+            self.lchan[c].data_in.next = self
+                .idata
+                .q
+                .val()
+                .get_bits::<8>(self.c_off[c].val().index());
+            self.lchan[c].h_step.next = self.hctl.step.val();
+            self.lchan[c].h_first.next = self.hctl.first.val();
+            self.lchan[c].h_sel.next = self.hctl.sel.val();
+            self.lchan[c].h_u.next = self.hctl.u.val();
+            self.lchan[c].h_s.next = self.hctl.s.val();
+            self.lchan[c].v_step.next = self.vctl.step.val();
+            self.lchan[c].v_we.next = self.vctl.we.val();
+            self.lchan[c].v_kcol.next = self.vctl.kcol.val();
+            self.lchan[c].v_vrow.next = self.vctl.vrow.val();
+            self.lchan[c].v_row_done.next = self.vctl.row_done.val();
+            self.lchan[c].v_advance.next = self.vctl.advance.val();
+            self.lchan[c].v_nphase.next = self.vctl.nphase.val();
+            self.lchan[c].v_nlens.next = self.vctl.nlens.val();
+            self.lchan[c].v_phase.next = self.vctl.phase.val();
+            self.lchan[c].v_frame_start.next = self.vctl.frame_start.val();
+            self.lchan[c].v_frame_reset.next = self.vctl.frame_reset.val();
+            self.lchan[c].v_sel.next = self.vctl.sel.val();
+            if self.c_last[c].val() {
+                self.cat.next = self.lchan[c].cat_out.val();
+            }
+        }
+        for c in 0..self._nch1 {
+            self.chan[c].cat_in.next = self.c_zero.val();
+        }
         for c in 1..self._nch {
             self.chan[c].cat_in.next = self.chan[c - 1].cat_out.val();
+        }
+        for c in 0..self._nlin1 {
+            self.lchan[c].cat_in.next = self.c_zero.val();
+        }
+        for c in 1..self._nlin {
+            self.lchan[c].cat_in.next = self.lchan[c - 1].cat_out.val();
         }
         self.outw.din.next = self.cat.val();
         self.out_data.next = self.outw.dout.val();

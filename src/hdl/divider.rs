@@ -106,9 +106,117 @@ impl Logic for ExactDiv {
     }
 }
 
+/// `rdiv(T, d)` for `T ≤ tmax` with a wider reciprocal, for the linear
+/// `exact` model's `d = 4m⁴`: `q = ((T + ⌊d/2⌋)·R) >> k`, `R = ⌈2^k/d⌉`. With
+/// `e = R·d − 2^k`, `n·R/2^k = n/d + n·e/(d·2^k)`, so the floor is exact for
+/// every `n ≤ nmax` when `e·nmax < 2^k` (the fraction of `n/d` is at most
+/// `(d−1)/d`); [`WideDiv::new`] picks the least such `k`. Two pipeline stages,
+/// like [`ExactDiv`]; the product is one `24 × 25`-bit multiply.
+#[derive(LogicBlock)]
+pub struct WideDiv {
+    pub clock: Signal<In, Clock>,
+    pub sum: Signal<In, Bits<WORD>>,
+    pub quotient: Signal<Out, Bits<WORD>>,
+    _half: u64,
+    _r: u64,
+    _k: u32,
+    _prod: u64,
+    _out: u64,
+}
+
+impl WideDiv {
+    pub fn new(d: u64, tmax: u64) -> Result<Self> {
+        let half = d / 2;
+        let nmax = tmax + half;
+        if nmax >= 1 << WORD {
+            return Err(Error::DoesNotFit(format!(
+                "exact sums up to {tmax} do not fit the {WORD}-bit datapath (lower m)"
+            )));
+        }
+        for k in 0..=63u32 {
+            let r = (1u64 << k).div_ceil(d);
+            let e = r * d - (1u64 << k);
+            if (e as u128) * (nmax as u128) < (1u128 << k) {
+                if r >= 1 << 25 {
+                    break;
+                }
+                return Ok(WideDiv {
+                    clock: Default::default(),
+                    sum: Default::default(),
+                    quotient: Default::default(),
+                    _half: half,
+                    _r: r,
+                    _k: k,
+                    _prod: 0,
+                    _out: 0,
+                });
+            }
+        }
+        Err(Error::DoesNotFit(format!(
+            "no 25-bit reciprocal divides by {d} exactly up to {tmax}"
+        )))
+    }
+
+    /// The hardware's arithmetic, in software.
+    pub fn divide(&self, t: u64) -> u64 {
+        ((t + self._half) * self._r) >> self._k
+    }
+}
+
+impl Logic for WideDiv {
+    fn update(&mut self) {
+        if self.clock.pos_edge() {
+            let n = (self.sum.val().to_u64() + self._half) & ((1 << WORD) - 1);
+            self._out = (self._prod >> self._k) & ((1 << WORD) - 1);
+            self._prod = n * self._r;
+        }
+        self.quotient.next = self._out.into();
+    }
+    fn connect(&mut self) {
+        self.quotient.connect();
+    }
+    fn hdl(&self) -> Verilog {
+        let w = WORD;
+        let pw = w + 25;
+        Verilog::Custom(format!(
+            "\
+// rdiv(sum, d) = ((sum + {half}) * {r}) >> {k}, exact on the core's range.
+wire [{wm1}:0] n = sum + {w}'d{half};
+reg [{pm1}:0] prod;
+reg [{wm1}:0] q;
+wire [{pm1}:0] shifted = prod >> {k};
+always @(posedge clock) begin
+   prod <= {{25'd0, n}} * {pw}'d{r};
+   q <= shifted[{wm1}:0];
+end
+always @(*) quotient = q;
+",
+            half = self._half,
+            r = self._r,
+            k = self._k,
+            wm1 = w - 1,
+            pm1 = pw - 1,
+        ))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn wide_reciprocal_is_exact_for_linear_exact() {
+        for m in 2..=11u64 {
+            let d = 4 * m.pow(4);
+            let dv = WideDiv::new(d, 255 * d).unwrap();
+            // Proven by the bound; checked on every T for small m, sampled above.
+            let step = if m <= 6 { 1 } else { 7 };
+            for t in (0..=255 * d).step_by(step).chain([255 * d]) {
+                assert_eq!(dv.divide(t), rdiv(t, d), "m={m} t={t}");
+            }
+        }
+        assert!(WideDiv::new(4 * 12u64.pow(4), 255 * 4 * 12u64.pow(4)).is_err());
+    }
 
     #[test]
     fn reciprocal_exists_for_every_m() {

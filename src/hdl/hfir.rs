@@ -116,10 +116,12 @@ pub struct HCtl {
     c_one5: Constant<Bits<5>>,
     c_zero12: Constant<Bits<12>>,
     c_one12: Constant<Bits<12>>,
+    _pipe: usize,
 }
 
 impl HCtl {
-    pub fn new(plan: &HPlan) -> Self {
+    /// `pipe`: cycles from a step to the channels' output ([`H_PIPE`] for nearest).
+    pub fn new(plan: &HPlan, pipe: usize) -> Self {
         let w = plan.m * plan.lenses;
         HCtl {
             clock: Default::default(),
@@ -141,8 +143,8 @@ impl HCtl {
             ru: Default::default(),
             rs: Default::default(),
             rsel: Default::default(),
-            vpipe: (0..H_PIPE).map(|_| Default::default()).collect(),
-            spipe: (0..H_PIPE).map(|_| Default::default()).collect(),
+            vpipe: (0..pipe).map(|_| Default::default()).collect(),
+            spipe: (0..pipe).map(|_| Default::default()).collect(),
             in_step: Default::default(),
             c_w: Constant::new((w as u64).into()),
             c_dh: Constant::new((plan.dh as u64).into()),
@@ -152,6 +154,7 @@ impl HCtl {
             c_one5: Constant::new(1.into()),
             c_zero12: Constant::new(0.into()),
             c_one12: Constant::new(1.into()),
+            _pipe: pipe,
         }
     }
 }
@@ -160,7 +163,7 @@ impl Logic for HCtl {
     #[hdl_gen]
     fn update(&mut self) {
         dff_setup!(self, clock, armed, active, first_line, t, ru, rs, rsel);
-        for i in 0..H_PIPE {
+        for i in 0..self._pipe {
             self.vpipe[i].clock.next = self.clock.val();
             self.spipe[i].clock.next = self.clock.val();
             self.vpipe[i].d.next = false;
@@ -201,12 +204,15 @@ impl Logic for HCtl {
                 self.rs.d.next = self.c_zero12.val();
             }
         }
-        for i in 1..H_PIPE {
+        for i in 1..self._pipe {
             self.vpipe[i].d.next = self.vpipe[i - 1].q.val();
             self.spipe[i].d.next = self.spipe[i - 1].q.val();
         }
-        self.out_valid.next = self.vpipe[5].q.val();
-        self.out_sof.next = self.spipe[5].q.val();
+        // The last stage of the pipe (the loop leaves its last assignment).
+        for i in 0..self._pipe {
+            self.out_valid.next = self.vpipe[i].q.val();
+            self.out_sof.next = self.spipe[i].q.val();
+        }
         if self.reset.val() {
             self.armed.d.next = false;
             self.active.d.next = false;
@@ -214,7 +220,7 @@ impl Logic for HCtl {
             self.t.d.next = self.c_zero12.val();
             self.ru.d.next = self.c_zero5.val();
             self.rs.d.next = self.c_zero12.val();
-            for i in 0..H_PIPE {
+            for i in 0..self._pipe {
                 self.vpipe[i].d.next = false;
                 self.spipe[i].d.next = false;
             }

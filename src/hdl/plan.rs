@@ -16,7 +16,8 @@
 //! picks the clamped lens for `k = 0`.
 
 use crate::error::{Error, Result};
-use crate::reference::shift::{floor_div, src_index};
+use crate::reference::shift::floor_div;
+use crate::reference::Interp;
 
 /// Per-tap constants of one shift for a hold-register FIR stage.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -37,10 +38,34 @@ pub struct TapPlan {
 /// Sentinel for "never loads" (`lo > hi`).
 pub const NEVER: usize = 4095;
 
-fn tap_plans(m: usize, shift: i64, lenses: usize) -> Vec<TapPlan> {
-    (0..m)
-        .map(|i| {
-            let ia = i as i64 * shift;
+/// Lens offsets `d` of the sub-taps of one view: tap `t` of `m·len` reads lens
+/// `clamp(floor((k + i·a' + d_t)/m))` of view `i = t mod m`. Nearest: `[0]`
+/// (SPEC §2). Linear (SPEC §9): `j = floor(P/2m) = floor((k + i·a' − c)/m)`
+/// with `c = ⌊m/2⌋`, so the pair is `[−c, m − c]` (lenses `j`, `j + 1`).
+pub fn lens_offsets(m: usize, interp: Interp) -> Vec<i64> {
+    match interp {
+        Interp::Nearest => vec![0],
+        Interp::Linear => {
+            let c = (m / 2) as i64;
+            vec![-c, m as i64 - c]
+        }
+    }
+}
+
+/// Sensor column (or row) sub-tap `t` reads for output position `k`.
+pub fn sub_src(k: usize, t: usize, m: usize, shift: i64, lenses: usize, interp: Interp) -> usize {
+    let i = t % m;
+    let d = lens_offsets(m, interp)[t / m];
+    let lens = floor_div(k as i64 + i as i64 * shift + d, m as i64).clamp(0, lenses as i64 - 1);
+    (m - 1 - i) + m * lens as usize
+}
+
+fn tap_plans(m: usize, shift: i64, lenses: usize, interp: Interp) -> Vec<TapPlan> {
+    let offs = lens_offsets(m, interp);
+    (0..m * offs.len())
+        .map(|t| {
+            let (i, d) = (t % m, offs[t / m]);
+            let ia = i as i64 * shift + d;
             let phase = (-ia).rem_euclid(m as i64) as usize;
             let lens_offset = floor_div(phase as i64 + ia, m as i64);
             let lo = (1 - lens_offset).max(0);
@@ -56,7 +81,7 @@ fn tap_plans(m: usize, shift: i64, lenses: usize) -> Vec<TapPlan> {
                 hi,
                 lens_offset,
                 lead_event: (m as i64 - 1 - i as i64) + ia,
-                src0: src_index(0, i, m, shift, lenses),
+                src0: sub_src(0, t, m, shift, lenses, interp),
             }
         })
         .collect()
@@ -66,6 +91,7 @@ fn tap_plans(m: usize, shift: i64, lenses: usize) -> Vec<TapPlan> {
 #[derive(Clone, Debug)]
 pub struct HPlan {
     pub m: usize,
+    pub interp: Interp,
     pub lenses: usize,
     pub shifts: Vec<i64>,
     /// Steps from an input column to the output column of the same index.
@@ -82,7 +108,16 @@ pub struct HPlan {
 
 impl HPlan {
     pub fn new(m: usize, lenses: usize, shifts: &[i64]) -> Result<Self> {
-        let taps: Vec<Vec<TapPlan>> = shifts.iter().map(|&a| tap_plans(m, a, lenses)).collect();
+        Self::with_interp(m, lenses, shifts, Interp::Nearest)
+    }
+
+    /// The plan of `m` taps (nearest) or `2m` sub-taps (linear: tap `t` reads
+    /// lens `j` for `t < m`, lens `j + 1` of view `t − m` otherwise).
+    pub fn with_interp(m: usize, lenses: usize, shifts: &[i64], interp: Interp) -> Result<Self> {
+        let taps: Vec<Vec<TapPlan>> = shifts
+            .iter()
+            .map(|&a| tap_plans(m, a, lenses, interp))
+            .collect();
         // The hold register loads one step before its output needs it, from the
         // registered delay line, so every lead needs one more step.
         let mut lead = 0i64;
@@ -126,6 +161,7 @@ impl HPlan {
         }
         Ok(HPlan {
             m,
+            interp,
             lenses,
             shifts: shifts.to_vec(),
             dh,
@@ -141,7 +177,7 @@ impl HPlan {
     pub fn simulate_sources(&self, shift_index: usize) -> Vec<Vec<usize>> {
         let (m, n) = (self.m, self.lenses);
         let w = m * n;
-        let mut hold = vec![usize::MAX; m];
+        let mut hold = vec![usize::MAX; self.taps[shift_index].len()];
         let mut out = Vec::with_capacity(w);
         // Step t shifts in column t; line[j] (registered) holds column t − 1 − j.
         for t in 0..w + self.dh {
@@ -176,6 +212,7 @@ pub const MAX_DELAY: usize = 1024;
 #[derive(Clone, Debug)]
 pub struct VPlan {
     pub m: usize,
+    pub interp: Interp,
     pub lenses: usize,
     pub width: usize,
     pub shifts: Vec<i64>,
@@ -189,13 +226,31 @@ pub struct VPlan {
 
 impl VPlan {
     pub fn new(m: usize, lenses: usize, width: usize, shifts: &[i64]) -> Result<Self> {
+        Self::with_interp(m, lenses, width, shifts, Interp::Nearest)
+    }
+
+    /// Banks stay one per view; with `linear` both sub-taps of view `g` read
+    /// its bank (lenses `j` and `j + 1`, adjacent slots), so the slot count is
+    /// made even and the bank is split into an even-slot and an odd-slot half:
+    /// two adjacent slots are never in the same half, one read port each.
+    pub fn with_interp(
+        m: usize,
+        lenses: usize,
+        width: usize,
+        shifts: &[i64],
+        interp: Interp,
+    ) -> Result<Self> {
         let h = m * lenses;
-        let taps: Vec<Vec<TapPlan>> = shifts.iter().map(|&a| tap_plans(m, a, lenses)).collect();
+        let taps: Vec<Vec<TapPlan>> = shifts
+            .iter()
+            .map(|&a| tap_plans(m, a, lenses, interp))
+            .collect();
+        let nt = taps[0].len();
         let mut lead = 0i64;
         for &a in shifts {
             for r in 0..h {
-                for g in 0..m {
-                    lead = lead.max(src_index(r, g, m, a, lenses) as i64 - r as i64);
+                for t in 0..nt {
+                    lead = lead.max(sub_src(r, t, m, a, lenses, interp) as i64 - r as i64);
                 }
             }
         }
@@ -206,8 +261,8 @@ impl VPlan {
         for &a in shifts {
             let mut last_use = vec![None::<usize>; h];
             for r in 0..h {
-                for g in 0..m {
-                    let s = src_index(r, g, m, a, lenses);
+                for t in 0..nt {
+                    let s = sub_src(r, t, m, a, lenses, interp);
                     last_use[s] = Some(last_use[s].map_or(r, |x: usize| x.max(r)));
                 }
             }
@@ -221,6 +276,11 @@ impl VPlan {
                 }
             }
         }
+        if interp == Interp::Linear {
+            for s in slots.iter_mut() {
+                *s = s.div_ceil(2).max(1) * 2;
+            }
+        }
         if slots.iter().any(|&s| s * width > MAX_BANK_WORDS) {
             return Err(Error::DoesNotFit(format!(
                 "a row bank would need {} words, more than the {MAX_BANK_WORDS} a 16-bit address reaches",
@@ -229,6 +289,7 @@ impl VPlan {
         }
         Ok(VPlan {
             m,
+            interp,
             lenses,
             width,
             shifts: shifts.to_vec(),
@@ -238,9 +299,9 @@ impl VPlan {
         })
     }
 
-    /// Slot of tap `g`'s lens at output row 0.
-    pub fn slot0(&self, shift_index: usize, g: usize) -> usize {
-        (self.taps[shift_index][g].src0 / self.m) % self.slots[g]
+    /// Slot of (sub-)tap `t`'s lens at output row 0 (its bank is `t mod m`).
+    pub fn slot0(&self, shift_index: usize, t: usize) -> usize {
+        (self.taps[shift_index][t].src0 / self.m) % self.slots[t % self.m]
     }
 
     /// Replays the bank schedule: for every output row and tap, the sensor row
@@ -254,7 +315,8 @@ impl VPlan {
         // bank[g][slot] = sensor row stored there.
         let mut bank: Vec<Vec<Option<usize>>> = self.slots.iter().map(|&s| vec![None; s]).collect();
         let mut wslot = vec![0usize; m];
-        let mut rslot: Vec<usize> = (0..m).map(|g| self.slot0(shift_index, g)).collect();
+        let nt = self.taps[shift_index].len();
+        let mut rslot: Vec<usize> = (0..nt).map(|t| self.slot0(shift_index, t)).collect();
         let mut out = Vec::with_capacity(h);
         for rho in 0..h + self.dv {
             // The input row `rho` is written during row time `rho` (a read of
@@ -269,17 +331,26 @@ impl VPlan {
                 let r = rho - self.dv;
                 if r > 0 {
                     let (u, s) = (r % m, r / m);
-                    for (g, tp) in self.taps[shift_index].iter().enumerate() {
+                    for (t, tp) in self.taps[shift_index].iter().enumerate() {
                         if u == tp.phase && s >= tp.lo && s <= tp.hi {
-                            rslot[g] = (rslot[g] + 1) % self.slots[g];
+                            rslot[t] = (rslot[t] + 1) % self.slots[t % m];
                         }
                     }
                 }
-                let mut rows = Vec::with_capacity(m);
-                for g in 0..m {
-                    match bank[g][rslot[g]] {
+                let mut rows = Vec::with_capacity(nt);
+                for t in 0..nt {
+                    match bank[t % m][rslot[t]] {
                         Some(row) => rows.push(row),
-                        None => return Err(format!("row {r} tap {g}: empty slot")),
+                        None => return Err(format!("row {r} tap {t}: empty slot")),
+                    }
+                }
+                // Linear: the two reads of a bank hit its two halves, or one slot.
+                if nt == 2 * m {
+                    for g in 0..m {
+                        let (a, b) = (rslot[g], rslot[g + m]);
+                        if a != b && a % 2 == b % 2 {
+                            return Err(format!("row {r} bank {g}: slots {a}, {b} in one half"));
+                        }
                     }
                 }
                 out.push(rows);
@@ -294,12 +365,35 @@ impl VPlan {
     }
 }
 
+/// Linear blend (SPEC §9): `e = 1` for even `m`, else 0, so every weight is
+/// `w = 2ρ + e` with `ρ` in `0..=m − e` (the products' table index).
+pub fn weight_parity(m: usize) -> usize {
+    usize::from(m % 2 == 0)
+}
+
+/// Table index `ρ` of lens `j + 1`'s weight `w` for output `k`, view `i`:
+/// `w = 2·((k + i·a' − ⌊m/2⌋) mod m) + e`; lens `j` has `2m − w`, index `m − e − ρ`.
+pub fn weight_index(k: usize, i: usize, m: usize, shift: i64) -> usize {
+    (k as i64 + i as i64 * shift - (m / 2) as i64).rem_euclid(m as i64) as usize
+}
+
+/// `ρ` of sub-tap `t` (lens `j` for `t < m`, lens `j + 1` otherwise).
+pub fn sub_weight_index(k: usize, t: usize, m: usize, shift: i64) -> usize {
+    let r = weight_index(k, t % m, m, shift);
+    if t < m {
+        m - weight_parity(m) - r
+    } else {
+        r
+    }
+}
+
 /// Largest bank a 16-bit address reaches.
 pub const MAX_BANK_WORDS: usize = 1 << 16;
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::reference::shift::src_index;
 
     #[test]
     fn horizontal_schedule_reproduces_src() {
@@ -348,6 +442,63 @@ mod tests {
                     for (r, taps) in got.iter().enumerate() {
                         for (g, &row) in taps.iter().enumerate() {
                             assert_eq!(row, src_index(r, g, m, a, n));
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// SPEC §9 written out: `(lens_j, lens_j+1, w)` for output `k`, view `i`.
+    fn spec9(k: usize, i: usize, m: usize, a: i64, n: usize) -> (usize, usize, usize) {
+        let p = 2 * (k as i64 + i as i64 * a) - (m as i64 - 1);
+        let j = p.div_euclid(2 * m as i64);
+        let w = (p - 2 * m as i64 * j) as usize;
+        let col = |l: i64| (m - 1 - i) + m * l.clamp(0, n as i64 - 1) as usize;
+        (col(j), col(j + 1), w)
+    }
+
+    #[test]
+    fn linear_sources_and_weights_follow_spec9() {
+        for m in 2..=16 {
+            for n in [1usize, 2, 5] {
+                for a in -3 * m as i64..=3 * m as i64 {
+                    for k in 0..m * n {
+                        for i in 0..m {
+                            let (c0, c1, w) = spec9(k, i, m, a, n);
+                            let l = Interp::Linear;
+                            assert_eq!(sub_src(k, i, m, a, n, l), c0, "m={m} a={a} k={k} i={i}");
+                            assert_eq!(sub_src(k, i + m, m, a, n, l), c1);
+                            let e = weight_parity(m);
+                            assert_eq!(2 * sub_weight_index(k, i + m, m, a) + e, w);
+                            assert_eq!(2 * sub_weight_index(k, i, m, a) + e, 2 * m - w);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn linear_schedules_reproduce_spec9() {
+        let l = Interp::Linear;
+        for m in 2..=9 {
+            for n in [1usize, 2, 3, 5, 8] {
+                let shifts: Vec<i64> = (-2 * m as i64..=2 * m as i64).collect();
+                let hp = HPlan::with_interp(m, n, &shifts, l).unwrap();
+                let vshared = VPlan::with_interp(m, n, 4, &shifts, l).unwrap();
+                for (si, &a) in shifts.iter().enumerate() {
+                    let vsingle = VPlan::with_interp(m, n, 4, &[a], l).unwrap();
+                    assert!(vsingle.slots.iter().all(|s| s % 2 == 0));
+                    let hs = hp.simulate_sources(si);
+                    let v1 = vsingle.simulate_sources(0).unwrap();
+                    let vs = vshared.simulate_sources(si).unwrap();
+                    for k in 0..m * n {
+                        for t in 0..2 * m {
+                            let want = sub_src(k, t, m, a, n, l);
+                            assert_eq!(hs[k][t], want, "h m={m} n={n} a={a} k={k} t={t}");
+                            assert_eq!(v1[k][t], want, "v m={m} n={n} a={a} r={k} t={t}");
+                            assert_eq!(vs[k][t], want);
                         }
                     }
                 }

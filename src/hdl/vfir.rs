@@ -49,6 +49,8 @@ pub struct VCtl {
     pub advance: Signal<Out, Bit>,
     pub nphase: Signal<Out, Bits<5>>,
     pub nlens: Signal<Out, Bits<12>>,
+    /// Phase (`r mod m`) of the output row being produced.
+    pub phase: Signal<Out, Bits<5>>,
     pub frame_start: Signal<Out, Bit>,
     pub frame_reset: Signal<Out, Bit>,
     pub sel: Signal<Out, Bits<4>>,
@@ -81,12 +83,14 @@ pub struct VCtl {
     c_zero16: Constant<Bits<16>>,
     c_one16: Constant<Bits<16>>,
     c_max16: Constant<Bits<16>>,
+    _pipe: usize,
 }
 
 impl VCtl {
-    pub fn new(plan: &VPlan) -> Self {
+    /// `pipe`: cycles from a step to the channels' output ([`V_PIPE`] for nearest).
+    pub fn new(plan: &VPlan, pipe_len: usize) -> Self {
         let h = plan.m * plan.lenses;
-        let pipe = || (0..V_PIPE).map(|_| DFF::default()).collect::<Vec<_>>();
+        let pipe = || (0..pipe_len).map(|_| DFF::default()).collect::<Vec<_>>();
         VCtl {
             clock: Default::default(),
             reset: Default::default(),
@@ -101,6 +105,7 @@ impl VCtl {
             advance: Default::default(),
             nphase: Default::default(),
             nlens: Default::default(),
+            phase: Default::default(),
             frame_start: Default::default(),
             frame_reset: Default::default(),
             sel: Default::default(),
@@ -133,6 +138,7 @@ impl VCtl {
             c_zero16: Constant::new(0.into()),
             c_one16: Constant::new(1.into()),
             c_max16: Constant::new(0xFFFF.into()),
+            _pipe: pipe_len,
         }
     }
 }
@@ -144,11 +150,11 @@ impl Logic for VCtl {
             self, clock, armed, flushing, fl_active, rkcol, rho, rvrow, rphase, rlens, cyc, period,
             rsel
         );
-        for i in 0..V_PIPE {
+        for i in 0..self._pipe {
             self.vpipe[i].clock.next = self.clock.val();
             self.spipe[i].clock.next = self.clock.val();
         }
-        for i in 1..V_PIPE {
+        for i in 1..self._pipe {
             self.vpipe[i].d.next = self.vpipe[i - 1].q.val();
             self.spipe[i].d.next = self.spipe[i - 1].q.val();
         }
@@ -165,6 +171,7 @@ impl Logic for VCtl {
         self.we.next = self.in_step.val();
         self.kcol.next = self.rkcol.q.val();
         self.vrow.next = self.rvrow.q.val();
+        self.phase.next = self.rphase.q.val();
         self.sel.next = self.rsel.q.val();
         self.row_done.next = self.step.val() & (self.rkcol.q.val() == self.c_w1.val());
         self.advance.next = self.row_done.val() & (self.rho.q.val() >= self.c_dv.val());
@@ -228,7 +235,7 @@ impl Logic for VCtl {
         }
         if self.reset.val() {
             self.frame_reset.next = true;
-            for i in 0..V_PIPE {
+            for i in 0..self._pipe {
                 self.vpipe[i].d.next = false;
                 self.spipe[i].d.next = false;
             }
@@ -243,8 +250,11 @@ impl Logic for VCtl {
             self.rphase.d.next = self.c_zero5.val();
             self.rlens.d.next = self.c_zero12.val();
         }
-        self.out_valid.next = self.vpipe[7].q.val();
-        self.out_sof.next = self.spipe[7].q.val();
+        // The last stage of the pipe (the loop leaves its last assignment).
+        for i in 0..self._pipe {
+            self.out_valid.next = self.vpipe[i].q.val();
+            self.out_sof.next = self.spipe[i].q.val();
+        }
     }
 }
 

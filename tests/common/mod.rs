@@ -181,6 +181,7 @@ pub fn special_configs() -> Vec<(&'static str, CoreConfig)> {
         channels,
         shifts,
         model,
+        interp: Default::default(),
     };
     vec![
         (

@@ -1,0 +1,524 @@
+//! Vertical FIR with linear interpolation (SPEC §9), one colour channel.
+//!
+//! View `g`'s two sub-taps read lens `j` and lens `j + 1` of the same view,
+//! i.e. two adjacent slots of one row bank, in the same cycle. A block RAM has
+//! one read port left beside the write port, so instead of duplicating every
+//! bank, each bank is split by slot parity: even slots in one half, odd slots
+//! in the other (the plan makes the slot count even). Adjacent slots are always
+//! in different halves, and when both sub-taps are clamped to the same edge lens
+//! they read the same word; so each half serves one read per cycle and the
+//! storage is the same as nearest's (plus at most one row per bank).
+//!
+//! The weights depend on the output row's phase only, so they are fixed for a
+//! whole row: each sub-tap's product is `L_ρ[x]` from one ROM of the `np`
+//! tables addressed by `{ρ, x}` (`lut`), or `(2ρ + e)·x` through a multiplier
+//! (`exact`). Blocks: [`VLinTap`] (one view: bank halves, row trackers, the
+//! pair of products), [`VLinChan`] (the views, the tree, the rounding).
+
+use super::adder_tree::AdderTree;
+use super::divider::WideDiv;
+use super::hfir::{stage_rounding, TREE};
+use super::hlin::weight_table;
+use super::lut_rom::WORD;
+use super::plan::{weight_parity, VPlan};
+use super::resize::{Mul16, Resize};
+use super::row_ram::RowRam;
+use crate::error::Result;
+use crate::reference::Model;
+use rust_hdl::prelude::*;
+
+/// Cycles from a step to the stage output: RAM read, products, pair, 4 tree levels, 2 rounding.
+pub const V_PIPE_LIN: usize = 9;
+
+/// Bits of a stored row word: the 8-bit `lut` stage output, or the exact
+/// horizontal sum `Σ w·x ≤ 510·m²`.
+pub fn lin_word_bits(m: usize, model: Model) -> usize {
+    match model {
+        Model::Exact => (u64::BITS - (510 * (m * m) as u64).leading_zeros()) as usize,
+        _ => 8,
+    }
+}
+
+/// The `{ρ, x}`-addressed ROM of every weight table of `m`.
+fn weight_rom(m: usize, model: Model) -> ROM<Bits<WORD>, 12> {
+    let e = weight_parity(m);
+    let mut map = std::collections::BTreeMap::new();
+    for r in 0..=m - e {
+        let t = weight_table(m, 2 * r + e, model);
+        for (x, &val) in t.iter().enumerate() {
+            map.insert(
+                Bits::<12>::from(((r << 8) | x) as u64),
+                Bits::<WORD>::from(val as u64),
+            );
+        }
+    }
+    ROM::new(map)
+}
+
+/// One view's bank (two halves), its write tracker, the read trackers of its
+/// two sub-taps and their products.
+#[derive(LogicBlock)]
+pub struct VLinTap {
+    pub clock: Signal<In, Clock>,
+    pub step: Signal<In, Bit>,
+    pub we: Signal<In, Bit>,
+    pub kcol: Signal<In, Bits<16>>,
+    pub vrow: Signal<In, Bits<5>>,
+    pub row_done: Signal<In, Bit>,
+    pub advance: Signal<In, Bit>,
+    pub nphase: Signal<In, Bits<5>>,
+    pub nlens: Signal<In, Bits<12>>,
+    pub phase: Signal<In, Bits<5>>,
+    pub frame_start: Signal<In, Bit>,
+    pub frame_reset: Signal<In, Bit>,
+    pub sel: Signal<In, Bits<4>>,
+    pub sel_in: Signal<In, Bits<4>>,
+    pub data_in: Signal<In, Bits<WORD>>,
+    /// `L_{2m−w}[x0] + L_w[x1]` of the column read two cycles before.
+    pub sum: Signal<Out, Bits<WORD>>,
+    wen: Signal<Local, Bit>,
+    wpar: DFF<Bit>,
+    whb: DFF<Bits<16>>,
+    rpar0: DFF<Bit>,
+    rhb0: DFF<Bits<16>>,
+    rpar1: DFF<Bit>,
+    rhb1: DFF<Bits<16>>,
+    ev0: Signal<Local, Bit>,
+    ev1: Signal<Local, Bit>,
+    rb_e: Signal<Local, Bits<16>>,
+    rb_o: Signal<Local, Bits<16>>,
+    bank_e: RowRam,
+    bank_o: RowRam,
+    wreg: DFF<Bits<WORD>>,
+    byp_e: DFF<Bit>,
+    byp_o: DFF<Bit>,
+    dpar0: DFF<Bit>,
+    dpar1: DFF<Bit>,
+    rw: Signal<Local, Bits<5>>,
+    rho1: Signal<Local, Bits<5>>,
+    rho0: Signal<Local, Bits<5>>,
+    drho0: DFF<Bits<5>>,
+    drho1: DFF<Bits<5>>,
+    word_e: Signal<Local, Bits<WORD>>,
+    word_o: Signal<Local, Bits<WORD>>,
+    x0: Signal<Local, Bits<WORD>>,
+    x1: Signal<Local, Bits<WORD>>,
+    a0: Resize<5, 12>,
+    a1: Resize<5, 12>,
+    xa0: Resize<8, 12>,
+    xa1: Resize<8, 12>,
+    rom0: ROM<Bits<WORD>, 12>,
+    rom1: ROM<Bits<WORD>, 12>,
+    w0: Resize<5, 16>,
+    w1: Resize<5, 16>,
+    mul0: Mul16,
+    mul1: Mul16,
+    p0: Resize<32, WORD>,
+    p1: Resize<32, WORD>,
+    prod0: DFF<Bits<WORD>>,
+    prod1: DFF<Bits<WORD>>,
+    rsum: DFF<Bits<WORD>>,
+    c_view: Constant<Bits<5>>,
+    c_w: Constant<Bits<16>>,
+    c_wrap: Constant<Bits<16>>,
+    c_m: Constant<Bits<5>>,
+    c_me: Constant<Bits<5>>,
+    c_e16: Constant<Bits<16>>,
+    c_one16: Constant<Bits<16>>,
+    c_8: Constant<Bits<4>>,
+    c_zero5: Constant<Bits<5>>,
+    c_zero16: Constant<Bits<16>>,
+    c_exact: Constant<Bit>,
+    c_sidx: Vec<Constant<Bits<4>>>,
+    c_roff: Vec<Constant<Bits<5>>>,
+    c_ph0: Vec<Constant<Bits<5>>>,
+    c_lo0: Vec<Constant<Bits<12>>>,
+    c_hi0: Vec<Constant<Bits<12>>>,
+    c_par0: Vec<Constant<Bit>>,
+    c_hb0: Vec<Constant<Bits<16>>>,
+    c_ph1: Vec<Constant<Bits<5>>>,
+    c_lo1: Vec<Constant<Bits<12>>>,
+    c_hi1: Vec<Constant<Bits<12>>>,
+    c_par1: Vec<Constant<Bit>>,
+    c_hb1: Vec<Constant<Bits<16>>>,
+    _nshift: usize,
+}
+
+impl VLinTap {
+    pub fn new(plan: &VPlan, g: usize, model: Model) -> Self {
+        let m = plan.m;
+        let n = plan.shifts.len();
+        let w = plan.width;
+        let half = plan.slots[g] / 2;
+        let bits = lin_word_bits(m, model);
+        let e = weight_parity(m);
+        let k5 = |v: usize| Constant::new(Bits::<5>::from(v as u64));
+        let k12 = |v: usize| Constant::new(Bits::<12>::from(v as u64));
+        let k16 = |v: usize| Constant::new(Bits::<16>::from(v as u64));
+        let tp = |q: usize, b: usize| &plan.taps[q][g + b * m];
+        let s0 = |q: usize, b: usize| plan.slot0(q, g + b * m);
+        VLinTap {
+            clock: Default::default(),
+            step: Default::default(),
+            we: Default::default(),
+            kcol: Default::default(),
+            vrow: Default::default(),
+            row_done: Default::default(),
+            advance: Default::default(),
+            nphase: Default::default(),
+            nlens: Default::default(),
+            phase: Default::default(),
+            frame_start: Default::default(),
+            frame_reset: Default::default(),
+            sel: Default::default(),
+            sel_in: Default::default(),
+            data_in: Default::default(),
+            sum: Default::default(),
+            wen: Default::default(),
+            wpar: Default::default(),
+            whb: Default::default(),
+            rpar0: Default::default(),
+            rhb0: Default::default(),
+            rpar1: Default::default(),
+            rhb1: Default::default(),
+            ev0: Default::default(),
+            ev1: Default::default(),
+            rb_e: Default::default(),
+            rb_o: Default::default(),
+            bank_e: RowRam::new(half * w, bits),
+            bank_o: RowRam::new(half * w, bits),
+            wreg: Default::default(),
+            byp_e: Default::default(),
+            byp_o: Default::default(),
+            dpar0: Default::default(),
+            dpar1: Default::default(),
+            rw: Default::default(),
+            rho1: Default::default(),
+            rho0: Default::default(),
+            drho0: Default::default(),
+            drho1: Default::default(),
+            word_e: Default::default(),
+            word_o: Default::default(),
+            x0: Default::default(),
+            x1: Default::default(),
+            a0: Default::default(),
+            a1: Default::default(),
+            xa0: Default::default(),
+            xa1: Default::default(),
+            rom0: weight_rom(m, model),
+            rom1: weight_rom(m, model),
+            w0: Default::default(),
+            w1: Default::default(),
+            mul0: Default::default(),
+            mul1: Default::default(),
+            p0: Default::default(),
+            p1: Default::default(),
+            prod0: Default::default(),
+            prod1: Default::default(),
+            rsum: Default::default(),
+            c_view: k5(m - 1 - g),
+            c_w: k16(w),
+            c_wrap: k16((half - 1) * w),
+            c_m: k5(m),
+            c_me: k5(m - e),
+            c_e16: k16(e),
+            c_one16: k16(1),
+            c_8: Constant::new(8.into()),
+            c_zero5: k5(0),
+            c_zero16: k16(0),
+            c_exact: Constant::new(matches!(model, Model::Exact)),
+            c_sidx: (0..n).map(|q| Constant::new((q as u64).into())).collect(),
+            c_roff: (0..n)
+                .map(|q| {
+                    k5((g as i64 * plan.shifts[q] - (m / 2) as i64).rem_euclid(m as i64) as usize)
+                })
+                .collect(),
+            c_ph0: (0..n).map(|q| k5(tp(q, 0).phase)).collect(),
+            c_lo0: (0..n).map(|q| k12(tp(q, 0).lo)).collect(),
+            c_hi0: (0..n).map(|q| k12(tp(q, 0).hi)).collect(),
+            c_par0: (0..n).map(|q| Constant::new(s0(q, 0) % 2 == 1)).collect(),
+            c_hb0: (0..n).map(|q| k16(s0(q, 0) / 2 * w)).collect(),
+            c_ph1: (0..n).map(|q| k5(tp(q, 1).phase)).collect(),
+            c_lo1: (0..n).map(|q| k12(tp(q, 1).lo)).collect(),
+            c_hi1: (0..n).map(|q| k12(tp(q, 1).hi)).collect(),
+            c_par1: (0..n).map(|q| Constant::new(s0(q, 1) % 2 == 1)).collect(),
+            c_hb1: (0..n).map(|q| k16(s0(q, 1) / 2 * w)).collect(),
+            _nshift: n,
+        }
+    }
+}
+
+impl Logic for VLinTap {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(
+            self, clock, wpar, whb, rpar0, rhb0, rpar1, rhb1, wreg, byp_e, byp_o, dpar0, dpar1,
+            drho0, drho1, prod0, prod1, rsum
+        );
+        self.bank_e.clock.next = self.clock.val();
+        self.bank_o.clock.next = self.clock.val();
+        // Write side: the view's rows go to alternate halves, in lens order.
+        self.wen.next = self.we.val() & (self.vrow.val() == self.c_view.val());
+        if self.wen.val() & self.row_done.val() {
+            if self.wpar.q.val() {
+                self.wpar.d.next = false;
+                if self.whb.q.val() == self.c_wrap.val() {
+                    self.whb.d.next = self.c_zero16.val();
+                } else {
+                    self.whb.d.next = self.whb.q.val() + self.c_w.val();
+                }
+            } else {
+                self.wpar.d.next = true;
+            }
+        }
+        if self.frame_reset.val() {
+            self.wpar.d.next = false;
+            self.whb.d.next = self.c_zero16.val();
+        }
+        // Read side: each sub-tap advances one slot at its phase events.
+        self.ev0.next = false;
+        self.ev1.next = false;
+        for q in 0..self._nshift {
+            if (self.sel.val() == self.c_sidx[q].val())
+                & self.advance.val()
+                & (self.nphase.val() == self.c_ph0[q].val())
+                & (self.nlens.val() >= self.c_lo0[q].val())
+                & (self.nlens.val() <= self.c_hi0[q].val())
+            {
+                self.ev0.next = true;
+            }
+            if (self.sel.val() == self.c_sidx[q].val())
+                & self.advance.val()
+                & (self.nphase.val() == self.c_ph1[q].val())
+                & (self.nlens.val() >= self.c_lo1[q].val())
+                & (self.nlens.val() <= self.c_hi1[q].val())
+            {
+                self.ev1.next = true;
+            }
+        }
+        if self.ev0.val() {
+            if self.rpar0.q.val() {
+                self.rpar0.d.next = false;
+                if self.rhb0.q.val() == self.c_wrap.val() {
+                    self.rhb0.d.next = self.c_zero16.val();
+                } else {
+                    self.rhb0.d.next = self.rhb0.q.val() + self.c_w.val();
+                }
+            } else {
+                self.rpar0.d.next = true;
+            }
+        }
+        if self.ev1.val() {
+            if self.rpar1.q.val() {
+                self.rpar1.d.next = false;
+                if self.rhb1.q.val() == self.c_wrap.val() {
+                    self.rhb1.d.next = self.c_zero16.val();
+                } else {
+                    self.rhb1.d.next = self.rhb1.q.val() + self.c_w.val();
+                }
+            } else {
+                self.rpar1.d.next = true;
+            }
+        }
+        for q in 0..self._nshift {
+            if self.frame_start.val() & (self.sel_in.val() == self.c_sidx[q].val()) {
+                self.rpar0.d.next = self.c_par0[q].val();
+                self.rhb0.d.next = self.c_hb0[q].val();
+                self.rpar1.d.next = self.c_par1[q].val();
+                self.rhb1.d.next = self.c_hb1[q].val();
+            }
+        }
+        // Each half is read for the sub-tap whose slot it holds.
+        self.rb_e.next = self.rhb1.q.val();
+        self.rb_o.next = self.rhb1.q.val();
+        if !self.rpar0.q.val() {
+            self.rb_e.next = self.rhb0.q.val();
+        } else {
+            self.rb_o.next = self.rhb0.q.val();
+        }
+        self.bank_e.write_enable.next = self.wen.val() & !self.wpar.q.val();
+        self.bank_o.write_enable.next = self.wen.val() & self.wpar.q.val();
+        self.bank_e.write_address.next = self.whb.q.val() + self.kcol.val();
+        self.bank_o.write_address.next = self.whb.q.val() + self.kcol.val();
+        self.bank_e.write_data.next = self.data_in.val();
+        self.bank_o.write_data.next = self.data_in.val();
+        self.bank_e.read_address.next = self.rb_e.val() + self.kcol.val();
+        self.bank_o.read_address.next = self.rb_o.val() + self.kcol.val();
+        // Reading the row being written: take the input word (one cycle late).
+        self.wreg.d.next = self.data_in.val();
+        self.byp_e.d.next = self.wen.val() & !self.wpar.q.val() & (self.rb_e.val() == self.whb.q.val());
+        self.byp_o.d.next = self.wen.val() & self.wpar.q.val() & (self.rb_o.val() == self.whb.q.val());
+        self.dpar0.d.next = self.rpar0.q.val();
+        self.dpar1.d.next = self.rpar1.q.val();
+        // This row's weight indices: ρ1 = (phase + roff) mod m, ρ0 = m − e − ρ1.
+        self.rw.next = self.phase.val();
+        for q in 0..self._nshift {
+            if self.sel.val() == self.c_sidx[q].val() {
+                self.rw.next = self.phase.val() + self.c_roff[q].val();
+            }
+        }
+        self.rho1.next = self.rw.val();
+        if self.rw.val() >= self.c_m.val() {
+            self.rho1.next = self.rw.val() - self.c_m.val();
+        }
+        self.rho0.next = self.c_me.val() - self.rho1.val();
+        self.drho0.d.next = self.rho0.val();
+        self.drho1.d.next = self.rho1.val();
+        // One cycle later: the two words and their products.
+        self.word_e.next = self.bank_e.read_data.val();
+        if self.byp_e.q.val() {
+            self.word_e.next = self.wreg.q.val();
+        }
+        self.word_o.next = self.bank_o.read_data.val();
+        if self.byp_o.q.val() {
+            self.word_o.next = self.wreg.q.val();
+        }
+        self.x0.next = self.word_e.val();
+        if self.dpar0.q.val() {
+            self.x0.next = self.word_o.val();
+        }
+        self.x1.next = self.word_e.val();
+        if self.dpar1.q.val() {
+            self.x1.next = self.word_o.val();
+        }
+        self.a0.din.next = self.drho0.q.val();
+        self.a1.din.next = self.drho1.q.val();
+        self.xa0.din.next = self.x0.val().get_bits::<8>(self.c_zero5.val().index());
+        self.xa1.din.next = self.x1.val().get_bits::<8>(self.c_zero5.val().index());
+        self.rom0.address.next = (self.a0.dout.val() << self.c_8.val()) | self.xa0.dout.val();
+        self.rom1.address.next = (self.a1.dout.val() << self.c_8.val()) | self.xa1.dout.val();
+        // exact: the weight 2ρ + e times the exact row sum.
+        self.w0.din.next = self.drho0.q.val();
+        self.w1.din.next = self.drho1.q.val();
+        self.mul0.a.next = self.x0.val().get_bits::<16>(self.c_zero5.val().index());
+        self.mul1.a.next = self.x1.val().get_bits::<16>(self.c_zero5.val().index());
+        self.mul0.b.next = (self.w0.dout.val() << self.c_one16.val()) + self.c_e16.val();
+        self.mul1.b.next = (self.w1.dout.val() << self.c_one16.val()) + self.c_e16.val();
+        self.p0.din.next = self.mul0.p.val();
+        self.p1.din.next = self.mul1.p.val();
+        if self.c_exact.val() {
+            self.prod0.d.next = self.p0.dout.val();
+            self.prod1.d.next = self.p1.dout.val();
+        } else {
+            self.prod0.d.next = self.rom0.data.val();
+            self.prod1.d.next = self.rom1.data.val();
+        }
+        self.rsum.d.next = self.prod0.q.val() + self.prod1.q.val();
+        self.sum.next = self.rsum.q.val();
+    }
+}
+
+/// One channel of the linear vertical stage: `m` views, tree, final rounding.
+#[derive(LogicBlock)]
+pub struct VLinChan {
+    pub clock: Signal<In, Clock>,
+    pub step: Signal<In, Bit>,
+    pub we: Signal<In, Bit>,
+    pub kcol: Signal<In, Bits<16>>,
+    pub vrow: Signal<In, Bits<5>>,
+    pub row_done: Signal<In, Bit>,
+    pub advance: Signal<In, Bit>,
+    pub nphase: Signal<In, Bits<5>>,
+    pub nlens: Signal<In, Bits<12>>,
+    pub phase: Signal<In, Bits<5>>,
+    pub frame_start: Signal<In, Bit>,
+    pub frame_reset: Signal<In, Bit>,
+    pub sel: Signal<In, Bits<4>>,
+    pub sel_in: Signal<In, Bits<4>>,
+    pub data_in: Signal<In, Bits<WORD>>,
+    pub data_out: Signal<Out, Bits<WORD>>,
+    taps: Vec<VLinTap>,
+    tree: AdderTree,
+    rounded: Signal<Local, Bits<WORD>>,
+    lut1: DFF<Bits<WORD>>,
+    lut2: DFF<Bits<WORD>>,
+    div: WideDiv,
+    c_round: Constant<Bits<WORD>>,
+    c_fbits: Constant<Bits<WORD>>,
+    c_exact: Constant<Bit>,
+    c_255: Constant<Bits<WORD>>,
+    c_zero: Constant<Bits<WORD>>,
+    _m: usize,
+}
+
+impl VLinChan {
+    pub fn new(plan: &VPlan, model: Model) -> Result<Self> {
+        let (round, fbits, _) = stage_rounding(model);
+        let m = plan.m;
+        let d4 = 4 * (m as u64).pow(4);
+        Ok(VLinChan {
+            clock: Default::default(),
+            step: Default::default(),
+            we: Default::default(),
+            kcol: Default::default(),
+            vrow: Default::default(),
+            row_done: Default::default(),
+            advance: Default::default(),
+            nphase: Default::default(),
+            nlens: Default::default(),
+            phase: Default::default(),
+            frame_start: Default::default(),
+            frame_reset: Default::default(),
+            sel: Default::default(),
+            sel_in: Default::default(),
+            data_in: Default::default(),
+            data_out: Default::default(),
+            taps: (0..m).map(|g| VLinTap::new(plan, g, model)).collect(),
+            tree: AdderTree::default(),
+            rounded: Default::default(),
+            lut1: Default::default(),
+            lut2: Default::default(),
+            div: WideDiv::new(d4, 255 * d4)?,
+            c_round: Constant::new(round.into()),
+            c_fbits: Constant::new(fbits.into()),
+            c_exact: Constant::new(matches!(model, Model::Exact)),
+            c_255: Constant::new(255.into()),
+            c_zero: Constant::new(0.into()),
+            _m: m,
+        })
+    }
+}
+
+impl Logic for VLinChan {
+    #[hdl_gen]
+    fn update(&mut self) {
+        dff_setup!(self, clock, lut1, lut2);
+        self.div.clock.next = self.clock.val();
+        self.tree.clock.next = self.clock.val();
+        for g in 0..self._m {
+            self.taps[g].clock.next = self.clock.val();
+            self.taps[g].step.next = self.step.val();
+            self.taps[g].we.next = self.we.val();
+            self.taps[g].kcol.next = self.kcol.val();
+            self.taps[g].vrow.next = self.vrow.val();
+            self.taps[g].row_done.next = self.row_done.val();
+            self.taps[g].advance.next = self.advance.val();
+            self.taps[g].nphase.next = self.nphase.val();
+            self.taps[g].nlens.next = self.nlens.val();
+            self.taps[g].phase.next = self.phase.val();
+            self.taps[g].frame_start.next = self.frame_start.val();
+            self.taps[g].frame_reset.next = self.frame_reset.val();
+            self.taps[g].sel.next = self.sel.val();
+            self.taps[g].sel_in.next = self.sel_in.val();
+            self.taps[g].data_in.next = self.data_in.val();
+        }
+        for i in 0..TREE {
+            self.tree.x[i].next = self.c_zero.val();
+        }
+        for g in 0..self._m {
+            self.tree.x[g].next = self.taps[g].sum.val();
+        }
+        self.rounded.next = (self.tree.sum.val() + self.c_round.val()) >> self.c_fbits.val();
+        self.lut1.d.next = self.rounded.val();
+        if self.rounded.val() > self.c_255.val() {
+            self.lut1.d.next = self.c_255.val();
+        }
+        self.lut2.d.next = self.lut1.q.val();
+        self.div.sum.next = self.tree.sum.val();
+        if self.c_exact.val() {
+            self.data_out.next = self.div.quotient.val();
+        } else {
+            self.data_out.next = self.lut2.q.val();
+        }
+    }
+}
