@@ -4,6 +4,7 @@
 mod common;
 use common::*;
 use refocus_hdl::hdl::core::CoreConfig;
+use refocus_hdl::reference::{Interp, Model};
 use refocus_hdl::sim::engine::Engine;
 
 /// m ∈ 2..=8, every shift −2m..=2m (one single-shift core each), all models.
@@ -79,5 +80,27 @@ fn reset_in_mid_frame() {
 fn truncated_frame_recovers() {
     for (name, cfg) in special_configs().into_iter().take(3) {
         run(Engine::RustHdl, &cfg, &truncated_job(&cfg, 2), name);
+    }
+}
+
+fn lin(m: usize, lenses: (usize, usize), channels: usize, shifts: Vec<i64>, model: Model) -> CoreConfig {
+    CoreConfig {
+        m,
+        lenses,
+        channels,
+        shifts,
+        model,
+        interp: Interp::Linear,
+    }
+}
+
+#[test]
+fn linear_smoke() {
+    for (m, a, model) in [(3usize, 1i64, Model::Lut { frac_bits: 4 }), (4, -3, Model::Exact), (6, 4, Model::Lut { frac_bits: 4 })] {
+        let cfg = lin(m, small_lenses(m), 1, vec![a], model);
+        let job = common::linear_model::checked_linear_job(&cfg, 3);
+        let t = std::time::Instant::now();
+        run(Engine::RustHdl, &cfg, &job, &format!("lin_smoke_{m}_{a}"));
+        eprintln!("m={m} a={a} {:?}: {:?} for {} cycles", model, t.elapsed(), job.stim.len() + job.drain);
     }
 }

@@ -19,7 +19,7 @@
 use super::hfir::stage_rounding;
 use super::lut_rom::WORD;
 use super::plan::{weight_parity, HPlan, NEVER};
-use crate::reference::lut::rdiv;
+use crate::reference::linear::linear_lut_table;
 use crate::reference::Model;
 use rust_hdl::prelude::*;
 use std::fmt::Write;
@@ -32,14 +32,13 @@ pub const H_PIPE_LIN: usize = 8;
 pub fn weight_table(m: usize, w: usize, model: Model) -> [u32; 256] {
     let mut t = [0u32; 256];
     for (x, e) in t.iter_mut().enumerate() {
-        *e = match model {
-            Model::Lut { frac_bits } => {
-                rdiv(((x * w) as u64) << frac_bits, (2 * m * m) as u64) as u32
-            }
-            _ => (x * w) as u32,
-        };
+        *e = (x * w) as u32;
     }
-    t
+    match model {
+        // The reference's own table, so hardware and software share it.
+        Model::Lut { frac_bits } => linear_lut_table(m, w as u32, frac_bits),
+        _ => t,
+    }
 }
 
 /// Per-shift constants of one sub-tap.

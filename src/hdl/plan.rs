@@ -472,6 +472,9 @@ mod tests {
                             let e = weight_parity(m);
                             assert_eq!(2 * sub_weight_index(k, i + m, m, a) + e, w);
                             assert_eq!(2 * sub_weight_index(k, i, m, a) + e, 2 * m - w);
+                            // ... and the reference's own tap rule.
+                            let r = crate::reference::linear::linear_taps(k, i, m, a, n);
+                            assert_eq!(r, [(c0, (2 * m - w) as u32), (c1, w as u32)]);
                         }
                     }
                 }

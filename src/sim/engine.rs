@@ -8,7 +8,8 @@ use super::verilog_sim::{run_stream, Dut, Simulator};
 use crate::error::{Error, Result};
 use crate::gen::core::{core_verilog, CORE_TOP};
 use crate::hdl::core::{CoreConfig, RefocusCore};
-use crate::reference::{refocus, Frame};
+use crate::reference::linear::refocus_interp;
+use crate::reference::Frame;
 use rust_hdl::prelude::*;
 use std::path::Path;
 use std::str::FromStr;
@@ -80,7 +81,7 @@ impl Job {
         let expected = frames
             .iter()
             .zip(sels)
-            .map(|(f, &s)| refocus(f, cfg.m, cfg.shifts[s as usize], cfg.model))
+            .map(|(f, &s)| refocus_interp(f, cfg.m, cfg.shifts[s as usize], cfg.model, cfg.interp))
             .collect::<Result<Vec<_>>>()?;
         Ok(Job {
             stim: build(frames, sels, timing),
