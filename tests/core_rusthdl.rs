@@ -4,7 +4,8 @@
 mod common;
 use common::*;
 use refocus_hdl::hdl::core::CoreConfig;
-use refocus_hdl::reference::{Interp, Model};
+use common::linear_model::*;
+use refocus_hdl::reference::Model;
 use refocus_hdl::sim::engine::Engine;
 
 /// m ∈ 2..=8, every shift −2m..=2m (one single-shift core each), all models.
@@ -83,24 +84,47 @@ fn truncated_frame_recovers() {
     }
 }
 
-fn lin(m: usize, lenses: (usize, usize), channels: usize, shifts: Vec<i64>, model: Model) -> CoreConfig {
-    CoreConfig {
-        m,
-        lenses,
-        channels,
-        shifts,
-        model,
-        interp: Interp::Linear,
+/// Linear (SPEC §9) cores: m ∈ 2..=8, two shifts each sampled from −2m..=2m
+/// (one of each sign; seed printed, `REFOCUS_SEED` overrides), every model in
+/// turn, mono and RGB; each frame set holds random, all-255, impulse, checker
+/// and edge-lens frames back to back. Expected frames are the reference's,
+/// itself checked against the SPEC §9 brute force in `tests/common`.
+#[test]
+fn linear_sampled_single_shift_cores() {
+    let mut r = seeded("linear_sampled_single_shift_cores");
+    for m in 2..=8usize {
+        for (j, a) in sample_shifts(&mut r, m, 2).into_iter().enumerate() {
+            let model = MODELS[(m + j) % MODELS.len()];
+            let channels = if (m + j) % 2 == 0 { 3 } else { 1 };
+            let cfg = linear(m, small_lenses(m), channels, vec![a], model);
+            let job = checked_linear_job(&cfg, (m * 10 + j) as u32);
+            run(Engine::RustHdl, &cfg, &job, &format!("lin_m{m}_{a}"));
+        }
     }
 }
 
+/// Multi-shift linear cores switching `shift_sel` every frame.
 #[test]
-fn linear_smoke() {
-    for (m, a, model) in [(3usize, 1i64, Model::Lut { frac_bits: 4 }), (4, -3, Model::Exact), (6, 4, Model::Lut { frac_bits: 4 })] {
-        let cfg = lin(m, small_lenses(m), 1, vec![a], model);
-        let job = common::linear_model::checked_linear_job(&cfg, 3);
-        let t = std::time::Instant::now();
-        run(Engine::RustHdl, &cfg, &job, &format!("lin_smoke_{m}_{a}"));
-        eprintln!("m={m} a={a} {:?}: {:?} for {} cycles", model, t.elapsed(), job.stim.len() + job.drain);
+fn linear_multi_shift_cores() {
+    for (m, shifts, model, ch) in [
+        (4usize, vec![-8i64, -3, 0, 5, 8], Model::Lut { frac_bits: 4 }, 3usize),
+        (5, vec![-10, 1, 7], Model::Exact, 1),
+    ] {
+        let cfg = linear(m, small_lenses(m), ch, shifts, model);
+        let job = checked_linear_job(&cfg, m as u32);
+        run(Engine::RustHdl, &cfg, &job, &format!("lin_multi_m{m}"));
     }
+}
+
+/// Edge lenses (one lens row / column, shifts far past the sensor), a reset in
+/// mid-frame, irregular idle gaps and a cut frame, with linear cores.
+#[test]
+fn linear_special_cases() {
+    for (name, cfg) in linear_specials() {
+        run(Engine::RustHdl, &cfg, &checked_linear_job(&cfg, 6), name);
+    }
+    let cfg = linear(3, (4, 3), 3, vec![2, -4], Model::Lut { frac_bits: 4 });
+    run(Engine::RustHdl, &cfg, &reset_job(&cfg, 3), "lin_reset");
+    run(Engine::RustHdl, &cfg, &irregular_job(&cfg, 9), "lin_irregular");
+    run(Engine::RustHdl, &cfg, &truncated_job(&cfg, 2), "lin_truncated");
 }

@@ -7,6 +7,7 @@
 mod common;
 use common::*;
 use refocus_hdl::hdl::core::CoreConfig;
+use common::linear_model::*;
 use refocus_hdl::reference::Model;
 use refocus_hdl::sim::engine::Engine;
 
@@ -68,4 +69,34 @@ fn icarus_special_cases() {
 #[test]
 fn verilator_special_cases() {
     specials(Engine::Verilator);
+}
+
+/// Linear (SPEC §9) cores as exported Verilog: one multi-shift core per m
+/// (shifts sampled from −2m..=2m with both signs and the extremes, seed
+/// printed), the models in turn, mono and RGB; frames as in the rust-hdl tests.
+fn linear_sweep(engine: Engine, ms: &[usize], test: &str) {
+    let mut r = seeded(test);
+    for &m in ms {
+        let mut shifts = sample_shifts(&mut r, m, 3);
+        shifts.extend([-2 * m as i64, 2 * m as i64]);
+        let model = MODELS[m % MODELS.len()];
+        let channels = if m % 2 == 0 { 3 } else { 1 };
+        let cfg = linear(m, small_lenses(m), channels, shifts, model);
+        let job = checked_linear_job(&cfg, m as u32 + 40);
+        run(engine, &cfg, &job, &format!("lin_sweep_m{m}"));
+    }
+}
+
+#[test]
+fn verilator_linear_sweep() {
+    linear_sweep(Engine::Verilator, &[2, 5, 6, 7, 8], "verilator_linear_sweep");
+}
+
+#[test]
+fn icarus_linear_sweep_and_specials() {
+    linear_sweep(Engine::Icarus, &[3, 4], "icarus_linear_sweep");
+    let (name, cfg) = linear_specials().swap_remove(1);
+    run(Engine::Icarus, &cfg, &checked_linear_job(&cfg, 2), name);
+    let cfg = linear(3, (4, 3), 3, vec![2, -4], Model::Lut { frac_bits: 4 });
+    run(Engine::Icarus, &cfg, &reset_job(&cfg, 8), "lin_reset");
 }

@@ -5,7 +5,8 @@
 use super::core::CORE_TOP;
 use crate::error::{Error, Result};
 use crate::hdl::core::{CoreConfig, CoreTiming};
-use crate::reference::{refocus, Frame};
+use crate::reference::linear::refocus_interp;
+use crate::reference::Frame;
 use askama::Template;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -105,7 +106,7 @@ pub fn write_tb_data(cfg: &CoreConfig, dir: &Path) -> Result<()> {
     let frames = tb_frames(cfg);
     let golden = frames
         .iter()
-        .map(|f| refocus(f, cfg.m, cfg.shifts[0], cfg.model))
+        .map(|f| refocus_interp(f, cfg.m, cfg.shifts[0], cfg.model, cfg.interp))
         .collect::<Result<Vec<_>>>()?;
     for (name, fr) in [("input.hex", &frames), ("golden.hex", &golden)] {
         let p = dir.join(name);

@@ -3,7 +3,8 @@
 //! cores are checked against two models (this and `reference::linear`).
 #![allow(dead_code)]
 
-use refocus_hdl::reference::{Frame, Model};
+use refocus_hdl::hdl::core::CoreConfig;
+use refocus_hdl::reference::{Frame, Interp, Model};
 
 /// `[(index, weight); 2]` of output position `k`, view `i`: SPEC §9 verbatim.
 fn taps(k: usize, i: usize, m: usize, a: i64, n: usize) -> [(usize, u64); 2] {
@@ -105,4 +106,57 @@ pub fn checked_linear_job(
         );
     }
     job
+}
+
+/// A linear core configuration.
+pub fn linear(
+    m: usize,
+    lenses: (usize, usize),
+    channels: usize,
+    shifts: Vec<i64>,
+    model: Model,
+) -> CoreConfig {
+    CoreConfig {
+        m,
+        lenses,
+        channels,
+        shifts,
+        model,
+        interp: Interp::Linear,
+    }
+}
+
+/// The sweep's random source: seed from `REFOCUS_SEED` or fixed, printed.
+pub fn seeded(test: &str) -> super::Lfsr {
+    let seed = std::env::var("REFOCUS_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(20261213u32);
+    eprintln!("{test}: seed {seed} (REFOCUS_SEED to change)");
+    super::Lfsr::new(seed)
+}
+
+/// `n` shifts from −2m..=2m: alternately negative (−2m..=−1) and not (0..=2m).
+pub fn sample_shifts(r: &mut super::Lfsr, m: usize, n: usize) -> Vec<i64> {
+    let m2 = 2 * m as i64;
+    (0..n)
+        .map(|j| {
+            let v = (r.next() % (m2 as u32)) as i64;
+            if j % 2 == 0 {
+                -1 - v
+            } else {
+                v + (r.next() % 2) as i64
+            }
+        })
+        .collect()
+}
+
+/// Linear configurations at the edges (beside the sweeps).
+pub fn linear_specials() -> Vec<(&'static str, CoreConfig)> {
+    vec![
+        ("lin_one_lens_row", linear(4, (5, 1), 1, vec![3, -8], Model::Lut { frac_bits: 2 })),
+        ("lin_one_lens_column", linear(3, (1, 3), 3, vec![-6, 5], Model::Exact)),
+        ("lin_m7_far_shift", linear(7, (3, 2), 1, vec![14, -14], Model::Lut { frac_bits: 8 })),
+        ("lin_m2_exact", linear(2, (4, 3), 3, vec![-4, 0, 4], Model::Exact)),
+    ]
 }
