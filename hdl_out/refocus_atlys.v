@@ -1001,6 +1001,7 @@ module refocus_atlys__core(clock,reset,in_valid,in_sof,in_data,shift_sel,out_val
     wire  vctl__advance;
     wire  [4:0] vctl__nphase;
     wire  [11:0] vctl__nlens;
+    wire  [4:0] vctl__phase;
     wire  vctl__frame_start;
     wire  vctl__frame_reset;
     wire  [3:0] vctl__sel;
@@ -1122,6 +1123,7 @@ module refocus_atlys__core(clock,reset,in_valid,in_sof,in_data,shift_sel,out_val
         .advance(vctl__advance),
         .nphase(vctl__nphase),
         .nlens(vctl__nlens),
+        .phase(vctl__phase),
         .frame_start(vctl__frame_start),
         .frame_reset(vctl__frame_reset),
         .sel(vctl__sel),
@@ -6196,6 +6198,16 @@ module refocus_atlys__hctl(clock,reset,in_valid,in_sof,shift_sel,step,first,u,s,
         spipe__4__d = spipe__3__q;
         vpipe__5__d = vpipe__4__q;
         spipe__5__d = spipe__4__q;
+        out_valid = vpipe__0__q;
+        out_sof = spipe__0__q;
+        out_valid = vpipe__1__q;
+        out_sof = spipe__1__q;
+        out_valid = vpipe__2__q;
+        out_sof = spipe__2__q;
+        out_valid = vpipe__3__q;
+        out_sof = spipe__3__q;
+        out_valid = vpipe__4__q;
+        out_sof = spipe__4__q;
         out_valid = vpipe__5__q;
         out_sof = spipe__5__q;
         if (reset) begin
@@ -6268,7 +6280,7 @@ module refocus_atlys__inw(din,dout);
     always @(*) dout = din;
 endmodule // refocus_atlys__inw
 
-module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,advance,nphase,nlens,frame_start,frame_reset,sel,out_valid,out_sof);
+module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,advance,nphase,nlens,phase,frame_start,frame_reset,sel,out_valid,out_sof);
 
     // Module arguments
     input wire  clock;
@@ -6284,6 +6296,7 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,a
     output reg  advance;
     output reg  [4:0] nphase;
     output reg  [11:0] nlens;
+    output reg  [4:0] phase;
     output reg  frame_start;
     output reg  frame_reset;
     output reg  [3:0] sel;
@@ -6591,6 +6604,7 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,a
         we = in_step;
         kcol = rkcol__q;
         vrow = rvrow__q;
+        phase = rphase__q;
         sel = rsel__q;
         row_done = step & (rkcol__q == c_w1);
         advance = row_done & (rho__q >= c_dv);
@@ -6679,6 +6693,20 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,a
             rphase__d = c_zero5;
             rlens__d = c_zero12;
         end
+        out_valid = vpipe__0__q;
+        out_sof = spipe__0__q;
+        out_valid = vpipe__1__q;
+        out_sof = spipe__1__q;
+        out_valid = vpipe__2__q;
+        out_sof = spipe__2__q;
+        out_valid = vpipe__3__q;
+        out_sof = spipe__3__q;
+        out_valid = vpipe__4__q;
+        out_sof = spipe__4__q;
+        out_valid = vpipe__5__q;
+        out_sof = spipe__5__q;
+        out_valid = vpipe__6__q;
+        out_sof = spipe__6__q;
         out_valid = vpipe__7__q;
         out_sof = spipe__7__q;
     end

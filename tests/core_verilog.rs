@@ -8,6 +8,10 @@ mod common;
 use common::*;
 use refocus_hdl::hdl::core::CoreConfig;
 use common::linear_model::*;
+use refocus_hdl::gen::core::{core_verilog, regenerate_command, CORE_TOP};
+use refocus_hdl::gen::testbench::{core_testbench, tb_raster, write_tb_data};
+use refocus_hdl::sim::tools;
+use refocus_hdl::sim::yosys::{synth_xc6s, XC6SLX45};
 use refocus_hdl::reference::Model;
 use refocus_hdl::sim::engine::Engine;
 
@@ -99,4 +103,59 @@ fn icarus_linear_sweep_and_specials() {
     run(Engine::Icarus, &cfg, &checked_linear_job(&cfg, 2), name);
     let cfg = linear(3, (4, 3), 3, vec![2, -4], Model::Lut { frac_bits: 4 });
     run(Engine::Icarus, &cfg, &reset_job(&cfg, 8), "lin_reset");
+}
+
+/// The paper's configuration with `--interp linear` (1140 × 720 RGB, a' = 4,
+/// lut F = 4), two frames at real 720p timing through the generated testbench in
+/// Verilator: every pixel against the reference (golden.hex).
+#[test]
+fn verilator_linear_paper_720p_frames() {
+    if !refocus_hdl::sim::tools::require("verilator").unwrap() {
+        return;
+    }
+    let mut cfg = CoreConfig::paper();
+    cfg.interp = refocus_hdl::reference::Interp::Linear;
+    let dir = workdir("lin_720p");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (v, t) = core_verilog(&cfg).unwrap();
+    let tb = core_testbench(&cfg, &t, &regenerate_command(&cfg)).unwrap();
+    assert_eq!(tb_raster(&cfg, &t), (1650, 750), "the linear core must fit 720p timing");
+    std::fs::write(dir.join("core.v"), v).unwrap();
+    std::fs::write(dir.join("tb.v"), tb).unwrap();
+    write_tb_data(&cfg, &dir).unwrap();
+    let top = format!("{CORE_TOP}_tb");
+    tools::run(
+        std::process::Command::new("verilator")
+            .args(["--binary", "--timing", "-O1", "-Wno-fatal", "-Wno-lint", "-Wno-style"])
+            .args(["-j", "2", "--top-module", &top, "-Mdir", "obj", "tb.v", "core.v"]),
+        &dir,
+    )
+    .unwrap();
+    let log = tools::run(
+        std::process::Command::new(format!("./obj/V{top}"))
+            .args(["+input=input.hex", "+golden=golden.hex"]),
+        &dir,
+    )
+    .unwrap();
+    assert!(log.contains("PASS 2 frames, 1641600 pixels bit-exact"), "{log}");
+}
+
+/// Yosys `synth_xilinx -family xc6s` of the linear paper core (lut F = 4): it
+/// fits the XC6SLX45, has no latches or undriven nets, and no register-to-
+/// register path is deeper than 6 LUTs (74.25 MHz on the −3 part).
+#[test]
+fn linear_paper_core_synthesises_for_xc6slx45() {
+    if !refocus_hdl::sim::tools::require("yosys").unwrap() {
+        return;
+    }
+    let mut cfg = CoreConfig::paper();
+    cfg.interp = refocus_hdl::reference::Interp::Linear;
+    let (v, _) = core_verilog(&cfg).unwrap();
+    let r = synth_xc6s(&v, CORE_TOP, &workdir("lin_synth"), &[]).unwrap();
+    eprintln!("{}", r.summary(&XC6SLX45));
+    assert_eq!(r.latches, 0, "latches: {:?}", r.cells);
+    assert_eq!(r.undriven, 0);
+    assert!(r.does_not_fit(&XC6SLX45).is_none(), "{}", r.summary(&XC6SLX45));
+    assert!(r.lut_levels <= 6, "{} LUT levels: {:?}", r.lut_levels, r.deepest_path);
+    assert!(r.ramb16 + r.ramb8 > 0, "row banks must be block RAM");
 }
