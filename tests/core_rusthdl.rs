@@ -2,9 +2,9 @@
 //! reference, bit for bit, on small frames.
 
 mod common;
+use common::linear_model::*;
 use common::*;
 use refocus_hdl::hdl::core::CoreConfig;
-use common::linear_model::*;
 use refocus_hdl::reference::Model;
 use refocus_hdl::sim::engine::Engine;
 
@@ -107,7 +107,12 @@ fn linear_sampled_single_shift_cores() {
 #[test]
 fn linear_multi_shift_cores() {
     for (m, shifts, model, ch) in [
-        (4usize, vec![-8i64, -3, 0, 5, 8], Model::Lut { frac_bits: 4 }, 3usize),
+        (
+            4usize,
+            vec![-8i64, -3, 0, 5, 8],
+            Model::Lut { frac_bits: 4 },
+            3usize,
+        ),
         (5, vec![-10, 1, 7], Model::Exact, 1),
     ] {
         let cfg = linear(m, small_lenses(m), ch, shifts, model);
@@ -125,6 +130,16 @@ fn linear_special_cases() {
     }
     let cfg = linear(3, (4, 3), 3, vec![2, -4], Model::Lut { frac_bits: 4 });
     run(Engine::RustHdl, &cfg, &reset_job(&cfg, 3), "lin_reset");
-    run(Engine::RustHdl, &cfg, &irregular_job(&cfg, 9), "lin_irregular");
-    run(Engine::RustHdl, &cfg, &truncated_job(&cfg, 2), "lin_truncated");
+    run(
+        Engine::RustHdl,
+        &cfg,
+        &irregular_job(&cfg, 9),
+        "lin_irregular",
+    );
+    run(
+        Engine::RustHdl,
+        &cfg,
+        &truncated_job(&cfg, 2),
+        "lin_truncated",
+    );
 }

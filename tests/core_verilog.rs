@@ -5,15 +5,15 @@
 //! many shifts; the special cases run as their own cores.
 
 mod common;
-use common::*;
-use refocus_hdl::hdl::core::CoreConfig;
 use common::linear_model::*;
+use common::*;
 use refocus_hdl::gen::core::{core_verilog, regenerate_command, CORE_TOP};
 use refocus_hdl::gen::testbench::{core_testbench, tb_raster, write_tb_data};
-use refocus_hdl::sim::tools;
-use refocus_hdl::sim::yosys::{synth_xc6s, XC6SLX45};
+use refocus_hdl::hdl::core::CoreConfig;
 use refocus_hdl::reference::Model;
 use refocus_hdl::sim::engine::Engine;
+use refocus_hdl::sim::tools;
+use refocus_hdl::sim::yosys::{synth_xc6s, XC6SLX45};
 
 fn sweep(engine: Engine, ms: &[usize]) {
     for &m in ms {
@@ -93,7 +93,11 @@ fn linear_sweep(engine: Engine, ms: &[usize], test: &str) {
 
 #[test]
 fn verilator_linear_sweep() {
-    linear_sweep(Engine::Verilator, &[2, 5, 6, 7, 8], "verilator_linear_sweep");
+    linear_sweep(
+        Engine::Verilator,
+        &[2, 5, 6, 7, 8],
+        "verilator_linear_sweep",
+    );
 }
 
 #[test]
@@ -119,15 +123,35 @@ fn verilator_linear_paper_720p_frames() {
     std::fs::create_dir_all(&dir).unwrap();
     let (v, t) = core_verilog(&cfg).unwrap();
     let tb = core_testbench(&cfg, &t, &regenerate_command(&cfg)).unwrap();
-    assert_eq!(tb_raster(&cfg, &t), (1650, 750), "the linear core must fit 720p timing");
+    assert_eq!(
+        tb_raster(&cfg, &t),
+        (1650, 750),
+        "the linear core must fit 720p timing"
+    );
     std::fs::write(dir.join("core.v"), v).unwrap();
     std::fs::write(dir.join("tb.v"), tb).unwrap();
     write_tb_data(&cfg, &dir).unwrap();
     let top = format!("{CORE_TOP}_tb");
     tools::run(
         std::process::Command::new("verilator")
-            .args(["--binary", "--timing", "-O1", "-Wno-fatal", "-Wno-lint", "-Wno-style"])
-            .args(["-j", "2", "--top-module", &top, "-Mdir", "obj", "tb.v", "core.v"]),
+            .args([
+                "--binary",
+                "--timing",
+                "-O1",
+                "-Wno-fatal",
+                "-Wno-lint",
+                "-Wno-style",
+            ])
+            .args([
+                "-j",
+                "2",
+                "--top-module",
+                &top,
+                "-Mdir",
+                "obj",
+                "tb.v",
+                "core.v",
+            ]),
         &dir,
     )
     .unwrap();
@@ -137,7 +161,10 @@ fn verilator_linear_paper_720p_frames() {
         &dir,
     )
     .unwrap();
-    assert!(log.contains("PASS 2 frames, 1641600 pixels bit-exact"), "{log}");
+    assert!(
+        log.contains("PASS 2 frames, 1641600 pixels bit-exact"),
+        "{log}"
+    );
 }
 
 /// Yosys `synth_xilinx -family xc6s` of the linear paper core (lut F = 4): it
@@ -155,7 +182,16 @@ fn linear_paper_core_synthesises_for_xc6slx45() {
     eprintln!("{}", r.summary(&XC6SLX45));
     assert_eq!(r.latches, 0, "latches: {:?}", r.cells);
     assert_eq!(r.undriven, 0);
-    assert!(r.does_not_fit(&XC6SLX45).is_none(), "{}", r.summary(&XC6SLX45));
-    assert!(r.lut_levels <= 6, "{} LUT levels: {:?}", r.lut_levels, r.deepest_path);
+    assert!(
+        r.does_not_fit(&XC6SLX45).is_none(),
+        "{}",
+        r.summary(&XC6SLX45)
+    );
+    assert!(
+        r.lut_levels <= 6,
+        "{} LUT levels: {:?}",
+        r.lut_levels,
+        r.deepest_path
+    );
     assert!(r.ramb16 + r.ramb8 > 0, "row banks must be block RAM");
 }

@@ -4,10 +4,10 @@
 
 use super::hfir::HChan;
 use super::hlin::HLin;
-use super::vlin::VLinChan;
 use super::lut_rom::WORD;
 use super::plan::{HPlan, VPlan};
 use super::vfir::VChan;
+use super::vlin::VLinChan;
 use crate::error::Result;
 use crate::reference::Model;
 use rust_hdl::prelude::*;

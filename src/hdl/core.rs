@@ -4,11 +4,11 @@
 use super::channel::{Channel, LinChannel};
 use super::hfir::{HCtl, H_PIPE};
 use super::hlin::H_PIPE_LIN;
-use super::vlin::{lin_word_bits, V_PIPE_LIN};
 use super::lut_rom::WORD;
 use super::plan::{HPlan, VPlan};
 use super::resize::Resize;
 use super::vfir::{VCtl, V_PIPE};
+use super::vlin::{lin_word_bits, V_PIPE_LIN};
 use crate::error::{Error, Result};
 use crate::reference::refocus::{M_MAX, M_MIN};
 use crate::reference::{Interp, Model};

@@ -137,9 +137,7 @@ impl HLin {
             _m: m,
             _np: np,
             _depth: plan.depth,
-            _tables: (0..np)
-                .map(|r| weight_table(m, 2 * r + e, model))
-                .collect(),
+            _tables: (0..np).map(|r| weight_table(m, 2 * r + e, model)).collect(),
             _k: k,
             _round: stage_rounding(model),
             _st: st,
@@ -256,13 +254,19 @@ impl HLin {
                 v,
                 "wire [{}:0] pe{t} = {};",
                 ab - 1,
-                pick(&|q| format!("{ab}'d{}", k(q).pos_event), format!("{ab}'d{}", k(0).pos_event))
+                pick(
+                    &|q| format!("{ab}'d{}", k(q).pos_event),
+                    format!("{ab}'d{}", k(0).pos_event)
+                )
             );
             let _ = writeln!(
                 v,
                 "wire [{}:0] ps{t} = {};",
                 ab - 1,
-                pick(&|q| format!("{ab}'d{}", k(q).pos_start), format!("{ab}'d{}", k(0).pos_start))
+                pick(
+                    &|q| format!("{ab}'d{}", k(q).pos_start),
+                    format!("{ab}'d{}", k(0).pos_start)
+                )
             );
             let mut ld = Vec::new();
             for q in 0..nq {
@@ -282,7 +286,10 @@ impl HLin {
             let _ = writeln!(
                 v,
                 "wire [5:0] ro{t} = {};",
-                pick(&|q| format!("6'd{}", k(q).roff), format!("6'd{}", k(0).roff))
+                pick(
+                    &|q| format!("6'd{}", k(q).roff),
+                    format!("6'd{}", k(0).roff)
+                )
             );
             let _ = writeln!(v, "wire [5:0] rw{t} = {{1'b0, u}} + ro{t};");
             let _ = writeln!(
@@ -290,11 +297,7 @@ impl HLin {
                 "wire [5:0] rr{t} = (rw{t} >= 6'd{m}) ? rw{t} - 6'd{m} : rw{t};"
             );
             if t < m {
-                let _ = writeln!(
-                    v,
-                    "wire [5:0] rx{t} = 6'd{} - rr{t};",
-                    m - weight_parity(m)
-                );
+                let _ = writeln!(v, "wire [5:0] rx{t} = 6'd{} - rr{t};", m - weight_parity(m));
             } else {
                 let _ = writeln!(v, "wire [5:0] rx{t} = rr{t};");
             }
@@ -313,7 +316,11 @@ impl HLin {
         }
         let (round, fbits, sat) = self._round;
         let _ = writeln!(v, "reg [{}:0] outr;", w - 1);
-        let _ = writeln!(v, "wire [{}:0] rnd = (a4_0 + {w}'d{round}) >> {fbits};", w - 1);
+        let _ = writeln!(
+            v,
+            "wire [{}:0] rnd = (a4_0 + {w}'d{round}) >> {fbits};",
+            w - 1
+        );
         let _ = writeln!(v, "integer j;");
         let _ = writeln!(v, "always @(posedge clock) begin\n   if (step) begin");
         for p in 0..np {
@@ -359,10 +366,7 @@ impl HLin {
         }
         let _ = writeln!(v, "   a4_0 <= a3_0 + a3_1;");
         if sat {
-            let _ = writeln!(
-                v,
-                "   outr <= (rnd > {w}'d255) ? {w}'d255 : rnd;"
-            );
+            let _ = writeln!(v, "   outr <= (rnd > {w}'d255) ? {w}'d255 : rnd;");
         } else {
             let _ = writeln!(v, "   outr <= rnd;");
         }

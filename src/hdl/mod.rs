@@ -17,6 +17,6 @@ pub mod serializer;
 pub mod test_source;
 pub mod tmds;
 pub mod vfir;
-pub mod vlin;
 pub mod video_timing;
+pub mod vlin;
 pub mod xilinx;

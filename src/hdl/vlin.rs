@@ -346,8 +346,10 @@ impl Logic for VLinTap {
         self.bank_o.read_address.next = self.rb_o.val() + self.kcol.val();
         // Reading the row being written: take the input word (one cycle late).
         self.wreg.d.next = self.data_in.val();
-        self.byp_e.d.next = self.wen.val() & !self.wpar.q.val() & (self.rb_e.val() == self.whb.q.val());
-        self.byp_o.d.next = self.wen.val() & self.wpar.q.val() & (self.rb_o.val() == self.whb.q.val());
+        self.byp_e.d.next =
+            self.wen.val() & !self.wpar.q.val() & (self.rb_e.val() == self.whb.q.val());
+        self.byp_o.d.next =
+            self.wen.val() & self.wpar.q.val() & (self.rb_o.val() == self.whb.q.val());
         self.dpar0.d.next = self.rpar0.q.val();
         self.dpar1.d.next = self.rpar1.q.val();
         // This row's weight indices: ρ1 = (phase + roff) mod m, ρ0 = m − e − ρ1.

@@ -154,9 +154,21 @@ pub fn sample_shifts(r: &mut super::Lfsr, m: usize, n: usize) -> Vec<i64> {
 /// Linear configurations at the edges (beside the sweeps).
 pub fn linear_specials() -> Vec<(&'static str, CoreConfig)> {
     vec![
-        ("lin_one_lens_row", linear(4, (5, 1), 1, vec![3, -8], Model::Lut { frac_bits: 2 })),
-        ("lin_one_lens_column", linear(3, (1, 3), 3, vec![-6, 5], Model::Exact)),
-        ("lin_m7_far_shift", linear(7, (3, 2), 1, vec![14, -14], Model::Lut { frac_bits: 8 })),
-        ("lin_m2_exact", linear(2, (4, 3), 3, vec![-4, 0, 4], Model::Exact)),
+        (
+            "lin_one_lens_row",
+            linear(4, (5, 1), 1, vec![3, -8], Model::Lut { frac_bits: 2 }),
+        ),
+        (
+            "lin_one_lens_column",
+            linear(3, (1, 3), 3, vec![-6, 5], Model::Exact),
+        ),
+        (
+            "lin_m7_far_shift",
+            linear(7, (3, 2), 1, vec![14, -14], Model::Lut { frac_bits: 8 }),
+        ),
+        (
+            "lin_m2_exact",
+            linear(2, (4, 3), 3, vec![-4, 0, 4], Model::Exact),
+        ),
     ]
 }
