@@ -368,7 +368,7 @@ impl VPlan {
 /// Linear blend (SPEC §9): `e = 1` for even `m`, else 0, so every weight is
 /// `w = 2ρ + e` with `ρ` in `0..=m − e` (the products' table index).
 pub fn weight_parity(m: usize) -> usize {
-    usize::from(m % 2 == 0)
+    usize::from(m.is_multiple_of(2))
 }
 
 /// Table index `ρ` of lens `j + 1`'s weight `w` for output `k`, view `i`:
