@@ -215,7 +215,6 @@ impl HLin {
     fn verilog(&self) -> String {
         let (m, np, d) = (self._m, self._np, self._depth);
         let nq = self._k.len();
-        let ab = (usize::BITS - (d.max(2) - 1).leading_zeros()) as usize;
         let mut v = String::new();
         let w = WORD;
         let _ = writeln!(
@@ -224,7 +223,9 @@ impl HLin {
             2 * m
         );
         for p in 0..np {
-            let _ = writeln!(v, "reg [{}:0] ln{p} [0:{}];", w - 1, d - 1);
+            for j in 0..d {
+                let _ = writeln!(v, "reg [{}:0] ln{p}_{j};", w - 1);
+            }
             let _ = writeln!(v, "reg [{}:0] prod{p};", w - 1);
         }
         // The product ROMs (combinational, like rust-hdl's ROM).
@@ -250,24 +251,6 @@ impl HLin {
         };
         for t in 0..2 * m {
             let k = |q: usize| &self._k[q][t];
-            let _ = writeln!(
-                v,
-                "wire [{}:0] pe{t} = {};",
-                ab - 1,
-                pick(
-                    &|q| format!("{ab}'d{}", k(q).pos_event),
-                    format!("{ab}'d{}", k(0).pos_event)
-                )
-            );
-            let _ = writeln!(
-                v,
-                "wire [{}:0] ps{t} = {};",
-                ab - 1,
-                pick(
-                    &|q| format!("{ab}'d{}", k(q).pos_start),
-                    format!("{ab}'d{}", k(0).pos_start)
-                )
-            );
             let mut ld = Vec::new();
             for q in 0..nq {
                 if k(q).lo != NEVER {
@@ -321,22 +304,42 @@ impl HLin {
             "wire [{}:0] rnd = (a4_0 + {w}'d{round}) >> {fbits};",
             w - 1
         );
-        let _ = writeln!(v, "integer j;");
         let _ = writeln!(v, "always @(posedge clock) begin\n   if (step) begin");
         for p in 0..np {
-            let _ = writeln!(v, "      ln{p}[0] <= prod{p};");
-            if d > 1 {
-                let _ = writeln!(
-                    v,
-                    "      for (j = {}; j > 0; j = j - 1) ln{p}[j] <= ln{p}[j - 1];",
-                    d - 1
-                );
+            let _ = writeln!(v, "      ln{p}_0 <= prod{p};");
+            for j in 1..d {
+                let _ = writeln!(v, "      ln{p}_{j} <= ln{p}_{};", j - 1);
             }
         }
+        // Loads from the line positions of the selected shift (sel out of
+        // range: no event loads, line-start loads of shift 0, as nearest).
         for t in 0..2 * m {
+            let k = |q: usize| &self._k[q][t];
             for p in 0..np {
-                let _ = writeln!(v, "      if (ld{t}) hd{t}_{p} <= ln{p}[pe{t}];");
-                let _ = writeln!(v, "      if (first) hd{t}_{p} <= ln{p}[ps{t}];");
+                if nq == 1 {
+                    let _ = writeln!(v, "      if (ld{t}) hd{t}_{p} <= ln{p}_{};", k(0).pos_event);
+                    let _ = writeln!(v, "      if (first) hd{t}_{p} <= ln{p}_{};", k(0).pos_start);
+                } else {
+                    let _ = writeln!(v, "      if (ld{t}) case (sel)");
+                    for q in 0..nq {
+                        let _ =
+                            writeln!(v, "         4'd{q}: hd{t}_{p} <= ln{p}_{};", k(q).pos_event);
+                    }
+                    let _ = writeln!(
+                        v,
+                        "         default: hd{t}_{p} <= hd{t}_{p};\n      endcase"
+                    );
+                    let _ = writeln!(v, "      if (first) case (sel)");
+                    for q in 1..nq {
+                        let _ =
+                            writeln!(v, "         4'd{q}: hd{t}_{p} <= ln{p}_{};", k(q).pos_start);
+                    }
+                    let _ = writeln!(
+                        v,
+                        "         default: hd{t}_{p} <= ln{p}_{};\n      endcase",
+                        k(0).pos_start
+                    );
+                }
             }
             let _ = writeln!(v, "      rs{t} <= rx{t}[3:0];");
         }
