@@ -27,8 +27,9 @@ use crate::error::Result;
 use crate::reference::Model;
 use rust_hdl::prelude::*;
 
-/// Cycles from a step to the stage output: RAM read, products, pair, 4 tree levels, 2 rounding.
-pub const V_PIPE_LIN: usize = 9;
+/// Cycles from a step to the stage output: RAM read, pair of products, 4 tree
+/// levels, 2 rounding (the same as nearest's).
+pub const V_PIPE_LIN: usize = 8;
 
 /// Bits of a stored row word: the 8-bit `lut` stage output, or the exact
 /// horizontal sum `Σ w·x ≤ 510·m²`.
@@ -74,7 +75,8 @@ pub struct VLinTap {
     pub sel: Signal<In, Bits<4>>,
     pub sel_in: Signal<In, Bits<4>>,
     pub data_in: Signal<In, Bits<WORD>>,
-    /// `L_{2m−w}[x0] + L_w[x1]` of the column read two cycles before.
+    /// `L_{2m−w}[x0] + L_w[x1]` of the column read two cycles before (the
+    /// products are formed combinationally from the RAM word and summed).
     pub sum: Signal<Out, Bits<WORD>>,
     wen: Signal<Local, Bit>,
     wpar: DFF<Bit>,
@@ -115,8 +117,6 @@ pub struct VLinTap {
     mul1: Mul16,
     p0: Resize<32, WORD>,
     p1: Resize<32, WORD>,
-    prod0: DFF<Bits<WORD>>,
-    prod1: DFF<Bits<WORD>>,
     rsum: DFF<Bits<WORD>>,
     c_view: Constant<Bits<5>>,
     c_w: Constant<Bits<16>>,
@@ -213,8 +213,6 @@ impl VLinTap {
             mul1: Default::default(),
             p0: Default::default(),
             p1: Default::default(),
-            prod0: Default::default(),
-            prod1: Default::default(),
             rsum: Default::default(),
             c_view: k5(m - 1 - g),
             c_w: k16(w),
@@ -253,7 +251,7 @@ impl Logic for VLinTap {
     fn update(&mut self) {
         dff_setup!(
             self, clock, wpar, whb, rpar0, rhb0, rpar1, rhb1, wreg, byp_e, byp_o, dpar0, dpar1,
-            drho0, drho1, prod0, prod1, rsum
+            drho0, drho1, rsum
         );
         self.bank_e.clock.next = self.clock.val();
         self.bank_o.clock.next = self.clock.val();
@@ -398,14 +396,14 @@ impl Logic for VLinTap {
         self.mul1.b.next = (self.w1.dout.val() << self.c_one16.val()) + self.c_e16.val();
         self.p0.din.next = self.mul0.p.val();
         self.p1.din.next = self.mul1.p.val();
+        // The ROMs feed the adder, not a register: a registered ROM output
+        // would let Yosys map the 1.5 K-entry ROMs to block RAM (the banks'
+        // scarce resource); in LUTs the path is mux, ROM, add (≤ 6 levels).
         if self.c_exact.val() {
-            self.prod0.d.next = self.p0.dout.val();
-            self.prod1.d.next = self.p1.dout.val();
+            self.rsum.d.next = self.p0.dout.val() + self.p1.dout.val();
         } else {
-            self.prod0.d.next = self.rom0.data.val();
-            self.prod1.d.next = self.rom1.data.val();
+            self.rsum.d.next = self.rom0.data.val() + self.rom1.data.val();
         }
-        self.rsum.d.next = self.prod0.q.val() + self.prod1.q.val();
         self.sum.next = self.rsum.q.val();
     }
 }
