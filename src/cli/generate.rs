@@ -9,7 +9,7 @@ use crate::hdl::atlys::{AtlysConfig, RefocusAtlys};
 use crate::hdl::core::{plan, CoreConfig};
 use crate::hdl::tmds::{tmds_header, TmdsEncoder};
 use crate::outln;
-use crate::reference::{Model, ModelKind};
+use crate::reference::{Interp, Model, ModelKind};
 use crate::sim::tools::available;
 use crate::sim::yosys::{synth_xc6s, XC6SLX45};
 use rust_hdl::prelude::*;
@@ -52,6 +52,9 @@ pub struct Args {
     /// Fraction bits F of the lut model (0..=12, default 4; lut only).
     #[arg(long)]
     pub frac_bits: Option<u32>,
+    /// Upsampling between lenses: nearest (the paper's) or linear (SPEC §9).
+    #[arg(long, default_value = "nearest")]
+    pub interp: Interp,
     /// Board top level to generate as well.
     #[arg(long, value_enum, default_value = "atlys")]
     pub board: Board,
@@ -86,6 +89,7 @@ impl Args {
             channels: self.channels,
             shifts: parse_shift_list(&self.shifts)?,
             model: self.model()?,
+            interp: self.interp,
         };
         cfg.validate()?;
         Ok(cfg)
@@ -101,6 +105,12 @@ pub struct Generated {
 /// Every file `generate` writes for these arguments (nothing is written).
 pub fn generate_files(args: &Args) -> Result<Vec<Generated>> {
     let cfg = args.core_config()?;
+    if args.board == Board::Atlys && args.interp != Interp::Nearest {
+        return Err(Error::usage(format!(
+            "the Atlys top (refocus_atlys) does not support --interp {} yet: use --board none for the core alone",
+            args.interp
+        )));
+    }
     let regen = regenerate_command(&cfg);
     let (core, t) = core_verilog(&cfg)?;
     let mut files = vec![
