@@ -1,6 +1,7 @@
 //! The `refocus-hdl` command line: one file per subcommand.
 
 pub mod clocks;
+pub mod focal_stack;
 pub mod generate;
 pub mod refocus;
 pub mod render;

@@ -31,6 +31,13 @@ pub struct Args {
     /// Fraction bits F of the lut model's 1/m table (0..=12).
     #[arg(long, default_value_t = 4)]
     pub frac_bits: u32,
+    /// With a shift range: also write `all_in_focus.png`, `depth.png` (grey =
+    /// slice index, 0 = A0) and `depth_colour.png` (SPEC §11).
+    #[arg(long)]
+    pub all_in_focus: bool,
+    /// Focus-measure window radius r ((2r+1)² pixels) for --all-in-focus.
+    #[arg(long, default_value_t = reference::focus::DEFAULT_RADIUS)]
+    pub focus_radius: usize,
 }
 
 /// `A`, `A0..=A1` or `A0..A1` (exclusive end).
@@ -72,6 +79,10 @@ pub fn run(args: Args) -> Result<()> {
                 args.output.display()
             )));
         }
+    } else if args.all_in_focus {
+        return Err(Error::usage(
+            "--all-in-focus needs a shift range A0..=A1 (and -o a directory)",
+        ));
     } else {
         check_png_path(&args.output)?;
     }
@@ -93,6 +104,15 @@ pub fn run(args: Args) -> Result<()> {
             args.output.display()
         );
         return Ok(());
+    }
+    if args.all_in_focus {
+        let cfg = reference::stack::StackConfig {
+            shifts,
+            model,
+            interp: reference::Interp::Nearest,
+            radius: args.focus_radius,
+        };
+        return super::focal_stack::run(&frame, args.m, &cfg, &args.output);
     }
     std::fs::create_dir_all(&args.output).map_err(|e| Error::io(&args.output, e))?;
     for &a in &shifts {

@@ -2,12 +2,14 @@
 
 pub mod bound;
 pub mod clock_plan;
+pub mod focus;
 pub mod frame;
 pub mod interp;
 pub mod lut;
 pub mod model;
 pub mod refocus;
 pub mod shift;
+pub mod stack;
 pub mod test_source;
 pub mod tmds;
 pub mod video_timing;

@@ -1,0 +1,108 @@
+//! `refocus … --shift A0..=A1 --all-in-focus -o DIR` (SPEC §11): every slice,
+//! the all-in-focus composite and its depth map, written all or nothing.
+//!
+//! Everything goes into a temporary directory beside `DIR` and is renamed into
+//! place at the end, so an interrupted or failed run leaves `DIR` as it was. An
+//! existing `DIR` is replaced only when it holds nothing but a previous focal
+//! stack's files (so `-o .` cannot wipe a directory of other things).
+
+use super::render::shift_name;
+use crate::error::{Error, Result};
+use crate::imageio;
+use crate::reference::stack::{all_in_focus_with, depth_colour, StackConfig};
+use crate::reference::Frame;
+use std::path::{Path, PathBuf};
+
+/// Files a focal-stack directory holds besides `shift_*.png`.
+const STACK_FILES: [&str; 3] = ["all_in_focus.png", "depth.png", "depth_colour.png"];
+
+pub fn run(frame: &Frame, m: usize, cfg: &StackConfig, dir: &Path) -> Result<()> {
+    cfg.check()?;
+    check_replaceable(dir)?;
+    let tmp = beside(dir, "tmp");
+    let _ = std::fs::remove_dir_all(&tmp);
+    std::fs::create_dir_all(&tmp).map_err(|e| Error::io(&tmp, e))?;
+    let result = (|| {
+        let k = cfg.shifts.len();
+        let aif = all_in_focus_with(frame, m, cfg, |j, s| {
+            eprintln!("slice {}/{k}: a' = {}", j + 1, cfg.shifts[j]);
+            imageio::save_png(s, &tmp.join(format!("{}.png", shift_name(cfg.shifts[j]))))
+        })?;
+        imageio::save_png(&aif.image, &tmp.join(STACK_FILES[0]))?;
+        imageio::save_png(&aif.depth, &tmp.join(STACK_FILES[1]))?;
+        imageio::save_png(&depth_colour(&aif.depth, k), &tmp.join(STACK_FILES[2]))?;
+        replace_dir(&tmp, dir)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_dir_all(&tmp);
+    }
+    result?;
+    println!("depth index -> shift a' ({}, {}):", cfg.model, cfg.interp);
+    for (j, a) in cfg.shifts.iter().enumerate() {
+        println!("{j:4} {a:+}");
+    }
+    eprintln!(
+        "focal stack of {} shifts + all_in_focus.png, depth.png, depth_colour.png (window {}x{}) -> {}",
+        cfg.shifts.len(),
+        2 * cfg.radius + 1,
+        2 * cfg.radius + 1,
+        dir.display()
+    );
+    Ok(())
+}
+
+/// `.NAME.what-PID` in `dir`'s parent.
+fn beside(dir: &Path, what: &str) -> PathBuf {
+    let name = dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "stack".into());
+    let parent = dir.parent().filter(|p| !p.as_os_str().is_empty());
+    parent
+        .unwrap_or(Path::new("."))
+        .join(format!(".{name}.{what}-{}", std::process::id()))
+}
+
+fn is_stack_file(name: &str) -> bool {
+    STACK_FILES.contains(&name) || (name.starts_with("shift_") && name.ends_with(".png"))
+}
+
+/// Refuses, before any work, a `DIR` that holds anything but a focal stack.
+fn check_replaceable(dir: &Path) -> Result<()> {
+    if dir.file_name().is_none() {
+        return Err(Error::usage(format!(
+            "-o {}: name a directory for the focal stack (not . or /)",
+            dir.display()
+        )));
+    }
+    if !dir.exists() {
+        return Ok(());
+    }
+    let entries = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+    for e in entries {
+        let e = e.map_err(|e| Error::io(dir, e))?;
+        let name = e.file_name().to_string_lossy().into_owned();
+        if !is_stack_file(&name) || !e.path().is_file() {
+            return Err(Error::usage(format!(
+                "-o {}: exists and holds {name}, which is not a focal-stack file: choose a new or empty directory",
+                dir.display()
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Puts the finished `tmp` at `dir`, the old `dir` (if any) out of the way first.
+fn replace_dir(tmp: &Path, dir: &Path) -> Result<()> {
+    if !dir.exists() {
+        return std::fs::rename(tmp, dir).map_err(|e| Error::io(dir, e));
+    }
+    let old = beside(dir, "old");
+    let _ = std::fs::remove_dir_all(&old);
+    std::fs::rename(dir, &old).map_err(|e| Error::io(dir, e))?;
+    if let Err(e) = std::fs::rename(tmp, dir) {
+        let _ = std::fs::rename(&old, dir);
+        return Err(Error::io(dir, e));
+    }
+    std::fs::remove_dir_all(&old).map_err(|e| Error::io(&old, e))
+}

@@ -1,0 +1,327 @@
+//! Focal stack and all-in-focus (SPEC §11), integer and deterministic.
+//!
+//! For the shift list `a'_0 < … < a'_{K−1}`: every slice `I_j` is the reference
+//! refocus at `a'_j` (the stack's model and interpolation), `F_j` its focus measure
+//! ([`super::focus`]), and per pixel
+//!
+//! ```text
+//!   depth(x, y) = the smallest j with F_j(x, y) = max_i F_i(x, y)   (ties → lower index)
+//!   AIF(x, y)   = I_depth(x, y)(x, y)                                (all channels)
+//! ```
+//!
+//! The slices are visited in index order and a later slice replaces the choice only
+//! when its measure is strictly greater: that is the tie rule, and it is what a
+//! streaming hardware comparator does too. No slice is kept: each one is refocused
+//! into the same buffer, measured, and folded into the running choice, so the
+//! memory is a few frames whatever `K`. With `threads > 1` the list is cut into
+//! contiguous runs, one per thread, and the runs are merged in index order with
+//! the same strict comparison (so the result is identical).
+
+use super::focus::{Focus, MAX_RADIUS};
+use super::frame::Frame;
+use super::interp::Interp;
+use super::model::Model;
+use crate::error::{Error, Result};
+
+/// Most slices a depth map can index in 8 bits.
+pub const MAX_SLICES: usize = 256;
+
+/// What the stack computes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StackConfig {
+    /// The slices' shifts, in the order of their depth index.
+    pub shifts: Vec<i64>,
+    pub model: Model,
+    pub interp: Interp,
+    /// Focus window radius (`(2r+1)²` pixels).
+    pub radius: usize,
+}
+
+/// The all-in-focus composite and its depth map.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct AllInFocus {
+    /// One channel: the index of the chosen slice (0 = `shifts[0]`).
+    pub depth: Frame,
+    /// Every pixel from its chosen slice.
+    pub image: Frame,
+}
+
+impl StackConfig {
+    pub fn check(&self) -> Result<()> {
+        if self.shifts.is_empty() || self.shifts.len() > MAX_SLICES {
+            return Err(Error::usage(format!(
+                "a focal stack needs 1..={MAX_SLICES} shifts (an 8-bit depth index), got {}",
+                self.shifts.len()
+            )));
+        }
+        if self.radius > MAX_RADIUS {
+            return Err(Error::usage(format!(
+                "focus window radius {} is out of range 0..={MAX_RADIUS}",
+                self.radius
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// One slice: the reference refocus under the stack's model and interpolation.
+pub fn slice(frame: &Frame, m: usize, shift: i64, model: Model, interp: Interp) -> Result<Frame> {
+    match interp {
+        Interp::Nearest => super::refocus(frame, m, shift, model),
+        Interp::Linear => Err(Error::usage(
+            "the focal stack does not support --interp linear yet",
+        )),
+    }
+}
+
+/// The running per-pixel choice: best measure so far, its slice index, its pixel.
+struct Choice {
+    best: Vec<u32>,
+    depth: Vec<u8>,
+    image: Vec<u8>,
+    /// No slice offered yet (the first one is taken whatever its measure).
+    empty: bool,
+}
+
+impl Choice {
+    fn new(n: usize, c: usize) -> Self {
+        Choice {
+            best: vec![0; n],
+            depth: vec![0; n],
+            image: vec![0; n * c],
+            empty: true,
+        }
+    }
+
+    /// Folds slice `index` with measure `f` in: strictly greater wins.
+    fn offer(&mut self, index: u8, slice: &[u8], f: &[u32], c: usize) {
+        if self.empty {
+            self.best.copy_from_slice(f);
+            self.depth.fill(index);
+            self.image.copy_from_slice(slice);
+            self.empty = false;
+            return;
+        }
+        let it = self
+            .best
+            .iter_mut()
+            .zip(&mut self.depth)
+            .zip(f)
+            .zip(self.image.chunks_exact_mut(c).zip(slice.chunks_exact(c)));
+        for (((b, d), &fv), (o, s)) in it {
+            if fv > *b {
+                *b = fv;
+                *d = index;
+                o.copy_from_slice(s);
+            }
+        }
+    }
+
+    /// Merges a choice over later indices (ties keep `self`).
+    fn merge(&mut self, later: Choice, c: usize) {
+        if later.empty {
+            return;
+        }
+        if self.empty {
+            *self = later;
+            return;
+        }
+        let it = self
+            .best
+            .iter_mut()
+            .zip(&mut self.depth)
+            .zip(later.best.iter().zip(&later.depth))
+            .zip(
+                self.image
+                    .chunks_exact_mut(c)
+                    .zip(later.image.chunks_exact(c)),
+            );
+        for (((b, d), (&lb, &ld)), (o, s)) in it {
+            if lb > *b {
+                *b = lb;
+                *d = ld;
+                o.copy_from_slice(s);
+            }
+        }
+    }
+}
+
+/// Slices `range` of the stack into one choice; `on_slice(j, I_j)` sees each one.
+fn run(
+    frame: &Frame,
+    m: usize,
+    cfg: &StackConfig,
+    range: std::ops::Range<usize>,
+    mut on_slice: impl FnMut(usize, &Frame) -> Result<()>,
+) -> Result<Choice> {
+    let (w, h, c) = (frame.width, frame.height, frame.channels);
+    let mut choice = Choice::new(w * h, c);
+    let mut focus = Focus::new(cfg.radius);
+    let mut f = Vec::with_capacity(w * h);
+    for j in range {
+        let s = slice(frame, m, cfg.shifts[j], cfg.model, cfg.interp)?;
+        on_slice(j, &s)?;
+        focus.measure(&s, &mut f);
+        choice.offer(j as u8, &s.data, &f, c);
+    }
+    Ok(choice)
+}
+
+fn finish(frame: &Frame, choice: Choice) -> AllInFocus {
+    let (w, h, c) = (frame.width, frame.height, frame.channels);
+    AllInFocus {
+        depth: Frame {
+            width: w,
+            height: h,
+            channels: 1,
+            data: choice.depth,
+        },
+        image: Frame {
+            width: w,
+            height: h,
+            channels: c,
+            data: choice.image,
+        },
+    }
+}
+
+/// The all-in-focus image and depth map on one thread; `on_slice(j, I_j)` is
+/// called with every slice in index order (to save it, say) before it is folded in.
+pub fn all_in_focus_with(
+    frame: &Frame,
+    m: usize,
+    cfg: &StackConfig,
+    on_slice: impl FnMut(usize, &Frame) -> Result<()>,
+) -> Result<AllInFocus> {
+    cfg.check()?;
+    let choice = run(frame, m, cfg, 0..cfg.shifts.len(), on_slice)?;
+    Ok(finish(frame, choice))
+}
+
+/// The all-in-focus image and depth map, the slices shared among `threads`
+/// threads (1 = this thread only). The result does not depend on `threads`.
+pub fn all_in_focus(
+    frame: &Frame,
+    m: usize,
+    cfg: &StackConfig,
+    threads: usize,
+) -> Result<AllInFocus> {
+    cfg.check()?;
+    let k = cfg.shifts.len();
+    let t = threads.clamp(1, k);
+    if t == 1 {
+        return all_in_focus_with(frame, m, cfg, |_, _| Ok(()));
+    }
+    let bounds: Vec<usize> = (0..=t).map(|i| i * k / t).collect();
+    let parts: Vec<Result<Choice>> = std::thread::scope(|sc| {
+        let hs: Vec<_> = bounds
+            .windows(2)
+            .map(|b| {
+                let r = b[0]..b[1];
+                sc.spawn(move || run(frame, m, cfg, r, |_, _| Ok(())))
+            })
+            .collect();
+        hs.into_iter()
+            .map(|h| h.join().expect("a stack thread panicked"))
+            .collect()
+    });
+    let mut parts = parts.into_iter();
+    let mut acc = parts.next().expect("at least one part")?;
+    for p in parts {
+        acc.merge(p?, frame.channels);
+    }
+    Ok(finish(frame, acc))
+}
+
+/// The depth map coloured for people: index 0 (the first shift) dark blue
+/// through cyan, green and yellow to red for the last; a one-slice stack is
+/// mid green. Deterministic (a fixed ramp, linear between its stops).
+pub fn depth_colour(depth: &Frame, slices: usize) -> Frame {
+    const STOPS: [[u8; 3]; 5] = [
+        [48, 18, 140],
+        [30, 150, 220],
+        [60, 200, 90],
+        [240, 210, 40],
+        [200, 30, 30],
+    ];
+    let lut: Vec<[u8; 3]> = (0..slices.max(1))
+        .map(|j| {
+            // Position along the ramp in 1/1024ths.
+            let p = if slices <= 1 {
+                512
+            } else {
+                j * 1024 / (slices - 1)
+            };
+            let seg = p * (STOPS.len() - 1);
+            let i = (seg / 1024).min(STOPS.len() - 2);
+            let t = (seg - i * 1024) as i32;
+            let (a, b) = (STOPS[i], STOPS[i + 1]);
+            [0, 1, 2].map(|ch| (a[ch] as i32 + (b[ch] as i32 - a[ch] as i32) * t / 1024) as u8)
+        })
+        .collect();
+    let mut data = Vec::with_capacity(depth.data.len() * 3);
+    for &d in &depth.data {
+        data.extend_from_slice(&lut[(d as usize).min(lut.len() - 1)]);
+    }
+    Frame {
+        width: depth.width,
+        height: depth.height,
+        channels: 3,
+        data,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn threads_do_not_change_the_result() {
+        let mut st = 99u32;
+        let f = Frame::from_fn(36, 24, 3, |_, _, _| {
+            st ^= st << 13;
+            st ^= st >> 17;
+            st ^= st << 5;
+            (st >> 24) as u8
+        });
+        let cfg = StackConfig {
+            shifts: (-4..=4).collect(),
+            model: Model::Lut { frac_bits: 4 },
+            interp: Interp::Nearest,
+            radius: 2,
+        };
+        let one = all_in_focus(&f, 6, &cfg, 1).unwrap();
+        for t in [2, 3, 9, 20] {
+            assert_eq!(all_in_focus(&f, 6, &cfg, t).unwrap(), one, "threads = {t}");
+        }
+    }
+
+    #[test]
+    fn colour_ramp_ends() {
+        let d = Frame {
+            width: 3,
+            height: 1,
+            channels: 1,
+            data: vec![0, 1, 2],
+        };
+        let c = depth_colour(&d, 3);
+        assert_eq!(&c.data[..3], &[48, 18, 140]);
+        assert_eq!(&c.data[6..], &[200, 30, 30]);
+        assert_eq!(&c.data[3..6], &[60, 200, 90]);
+    }
+
+    #[test]
+    fn bad_configs_are_refused() {
+        let f = Frame::filled(12, 12, 1, 0);
+        let mut cfg = StackConfig {
+            shifts: vec![],
+            model: Model::Exact,
+            interp: Interp::Nearest,
+            radius: 1,
+        };
+        assert!(all_in_focus(&f, 6, &cfg, 1).is_err());
+        cfg.shifts = vec![0];
+        cfg.radius = MAX_RADIUS + 1;
+        assert!(all_in_focus(&f, 6, &cfg, 1).is_err());
+    }
+}
