@@ -40,34 +40,23 @@ pub fn luma_px(p: &[u8]) -> u8 {
 /// `Y` of every pixel, row-major.
 pub fn luma(frame: &Frame) -> Vec<u8> {
     let mut y = vec![0u8; frame.width * frame.height];
-    luma_into(frame, &mut y);
+    luma_row(&frame.data, frame.channels, &mut y);
     y
 }
 
-fn luma_into(frame: &Frame, y: &mut [u8]) {
-    match frame.channels {
-        3 => {
-            for (o, p) in y.iter_mut().zip(frame.data.chunks_exact(3)) {
-                *o = ((77 * p[0] as u32 + 150 * p[1] as u32 + 29 * p[2] as u32) >> 8) as u8;
-            }
-        }
-        c => {
-            for (o, p) in y.iter_mut().zip(frame.data.chunks_exact(c)) {
-                *o = p[0];
-            }
-        }
-    }
-}
-
-/// Reusable buffers for [`Focus::measure`]: one allocation per frame size, none
-/// per slice.
+/// Reusable buffers for the measure: sized once per frame width, none per slice.
+///
+/// The measure streams by rows, as a hardware pipeline would and so that
+/// everything stays in cache: `Y` of two rows, a ring of the last `2r + 1`
+/// horizontal window sums of `g`, and their running column sum.
 #[derive(Clone, Debug, Default)]
 pub struct Focus {
     radius: usize,
-    y: Vec<u8>,
+    ycur: Vec<u8>,
+    ynext: Vec<u8>,
     g: Vec<u16>,
-    /// Horizontal window sums of `g` (row-major).
-    hs: Vec<u32>,
+    ring: Vec<u32>,
+    col: Vec<u32>,
 }
 
 impl Focus {
@@ -82,71 +71,113 @@ impl Focus {
         self.radius
     }
 
-    /// `F(x, y)` of `frame` into `out` (row-major, `W·H` values).
-    pub fn measure(&mut self, frame: &Frame, out: &mut Vec<u32>) {
-        let (w, h, r) = (frame.width, frame.height, self.radius);
-        let n = w * h;
-        self.y.resize(n, 0);
-        self.g.resize(n, 0);
-        self.hs.resize(n, 0);
-        out.resize(n, 0);
-        luma_into(frame, &mut self.y);
-        let (y, g) = (&self.y, &mut self.g);
-        // Gradient: forward differences, 0 past the last column / row.
-        for row in 0..h {
-            let cur = &y[row * w..(row + 1) * w];
-            let next = if row + 1 < h {
-                &y[(row + 1) * w..(row + 2) * w]
-            } else {
-                cur
-            };
-            let go = &mut g[row * w..(row + 1) * w];
-            for x in 0..w - 1 {
-                go[x] = cur[x].abs_diff(cur[x + 1]) as u16 + cur[x].abs_diff(next[x]) as u16;
-            }
-            go[w - 1] = cur[w - 1].abs_diff(next[w - 1]) as u16;
-        }
-        // Horizontal box (clipped): a running sum entering x + r, leaving x − r − 1.
-        for (gr, hr) in g.chunks_exact(w).zip(self.hs.chunks_exact_mut(w)) {
-            let mut s: u32 = gr[..(r + 1).min(w)].iter().map(|&v| v as u32).sum();
-            for x in 0..w {
-                hr[x] = s;
-                if x + r + 1 < w {
-                    s += gr[x + r + 1] as u32;
-                }
-                if x >= r {
-                    s -= gr[x - r] as u32;
-                }
-            }
-        }
-        // Vertical box (clipped) over whole rows.
-        let hs = &self.hs;
-        let acc = &mut out[..];
-        // Row 0's window: rows 0..=r.
-        acc[..w].copy_from_slice(&hs[..w]);
-        for k in 1..=r.min(h - 1) {
-            for (a, &b) in acc[..w].iter_mut().zip(&hs[k * w..(k + 1) * w]) {
-                *a += b;
-            }
-        }
-        for row in 1..h {
-            let (done, rest) = acc.split_at_mut(row * w);
-            let prev = &done[(row - 1) * w..];
-            let cur = &mut rest[..w];
-            cur.copy_from_slice(prev);
-            if row + r < h {
-                let add = &hs[(row + r) * w..(row + r + 1) * w];
-                for (a, &b) in cur.iter_mut().zip(add) {
-                    *a += b;
-                }
-            }
-            if row > r {
-                let sub = &hs[(row - r - 1) * w..(row - r) * w];
-                for (a, &b) in cur.iter_mut().zip(sub) {
+    /// `F(x, y)` of `frame`, one row at a time: `sink(y, F(·, y))` for `y = 0..H`.
+    pub fn measure_rows(&mut self, frame: &Frame, mut sink: impl FnMut(usize, &[u32])) {
+        let (w, h, r, c) = (frame.width, frame.height, self.radius, frame.channels);
+        let span = 2 * r + 1;
+        self.ycur.resize(w, 0);
+        self.ynext.resize(w, 0);
+        self.g.resize(w, 0);
+        self.ring.resize(span * w, 0);
+        self.col.clear();
+        self.col.resize(w, 0);
+        let row = |j: usize| &frame.data[j * w * c..(j + 1) * w * c];
+        luma_row(row(0), c, &mut self.ynext);
+        for j in 0..h + r {
+            let slot = j % span;
+            if j >= span {
+                // Row j − (2r+1) leaves the window of output row j − r.
+                let old = &self.ring[slot * w..(slot + 1) * w];
+                for (a, &b) in self.col.iter_mut().zip(old) {
                     *a -= b;
                 }
             }
+            if j < h {
+                std::mem::swap(&mut self.ycur, &mut self.ynext);
+                if j + 1 < h {
+                    luma_row(row(j + 1), c, &mut self.ynext);
+                } else {
+                    self.ynext.copy_from_slice(&self.ycur);
+                }
+                gradient_row(&self.ycur, &self.ynext, &mut self.g);
+                let hs = &mut self.ring[slot * w..(slot + 1) * w];
+                box_row(&self.g, r, hs);
+                for (a, &b) in self.col.iter_mut().zip(hs.iter()) {
+                    *a += b;
+                }
+            }
+            if j >= r {
+                sink(j - r, &self.col);
+            }
         }
+    }
+
+    /// `F(x, y)` of `frame` into `out` (row-major, `W·H` values).
+    pub fn measure(&mut self, frame: &Frame, out: &mut Vec<u32>) {
+        let w = frame.width;
+        out.resize(w * frame.height, 0);
+        self.measure_rows(frame, |y, f| out[y * w..(y + 1) * w].copy_from_slice(f));
+    }
+}
+
+fn luma_row(px: &[u8], c: usize, y: &mut [u8]) {
+    if c == 3 {
+        for (o, p) in y.iter_mut().zip(px.chunks_exact(3)) {
+            *o = ((77 * p[0] as u32 + 150 * p[1] as u32 + 29 * p[2] as u32) >> 8) as u8;
+        }
+    } else {
+        for (o, p) in y.iter_mut().zip(px.chunks_exact(c)) {
+            *o = p[0];
+        }
+    }
+}
+
+/// `g` of one row from its `Y` and the next row's (the row itself at the bottom).
+fn gradient_row(cur: &[u8], next: &[u8], g: &mut [u16]) {
+    let w = cur.len();
+    let it = g[..w - 1]
+        .iter_mut()
+        .zip(cur.windows(2))
+        .zip(&next[..w - 1]);
+    for ((o, p), &n) in it {
+        *o = p[0].abs_diff(p[1]) as u16 + p[0].abs_diff(n) as u16;
+    }
+    g[w - 1] = cur[w - 1].abs_diff(next[w - 1]) as u16;
+}
+
+/// Horizontal window sums (clipped): a running sum entering `x + r + 1`,
+/// leaving `x − r` after output `x`. Head, middle and tail are separate loops
+/// so that the middle one has no edge tests.
+fn box_row(g: &[u16], r: usize, out: &mut [u32]) {
+    let w = g.len();
+    if 2 * r + 1 >= w {
+        // Narrow frame: the plain definition.
+        for (x, o) in out.iter_mut().enumerate() {
+            let (lo, hi) = (x.saturating_sub(r), (x + r).min(w - 1));
+            *o = g[lo..=hi].iter().map(|&v| v as u32).sum();
+        }
+        return;
+    }
+    let mut s: u32 = g[..=r].iter().map(|&v| v as u32).sum();
+    // x in 0..r: nothing leaves yet.
+    for x in 0..r {
+        out[x] = s;
+        s += g[x + r + 1] as u32;
+    }
+    // x in r..w−r−1: one enters, one leaves.
+    let mid = w - r - 1;
+    let it = out[r..mid]
+        .iter_mut()
+        .zip(&g[2 * r + 1..])
+        .zip(&g[..mid - r]);
+    for ((o, &enter), &leave) in it {
+        *o = s;
+        s = s + enter as u32 - leave as u32;
+    }
+    // x in w−r−1..w: nothing enters.
+    for x in mid..w {
+        out[x] = s;
+        s -= g[x - r] as u32;
     }
 }
 

@@ -93,26 +93,39 @@ impl Choice {
         }
     }
 
-    /// Folds slice `index` with measure `f` in: strictly greater wins.
-    fn offer(&mut self, index: u8, slice: &[u8], f: &[u32], c: usize) {
-        if self.empty {
-            self.best.copy_from_slice(f);
-            self.depth.fill(index);
-            self.image.copy_from_slice(slice);
-            self.empty = false;
+    /// Folds row `y` of slice `index` (pixels `slice`, measure `f`) in:
+    /// strictly greater wins, the first slice is taken whatever its measure.
+    fn offer_row(&mut self, first: bool, index: u8, y: usize, slice: &[u8], f: &[u32], c: usize) {
+        let w = f.len();
+        let (best, depth) = (
+            &mut self.best[y * w..(y + 1) * w],
+            &mut self.depth[y * w..(y + 1) * w],
+        );
+        let image = &mut self.image[y * w * c..(y + 1) * w * c];
+        if first {
+            best.copy_from_slice(f);
+            depth.fill(index);
+            image.copy_from_slice(slice);
             return;
         }
-        let it = self
-            .best
-            .iter_mut()
-            .zip(&mut self.depth)
-            .zip(f)
-            .zip(self.image.chunks_exact_mut(c).zip(slice.chunks_exact(c)));
-        for (((b, d), &fv), (o, s)) in it {
-            if fv > *b {
-                *b = fv;
-                *d = index;
-                o.copy_from_slice(s);
+        // Branch-free selects: whether a later slice wins is close to random
+        // on textured areas, which a branch predicts badly.
+        match c {
+            3 => select_row::<3>(best, depth, image, index, slice, f),
+            1 => select_row::<1>(best, depth, image, index, slice, f),
+            _ => {
+                let it = best
+                    .iter_mut()
+                    .zip(depth)
+                    .zip(f)
+                    .zip(image.chunks_exact_mut(c).zip(slice.chunks_exact(c)));
+                for (((b, d), &fv), (o, s)) in it {
+                    if fv > *b {
+                        *b = fv;
+                        *d = index;
+                        o.copy_from_slice(s);
+                    }
+                }
             }
         }
     }
@@ -146,6 +159,30 @@ impl Choice {
     }
 }
 
+#[inline(always)]
+fn select_row<const C: usize>(
+    best: &mut [u32],
+    depth: &mut [u8],
+    image: &mut [u8],
+    index: u8,
+    slice: &[u8],
+    f: &[u32],
+) {
+    let it = best
+        .iter_mut()
+        .zip(depth)
+        .zip(f)
+        .zip(image.chunks_exact_mut(C).zip(slice.chunks_exact(C)));
+    for (((b, d), &fv), (o, s)) in it {
+        let take = fv > *b;
+        *b = if take { fv } else { *b };
+        *d = if take { index } else { *d };
+        for ch in 0..C {
+            o[ch] = if take { s[ch] } else { o[ch] };
+        }
+    }
+}
+
 /// Slices `range` of the stack into one choice; `on_slice(j, I_j)` sees each one.
 fn run(
     frame: &Frame,
@@ -157,12 +194,15 @@ fn run(
     let (w, h, c) = (frame.width, frame.height, frame.channels);
     let mut choice = Choice::new(w * h, c);
     let mut focus = Focus::new(cfg.radius);
-    let mut f = Vec::with_capacity(w * h);
     for j in range {
         let s = slice(frame, m, cfg.shifts[j], cfg.model, cfg.interp)?;
         on_slice(j, &s)?;
-        focus.measure(&s, &mut f);
-        choice.offer(j as u8, &s.data, &f, c);
+        let first = choice.empty;
+        let n = w * c;
+        focus.measure_rows(&s, |y, f| {
+            choice.offer_row(first, j as u8, y, &s.data[y * n..(y + 1) * n], f, c)
+        });
+        choice.empty = false;
     }
     Ok(choice)
 }

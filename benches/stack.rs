@@ -1,0 +1,100 @@
+//! Speed of the software focal stack on the paper's frame (1140 × 720 RGB, m = 6):
+//! 13 slices a' = −6..=6 plus the focus measure, depth and all-in-focus
+//! composite. `BENCH_RUNS=5 cargo bench --bench stack`. Prints the median of N
+//! timed runs after a warm-up, per thread count, and the stages alone
+//! (13 refocus calls; 13 focus measures) for comparison.
+
+use refocus_hdl::reference::focus::{Focus, DEFAULT_RADIUS};
+use refocus_hdl::reference::stack::{all_in_focus, StackConfig};
+use refocus_hdl::reference::{refocus, Frame, Interp, Model};
+use std::time::Instant;
+
+/// CPU time of this thread in ms (Linux `/proc/thread-self/schedstat`, ns
+/// resolution), so a loaded machine does not inflate the one-core figure.
+fn thread_cpu_ms() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    Some(s.split_whitespace().next()?.parse::<f64>().ok()? / 1e6)
+}
+
+/// Median wall time, min, max, and the median CPU time of this thread (ms).
+fn median(runs: usize, mut f: impl FnMut()) -> (f64, f64, f64, f64) {
+    f();
+    let mut t = vec![];
+    let mut cpu = vec![];
+    for _ in 0..runs {
+        let c0 = thread_cpu_ms();
+        let t0 = Instant::now();
+        f();
+        t.push(t0.elapsed().as_secs_f64() * 1e3);
+        cpu.push(thread_cpu_ms().zip(c0).map_or(f64::NAN, |(a, b)| a - b));
+    }
+    t.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    cpu.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    (t[runs / 2], t[0], t[runs - 1], cpu[runs / 2])
+}
+
+fn main() {
+    let (m, lenses) = (6usize, (190usize, 120usize));
+    let (w, h) = (m * lenses.0, m * lenses.1);
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let frame = Frame::from_fn(w, h, 3, |_, _, _| {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 32) as u8
+    });
+    let runs: usize = std::env::var("BENCH_RUNS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(5)
+        .max(1);
+    let shifts: Vec<i64> = (-6..=6).collect();
+    let interps: Vec<Interp> = vec![Interp::Nearest];
+    println!(
+        "focal stack, {w} x {h} x 3, m = {m}, {} slices a' = -6..=6, window {win}x{win}, median of {runs}",
+        shifts.len(),
+        win = 2 * DEFAULT_RADIUS + 1,
+    );
+    for model in [Model::Lut { frac_bits: 4 }, Model::Exact] {
+        for &interp in &interps {
+            let cfg = StackConfig {
+                shifts: shifts.clone(),
+                model,
+                interp,
+                radius: DEFAULT_RADIUS,
+            };
+            for threads in [1, 2] {
+                let (med, lo, hi, cpu) = median(runs, || {
+                    std::hint::black_box(all_in_focus(&frame, m, &cfg, threads).unwrap());
+                });
+                let cpu = if threads == 1 {
+                    format!(", CPU {cpu:.1} ms")
+                } else {
+                    String::new()
+                };
+                println!(
+                    "{:>10} {interp:>7}, {threads} thread(s): {med:7.1} ms wall (min {lo:.1}, max {hi:.1}){cpu}",
+                    model.to_string()
+                );
+            }
+        }
+        let (med, .., cpu) = median(runs, || {
+            for &a in &shifts {
+                std::hint::black_box(refocus(&frame, m, a, model).unwrap());
+            }
+        });
+        println!(
+            "{:>10}   13 refocus calls alone: {med:7.1} ms wall, CPU {cpu:.1} ms",
+            model.to_string()
+        );
+    }
+    let slice = refocus(&frame, m, 3, Model::Exact).unwrap();
+    let mut focus = Focus::new(DEFAULT_RADIUS);
+    let mut out = vec![];
+    let (med, .., cpu) = median(runs, || {
+        for _ in 0..13 {
+            focus.measure(std::hint::black_box(&slice), &mut out);
+        }
+    });
+    println!("        13 focus measures alone: {med:7.1} ms wall, CPU {cpu:.1} ms");
+}
