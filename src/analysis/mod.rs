@@ -1,6 +1,7 @@
 //! Measurements over the whole chain: scenes run end to end through every
 //! engine (`simulate`), and what each arithmetic choice costs (`tradeoff`).
 //!
+//! - [`depth_score`]: a scene's focal-stack depth against its ground truth.
 //! - [`metrics`]: error statistics (max / mean absolute error, PSNR).
 //! - [`hdmi_stage`]: a video-timing + TMDS stage for any frame size, its
 //!   software twin and lane decoding.
@@ -8,6 +9,7 @@
 //! - [`tradeoff`]: `refocus-hdl tradeoff`.
 //! - [`plot`]: the trade-off figure (plotters, bitmap backend).
 
+pub mod depth_score;
 pub mod hdmi_stage;
 pub mod metrics;
 pub mod plot;

@@ -140,6 +140,8 @@ pub struct Report {
     pub no_truth: Vec<usize>,
     /// `(what, time)`: render, reference refocus, each engine's stages.
     pub times: Vec<(String, Duration)>,
+    /// With `all_in_focus = true`: the reference focal stack's depth per layer.
+    pub depth: Vec<super::depth_score::DepthScore>,
 }
 
 impl Report {
@@ -233,6 +235,17 @@ impl Report {
         }
         for l in &self.no_truth {
             let _ = writeln!(s, "note: layer {l} has a fractional shift: no ground truth");
+        }
+        for d in &self.depth {
+            let _ = writeln!(
+                s,
+                "all-in-focus depth, layer {} (a' = {}): {:.1} % within one step, {:.1} % exact, of {} interior pixels",
+                d.layer,
+                d.shift,
+                100.0 * d.fraction_within_one(),
+                100.0 * d.exact as f64 / d.interior.max(1) as f64,
+                d.interior
+            );
         }
         let _ = writeln!(s, "time per stage:");
         for (what, t) in &self.times {
@@ -334,6 +347,13 @@ pub fn simulate_scene(sc: &Scene, opt: &Options) -> Result<Report> {
         // Refuse configurations the generator refuses, before any work.
         plan(&cfg)?;
     }
+    if sc.simulate.all_in_focus && (!hw.is_empty() || !has_refocus) {
+        return Err(Error::usage(format!(
+            "{}: all_in_focus = true runs in the reference only (there is no hardware focal stack yet) \
+             and needs the refocus stage: use engines = [\"reference\"], stages = [\"refocus\"]",
+            sc.name
+        )));
+    }
     let stem = Path::new(&sc.name)
         .file_stem()
         .and_then(|s| s.to_str())
@@ -380,6 +400,14 @@ pub fn simulate_scene(sc: &Scene, opt: &Options) -> Result<Report> {
                 });
             }
         }
+    }
+
+    let mut depth = vec![];
+    if sc.simulate.all_in_focus {
+        let t0 = Instant::now();
+        // Nearest until the scene format has SPEC §9's `interp` (issue 9 adds it).
+        depth = super::depth_score::score(sc, raw, model, reference::Interp::Nearest)?.0;
+        times.push(("all-in-focus / reference".to_string(), t0.elapsed()));
     }
 
     let mut runs = vec![];
@@ -540,6 +568,7 @@ pub fn simulate_scene(sc: &Scene, opt: &Options) -> Result<Report> {
         truth,
         no_truth: rendered.report.no_truth.clone(),
         times,
+        depth,
     })
 }
 

@@ -20,7 +20,8 @@ pub struct Args {
     /// Also write, into this directory, one ground-truth PNG per layer with an
     /// integer shift (`truth_layerL_shift_+AA.png`: what refocusing at the
     /// layer's shift must give) and its validity mask (`mask_layerL_shift_+AA.png`,
-    /// white where the truth holds exactly).
+    /// white where the truth holds exactly), and `depth_truth.png`: per output
+    /// pixel the index of the front-most layer there (255: none).
     #[arg(long, value_name = "DIR")]
     pub truth: Option<PathBuf>,
     /// Render the built-in scene instead of a file.
@@ -75,6 +76,10 @@ pub fn run(args: Args) -> Result<()> {
                 imageio::encode_png(&t.mask_frame())?,
             ));
         }
+        files.push((
+            dir.join("depth_truth.png"),
+            imageio::encode_png(&scene::truth::depth_layers_frame(&sc))?,
+        ));
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     }
     imageio::write_atomic(out, &raw)?;
@@ -101,6 +106,10 @@ pub fn run(args: Args) -> Result<()> {
             r.truth.len(),
             dir.display()
         );
+        let depth: Vec<String> = (sc.layers.iter().enumerate())
+            .map(|(i, l)| format!("{i} = a' {}", l.shift))
+            .collect();
+        eprintln!("depth_truth.png: layer {}", depth.join(", "));
         for l in &r.report.no_truth {
             eprintln!("note: layer {l} has a fractional shift: no ground truth");
         }

@@ -66,12 +66,7 @@ impl StackConfig {
 
 /// One slice: the reference refocus under the stack's model and interpolation.
 pub fn slice(frame: &Frame, m: usize, shift: i64, model: Model, interp: Interp) -> Result<Frame> {
-    match interp {
-        Interp::Nearest => super::refocus(frame, m, shift, model),
-        Interp::Linear => Err(Error::usage(
-            "the focal stack does not support --interp linear yet",
-        )),
-    }
+    super::refocus_interp(frame, m, shift, model, interp)
 }
 
 /// The running per-pixel choice: best measure so far, its slice index, its pixel.

@@ -146,6 +146,9 @@ pub struct Simulate {
     /// Default `["reference", "rusthdl"]` (both in-process; the Verilog simulators
     /// only run when named).
     pub engines: Vec<Engine>,
+    /// Default false: also run the focal stack over `shifts` and score its depth
+    /// map against the scene's (SPEC §11).
+    pub all_in_focus: bool,
 }
 
 impl Simulate {

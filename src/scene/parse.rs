@@ -20,7 +20,8 @@
 //!   shift, or the two integers around a fractional one), `model` (default `lut`),
 //!   `frac_bits` 0..=12 (default 4), `stages` ⊆ {refocus, hdmi} (default
 //!   `["refocus"]`), `engines` ⊆ {reference, rusthdl, verilator, iverilog}
-//!   (default `["reference", "rusthdl"]`); lists may not repeat an entry.
+//!   (default `["reference", "rusthdl"]`), `all_in_focus` (default false: the
+//!   focal stack over `shifts`, SPEC §11); lists may not repeat an entry.
 
 use super::texture::{Direction, Texture};
 use super::{Camera, Effects, Engine, Layer, Noise, Region, Scene, Simulate, Stage, Vignetting};
@@ -121,6 +122,8 @@ struct RawSimulate {
     stages: Option<Spanned<Vec<Stage>>>,
     #[serde(default)]
     engines: Option<Spanned<Vec<Engine>>>,
+    #[serde(default)]
+    all_in_focus: Option<bool>,
 }
 
 /// 1-based line and column (in characters) of a byte offset.
@@ -283,6 +286,7 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         frac_bits: 4,
         stages: vec![Stage::Refocus],
         engines: vec![Engine::Reference, Engine::Rusthdl],
+        all_in_focus: false,
     };
     if let Some(s) = &raw.simulate {
         if let Some(sh) = &s.shifts {
@@ -319,6 +323,9 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         }
         if let Some(en) = &s.engines {
             simulate.engines = nonempty_unique(&cx, en, "engines")?;
+        }
+        if let Some(a) = s.all_in_focus {
+            simulate.all_in_focus = a;
         }
     }
 

@@ -151,6 +151,62 @@ pub fn ground_truth(scene: &Scene, owner: &[Option<u16>]) -> Vec<Truth> {
     out
 }
 
+/// The ground-truth depth (SPEC §11): for every output pixel (`y·W + x`), the
+/// front-most layer whose region contains it (`None`: no layer there).
+///
+/// Refocused at a layer's own shift, output `(x, y)` gathers that layer's
+/// texture at `x − m + 1 ..= x` (and rows alike, see the derivation above), so
+/// this is the layer the pixel shows when in focus; within about `m` pixels of
+/// an occluding edge a pixel mixes layers and no single depth is right.
+pub fn depth_layers(scene: &Scene) -> Vec<Option<u16>> {
+    let cam = &scene.camera;
+    let (w, h) = (cam.width(), cam.height());
+    let mut out = vec![None; w * h];
+    for y in 0..h {
+        for x in 0..w {
+            out[y * w + x] = scene
+                .layers
+                .iter()
+                .rposition(|l| l.region.is_none_or(|r| r.contains(x as f64, y as f64)))
+                .map(|i| i as u16);
+        }
+    }
+    out
+}
+
+/// The interior of `layer` in a [`depth_layers`] map: pixels whose whole
+/// `(2·margin + 1)²` neighbourhood lies inside the frame and shows `layer`.
+pub fn interior(depth: &[Option<u16>], w: usize, h: usize, layer: u16, margin: usize) -> Vec<bool> {
+    let mut out = vec![false; w * h];
+    if 2 * margin >= w || 2 * margin >= h {
+        return out;
+    }
+    for y in margin..h - margin {
+        for x in margin..w - margin {
+            out[y * w + x] = (y - margin..=y + margin).all(|yy| {
+                depth[yy * w + x - margin..=yy * w + x + margin]
+                    .iter()
+                    .all(|&d| d == Some(layer))
+            });
+        }
+    }
+    out
+}
+
+/// The depth map as an image: grey = layer index, 255 where no layer is.
+pub fn depth_layers_frame(scene: &Scene) -> Frame {
+    let cam = &scene.camera;
+    Frame {
+        width: cam.width(),
+        height: cam.height(),
+        channels: 1,
+        data: depth_layers(scene)
+            .iter()
+            .map(|d| d.map_or(255, |i| i.min(254) as u8))
+            .collect(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
