@@ -405,6 +405,19 @@ fn cli_writes_the_stack_all_or_nothing() {
             "a' = {a}"
         );
     }
+    // --interp linear is followed.
+    let o = run(&["--interp", "linear"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let lin = StackConfig {
+        interp: Interp::Linear,
+        radius: refocus_hdl::reference::focus::DEFAULT_RADIUS,
+        ..cfg.clone()
+    };
+    assert_eq!(
+        load("depth.png"),
+        all_in_focus(&raw, 6, &lin, 1).unwrap().depth
+    );
+    assert!(String::from_utf8_lossy(&o.stdout).contains("linear"));
     // Again into the same directory: replaced whole (a smaller range leaves no
     // stale slice behind).
     let o = refocus_cmd(&[
@@ -485,7 +498,7 @@ fn simulate_scores_the_depth() {
     let mut text = String::from("[camera]\nm = 6\nlenses = [30, 24]\nchannels = 3\n");
     text += "\n[[layer]]\nshift = -3\ntexture = { kind = \"noise\", seed = 1, scale = 3 }\n";
     text += "\n[[layer]]\nshift = 3\ntexture = { kind = \"noise\", seed = 2, scale = 3 }\nregion = [40, 30, 140, 110]\n";
-    let sim = "\n[simulate]\nshifts = [-6, -5, -4, -3, -2, -1, 0, 1, 2, 3, 4, 5, 6]\nall_in_focus = true\n";
+    let sim = "\n[simulate]\nshifts = [-6, -5, -4, -3, -2, -1, 0, 1, 2, 3, 4, 5, 6]\nall_in_focus = true\ninterp = \"linear\"\n";
     let opt = refocus_hdl::analysis::simulate::Options::default();
     let sc = scene::parse_scene(
         &format!("{text}{sim}engines = [\"reference\"]\n"),
@@ -495,13 +508,12 @@ fn simulate_scores_the_depth() {
     .unwrap();
     let rep = refocus_hdl::analysis::simulate::simulate_scene(&sc, &opt).unwrap();
     print!("{}", rep.text());
-    // The same count made here from the library's stack and the truth map
-    // (simulate uses nearest until scenes can say `interp`).
+    // The same count made here from the library's stack and the truth map.
     let raw = scene::render(&sc).raw;
     let cfg = StackConfig {
         shifts: (-6..=6).collect(),
         model: Model::Lut { frac_bits: 4 },
-        interp: Interp::Nearest,
+        interp: Interp::Linear,
         radius: refocus_hdl::reference::focus::DEFAULT_RADIUS,
     };
     let a = all_in_focus(&raw, 6, &cfg, 2).unwrap();
@@ -518,11 +530,13 @@ fn simulate_scores_the_depth() {
             (li as usize, n, near),
             "{d:?}"
         );
-        assert!(n > 1000);
+        assert!(n > 1000 && d.fraction_within_one() >= 0.7, "{d:?}");
     }
     assert!(rep.text().contains("all-in-focus depth, layer 1 (a' = 3)"));
+    // Nearest here, so that the refusal is the stack's and not linear's.
+    let sim_nearest = sim.replace("interp = \"linear\"\n", "");
     let sc = scene::parse_scene(
-        &format!("{text}{sim}engines = [\"reference\", \"rusthdl\"]\n"),
+        &format!("{text}{sim_nearest}engines = [\"reference\", \"rusthdl\"]\n"),
         "s",
         Path::new("."),
     )
