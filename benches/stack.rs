@@ -49,7 +49,7 @@ fn main() {
         .unwrap_or(5)
         .max(1);
     let shifts: Vec<i64> = (-6..=6).collect();
-    let interps: Vec<Interp> = vec![Interp::Nearest];
+    let interps = [Interp::Nearest, Interp::Linear];
     println!(
         "focal stack, {w} x {h} x 3, m = {m}, {} slices a' = -6..=6, window {win}x{win}, median of {runs}",
         shifts.len(),
