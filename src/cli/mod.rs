@@ -2,6 +2,7 @@
 
 pub mod args;
 pub mod clocks;
+pub mod focal_stack;
 pub mod generate;
 pub mod refocus;
 pub mod render;

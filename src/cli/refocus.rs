@@ -34,6 +34,13 @@ pub struct Args {
     /// Upsampling between lenses: nearest (the paper's, SPEC §2) or linear (SPEC §9).
     #[arg(long, default_value = "nearest")]
     pub interp: Interp,
+    /// With a shift range: also write `all_in_focus.png`, `depth.png` (grey =
+    /// slice index, 0 = A0) and `depth_colour.png` (SPEC §11).
+    #[arg(long)]
+    pub all_in_focus: bool,
+    /// Focus-measure window radius r ((2r+1)² pixels) for --all-in-focus.
+    #[arg(long, default_value_t = reference::focus::DEFAULT_RADIUS)]
+    pub focus_radius: usize,
 }
 
 pub use super::args::parse_shifts;
@@ -63,6 +70,10 @@ pub fn run(args: Args) -> Result<()> {
         for n in &names {
             crate::output::check_not_input(&args.output.join(n), &[&args.input])?;
         }
+    } else if args.all_in_focus {
+        return Err(Error::usage(
+            "--all-in-focus needs a shift range A0..=A1 (and -o a directory)",
+        ));
     } else {
         check_png_path(&args.output)?;
         crate::output::check_not_input(&args.output, &[&args.input])?;
@@ -82,6 +93,15 @@ pub fn run(args: Args) -> Result<()> {
             args.output.display()
         );
         return Ok(());
+    }
+    if args.all_in_focus {
+        let cfg = reference::stack::StackConfig {
+            shifts,
+            model,
+            interp: args.interp,
+            radius: args.focus_radius,
+        };
+        return super::focal_stack::run(&frame, args.m, &cfg, &args.output);
     }
     // All or nothing: each image is staged as it is made, then all move in.
     let mut stack = crate::output::Staged::begin(&args.output, "-o", &names)?;

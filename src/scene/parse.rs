@@ -21,7 +21,8 @@
 //!   `frac_bits` 0..=12 (default 4), `interp` nearest | linear (default nearest,
 //!   SPEC §9), `stages` ⊆ {refocus, hdmi} (default
 //!   `["refocus"]`), `engines` ⊆ {reference, rusthdl, verilator, iverilog}
-//!   (default `["reference", "rusthdl"]`); lists may not repeat an entry.
+//!   (default `["reference", "rusthdl"]`), `all_in_focus` (default false: the
+//!   focal stack over `shifts`, SPEC §11); lists may not repeat an entry.
 
 use super::texture::{Direction, Texture};
 use super::{Camera, Effects, Engine, Layer, Noise, Region, Scene, Simulate, Stage, Vignetting};
@@ -124,6 +125,8 @@ struct RawSimulate {
     stages: Option<Spanned<Vec<Stage>>>,
     #[serde(default)]
     engines: Option<Spanned<Vec<Engine>>>,
+    #[serde(default)]
+    all_in_focus: Option<bool>,
 }
 
 /// 1-based line and column (in characters) of a byte offset.
@@ -294,6 +297,7 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         interp: Interp::Nearest,
         stages: vec![Stage::Refocus],
         engines: vec![Engine::Reference, Engine::Rusthdl],
+        all_in_focus: false,
     };
     if let Some(s) = &raw.simulate {
         if let Some(sh) = &s.shifts {
@@ -336,6 +340,9 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         }
         if let Some(en) = &s.engines {
             simulate.engines = nonempty_unique(&cx, en, "engines")?;
+        }
+        if let Some(a) = s.all_in_focus {
+            simulate.all_in_focus = a;
         }
     }
 
