@@ -5,8 +5,12 @@
 //! are checked against Yosys's Spartan-6 declarations in `tests/hdmi.rs`.
 
 pub mod bufg;
+pub mod bufio2;
 pub mod bufpll;
 pub mod dcm_clkgen;
+pub mod ibufds;
+pub mod iodelay2;
+pub mod iserdes2;
 pub mod obufds;
 pub mod oserdes2;
 pub mod pll_base;

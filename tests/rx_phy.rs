@@ -1,0 +1,403 @@
+//! The HDMI receiver's serial front end (`hdl::dvi_rx_phy`): TMDS lanes with a
+//! sub-bit phase offset per lane and a slow drift are phase-aligned by the IODELAY2
+//! loop; the gearbox output, read as a bit stream (bit 0 first), equals the sent
+//! bit stream at one fixed offset (a fixed rotation / word slip, which
+//! `dvi_rx_decoder` removes) over the whole drift, on every lane, and each lane's
+//! delay moves by the drift in taps. Independent side: the sent words are
+//! pseudo-random, generated here; the lanes are driven by the testbench from them
+//! with `real` arithmetic timing.
+//!
+//! - Icarus: the exported `DviRxPhy` (clocking with PLL ×10 from the TMDS clock,
+//!   BUFPLL, IODELAY2, ISERDES2 ...) with our Verilog models in
+//!   `testbench/primitives/`.
+//! - RustHDL: `LaneCapture` + `Gearbox5to10` with the RustHDL models, clocks from
+//!   the harness (RustHDL's PLL model cannot multiply), the delay line's time base
+//!   advanced by the harness (one simulation unit = one tap).
+//! - The PLLs of the receiver and the Atlys transmitter fit the device's four.
+
+use refocus_hdl::hdl::dvi_rx_phy::phy::DviRxPhy;
+use refocus_hdl::hdl::dvi_rx_phy::{pll_count, DEVICE_PLLS};
+use refocus_hdl::hdl::xilinx::iodelay2::TAP_PS;
+use refocus_hdl::sim::tools;
+use rust_hdl::prelude::*;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const PIXEL_MHZ: f64 = 74.25;
+
+/// Deterministic pseudo-random 10-bit words (LCG; seed printed by the tests).
+fn words(seed: u32, n: usize) -> Vec<u16> {
+    let mut s = seed;
+    (0..n)
+        .map(|_| {
+            s = s.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            ((s >> 13) & 0x3ff) as u16
+        })
+        .collect()
+}
+
+fn bits_of(words: &[u16]) -> Vec<bool> {
+    words
+        .iter()
+        .flat_map(|w| (0..10).map(move |i| (w >> i) & 1 == 1))
+        .collect()
+}
+
+/// A lane: sent words, sub-bit phase (in bits) and drift (in bits, applied
+/// linearly between the drift window's start and end).
+struct Lane {
+    words: Vec<u16>,
+    phase: f64,
+    drift: f64,
+}
+
+/// Checks a lane's received words (from `first` on) against what was sent: the
+/// longest run at the end of the record with one fixed bit offset must cover at
+/// least `[must_from, end)`. Returns (offset in bits, first word of the run).
+fn check_lane(
+    who: &str,
+    lane: usize,
+    sent: &[u16],
+    got: &[Option<u16>],
+    must_from: usize,
+) -> (usize, usize) {
+    let sbits = bits_of(sent);
+    let n = got.len();
+    let tail = 40;
+    assert!(n > must_from + tail, "{who}: record too short");
+    let gbits = |k: usize| -> Option<Vec<bool>> {
+        got[k].map(|w| (0..10).map(|i| (w >> i) & 1 == 1).collect())
+    };
+    // the offset o with received bit 10k+i == sent bit 10k+i+o for the last words
+    let fits = |k: usize, o: usize| -> bool {
+        gbits(k).is_some_and(|b| {
+            b.iter()
+                .enumerate()
+                .all(|(i, &x)| sbits.get(10 * k + i + o).is_some_and(|&s| s == x))
+        })
+    };
+    let offset = (0..200)
+        .find(|&o| (n - tail..n).all(|k| fits(k, o)))
+        .unwrap_or_else(|| panic!("{who}: lane {lane}'s last words match no offset"));
+    let mut start = n - tail;
+    while start > 0 && fits(start - 1, offset) {
+        start -= 1;
+    }
+    assert!(
+        start <= must_from,
+        "{who}: lane {lane} aligned (offset {offset} bits) only from word {start}, \
+         must hold from word {must_from} (before the drift)"
+    );
+    (offset, start)
+}
+
+// ---------------------------------------------------------------- Icarus, exported phy
+
+fn primitive_models(names: &[&str]) -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("testbench/primitives");
+    names.iter().map(|n| dir.join(format!("{n}.v"))).collect()
+}
+
+const RX_PRIMS: &[&str] = &[
+    "IBUFDS", "BUFIO2", "PLL_BASE", "BUFG", "BUFPLL", "IODELAY2", "ISERDES2",
+];
+
+fn export_phy() -> String {
+    let mut phy = DviRxPhy::new(PIXEL_MHZ).unwrap();
+    phy.connect_all();
+    let header = ["dvi_rx_phy (tests/rx_phy.rs)".to_string()];
+    refocus_hdl::gen::verilog::export_verilog(&phy, "dvi_rx_phy", &header).unwrap()
+}
+
+#[test]
+fn rx_phy_icarus_aligns_phase_offsets_and_drift() {
+    if !tools::require("iverilog").unwrap() {
+        return;
+    }
+    let t0 = std::time::Instant::now();
+    let dir = tools::scratch(Path::new(env!("CARGO_TARGET_TMPDIR")).join("rx_phy_icarus")).unwrap();
+    let n = 1200;
+    let seed = 0x5eed_0001;
+    eprintln!("rx_phy icarus: seed {seed:#x}");
+    let lanes = [
+        Lane {
+            words: words(seed, n),
+            phase: 0.20,
+            drift: 0.0,
+        },
+        Lane {
+            words: words(seed + 1, n),
+            phase: 0.55,
+            drift: 0.25,
+        },
+        Lane {
+            words: words(seed + 2, n),
+            phase: 0.85,
+            drift: -0.25,
+        },
+    ];
+    for (i, l) in lanes.iter().enumerate() {
+        let hex: String = l.words.iter().map(|w| format!("{w:03x}\n")).collect();
+        std::fs::write(dir.join(format!("lane{i}.hex")), hex).unwrap();
+    }
+    let tb_ps = 1e6 / (10.0 * PIXEL_MHZ);
+    let (drift_from, drift_to) = (400usize, 900usize); // in words
+    let lane_proc = |i: usize, l: &Lane| -> String {
+        format!(
+            r#"  initial begin : lane{i}_gen
+    integer k;
+    real t, f;
+    d_p[{i}] = 1'b0;
+    for (k = 0; k < 10 * N; k = k + 1) begin
+      f = (k - 10.0 * {drift_from}) / (10.0 * ({drift_to} - {drift_from}));
+      if (f < 0.0) f = 0.0;
+      if (f > 1.0) f = 1.0;
+      t = (k + {phase} + {drift} * f) * TB;
+      #(t - $realtime) d_p[{i}] = w{i}[k / 10][k % 10];
+    end
+  end
+"#,
+            phase = l.phase,
+            drift = l.drift
+        )
+    };
+    let tb = format!(
+        r#"`timescale 1ps / 1fs
+`default_nettype none
+module tb;
+  localparam integer N = {n};
+  localparam real TB = {tb_ps:.6};
+  reg [9:0] w0 [0:N-1];
+  reg [9:0] w1 [0:N-1];
+  reg [9:0] w2 [0:N-1];
+  reg ck_p = 1'b0;
+  reg [2:0] d_p = 3'b000;
+  reg reset = 1'b1;
+  wire pclk, rst_pclk, locked;
+  wire [9:0] raw0, raw1, raw2;
+  wire [7:0] tap0, tap1, tap2;
+  dvi_rx_phy dut(.clk_p(ck_p), .clk_n(~ck_p), .d0_p(d_p[0]), .d0_n(~d_p[0]),
+    .d1_p(d_p[1]), .d1_n(~d_p[1]), .d2_p(d_p[2]), .d2_n(~d_p[2]), .reset(reset),
+    .pclk(pclk), .rst_pclk(rst_pclk), .raw0(raw0), .raw1(raw1), .raw2(raw2),
+    .locked(locked), .tap0(tap0), .tap1(tap1), .tap2(tap2));
+  integer f;
+  initial begin
+    $readmemh("lane0.hex", w0);
+    $readmemh("lane1.hex", w1);
+    $readmemh("lane2.hex", w2);
+    f = $fopen("rx.txt", "w");
+  end
+  // TMDS clock lane: low for bits 0-4 of each word, high for bits 5-9
+  initial begin : clock_gen
+    integer k;
+    for (k = 0; k < 10 * N; k = k + 1)
+      #((k * TB) - $realtime) ck_p = (k % 10) >= 5;
+  end
+{lanes}  initial begin
+    #100000 reset = 1'b0;
+  end
+  always @(posedge pclk)
+    $fwrite(f, "%0.1f %b %h %h %h %0d %0d %0d\n", $realtime, locked, raw0, raw1, raw2,
+            tap0, tap1, tap2);
+  initial begin
+    #((10 * N + 5) * TB) $fclose(f);
+    $display("PASS rx_phy run");
+    $finish;
+  end
+endmodule
+`default_nettype wire
+"#,
+        lanes = lanes
+            .iter()
+            .enumerate()
+            .map(|(i, l)| lane_proc(i, l))
+            .collect::<String>()
+    );
+    let dut = dir.join("dvi_rx_phy.v");
+    std::fs::write(&dut, export_phy()).unwrap();
+    let tbp = dir.join("tb_rx_phy.v");
+    std::fs::write(&tbp, tb).unwrap();
+    let exe = dir.join("sim.vvp");
+    let mut c = Command::new("iverilog");
+    c.args(["-g2005", "-s", "tb", "-o"])
+        .arg(&exe)
+        .arg(&tbp)
+        .arg(&dut)
+        .args(primitive_models(RX_PRIMS));
+    tools::run(&mut c, &dir).unwrap();
+    let log = tools::run(Command::new("vvp").arg("-n").arg(&exe), &dir).unwrap();
+    assert!(
+        log.contains("PASS rx_phy run") && !log.contains("ERROR"),
+        "{log}"
+    );
+    // records: time, locked, raw0..2 (hex, x while undefined), tap0..2
+    type Rec = (f64, bool, [Option<u16>; 3], [i64; 3]);
+    let recs: Vec<Rec> = std::fs::read_to_string(dir.join("rx.txt"))
+        .unwrap()
+        .lines()
+        .map(|l| {
+            let w: Vec<&str> = l.split_whitespace().collect();
+            let raw = |s: &str| u16::from_str_radix(s, 16).ok();
+            let tap = |s: &str| s.parse::<i64>().unwrap_or(-1);
+            (
+                w[0].parse().unwrap(),
+                w[1] == "1",
+                [raw(w[2]), raw(w[3]), raw(w[4])],
+                [tap(w[5]), tap(w[6]), tap(w[7])],
+            )
+        })
+        .collect();
+    let lock = recs
+        .iter()
+        .position(|r| r.1)
+        .expect("the receiver never locked");
+    assert!(recs[lock..].iter().all(|r| r.1), "lock dropped");
+    // the pixel-clock record index of word k of the sent stream: the clock lane
+    // starts at 0, one pclk per word
+    let pclk_of_word = |k: usize| -> usize {
+        let t = k as f64 * 10.0 * tb_ps;
+        recs.partition_point(|r| r.0 < t)
+    };
+    eprintln!(
+        "icarus: locked at {:.1} ns (pixel clock {}), drift words {drift_from}..{drift_to}",
+        recs[lock].0 / 1000.0,
+        lock
+    );
+    let must_from = pclk_of_word(drift_from);
+    assert!(
+        lock + 100 < must_from,
+        "locks too late for the drift window"
+    );
+    let bit_taps = tb_ps / TAP_PS as f64;
+    let mut sample_phase = vec![];
+    for (i, l) in lanes.iter().enumerate() {
+        let got: Vec<Option<u16>> = recs.iter().map(|r| r.2[i]).collect();
+        let (offset, start) = check_lane("icarus", i, &l.words, &got, must_from);
+        // the delay followed the drift: later data = less delay
+        let tap_at = |k: usize| recs[k.min(recs.len() - 1)].3[i];
+        let moved = tap_at(pclk_of_word(drift_to) + 50) - tap_at(must_from);
+        let want = -l.drift * tb_ps / TAP_PS as f64;
+        eprintln!(
+            "icarus lane {i}: phase {:.2} bit, drift {:+.2} bit: aligned from pixel clock {start} \
+             (lock {lock}), offset {offset} bits, delay moved {moved:+} taps (drift = {want:+.1})",
+            l.phase, l.drift
+        );
+        assert!(
+            (moved as f64 - want).abs() <= 2.5,
+            "lane {i}: delay moved {moved} taps, the drift is {want:.1} taps"
+        );
+        // where in its bit the lane is sampled at the end (taps, modulo one bit):
+        // the data's phase plus the delay the loop chose
+        let end_tap = recs.last().unwrap().3[i] - 128;
+        sample_phase.push(((l.phase + l.drift) * bit_taps + end_tap as f64).rem_euclid(bit_taps));
+    }
+    // phase-aligned: every lane sampled at the same point of its bit (the loop
+    // compensated the different phase offsets), within 2.5 taps (circular)
+    eprintln!(
+        "icarus: sampling point in the bit per lane (taps of {bit_taps:.1}): {sample_phase:.1?}"
+    );
+    for p in &sample_phase {
+        let d = (p - sample_phase[0]).rem_euclid(bit_taps);
+        assert!(
+            d.min(bit_taps - d) <= 2.5,
+            "lanes sampled at different points of the bit: {sample_phase:?}"
+        );
+    }
+    eprintln!("rx_phy icarus total {:.1}s", t0.elapsed().as_secs_f64());
+}
+
+#[test]
+fn receiver_and_transmitter_fit_the_device_plls() {
+    let rx = pll_count(&export_phy());
+    let cfg = refocus_hdl::hdl::atlys::AtlysConfig::paper(&[0, 2]).unwrap();
+    let mut top = refocus_hdl::hdl::atlys::RefocusAtlys::new(&cfg).unwrap();
+    top.connect_all();
+    let tx =
+        pll_count(&refocus_hdl::gen::verilog::export_verilog(&top, "refocus_atlys", &[]).unwrap());
+    eprintln!("PLL_BASE: receiver {rx}, transmitter top {tx}, device {DEVICE_PLLS}");
+    assert_eq!((rx, tx), (1, 1));
+    assert!(rx + tx <= DEVICE_PLLS);
+    // outside the PLL's VCO range the receiver refuses, naming itself
+    let e = DviRxPhy::new(148.5)
+        .err()
+        .expect("148.5 MHz x 10 is beyond the VCO");
+    assert!(e.to_string().contains("HDMI receiver"), "{e}");
+}
+
+// ---------------------------------------------------------------- wrappers vs Yosys
+
+/// The receiver's wrappers against Yosys's Spartan-6 declarations: the exported
+/// phy elaborates with `cells_xtra.v` as library (`hierarchy -check` rejects an
+/// unknown port or parameter), and every primitive instance connects every port
+/// the library declares (possibly empty).
+#[test]
+fn rx_wrappers_match_yosys_cells_xtra() {
+    use refocus_hdl::hdl::xilinx::{
+        bufio2::Bufio2, ibufds::Ibufds, iodelay2::Iodelay2, iserdes2::Iserdes2x5, wrapper_code,
+    };
+    if !tools::require("yosys").unwrap() {
+        return;
+    }
+    let lib_dir = ["/usr/share/yosys/xilinx", "/usr/local/share/yosys/xilinx"]
+        .iter()
+        .map(PathBuf::from)
+        .find(|d| d.join("cells_xtra.v").exists())
+        .expect("Yosys's xilinx/cells_xtra.v");
+    let lib = std::fs::read_to_string(lib_dir.join("cells_xtra.v")).unwrap();
+    let ports_of = |prim: &str| -> Vec<String> {
+        let start = lib
+            .find(&format!("module {prim} ("))
+            .unwrap_or_else(|| panic!("{prim} not in cells_xtra.v"));
+        let body = &lib[start..start + lib[start..].find("endmodule").unwrap()];
+        body.lines()
+            .map(str::trim)
+            .filter(|l| l.starts_with("input") || l.starts_with("output") || l.starts_with("inout"))
+            .map(|l| {
+                l.trim_end_matches(';')
+                    .split_whitespace()
+                    .last()
+                    .unwrap()
+                    .to_string()
+            })
+            .collect()
+    };
+    let code = |v: Verilog| wrapper_code(&v).expect("a Verilog::Wrapper");
+    let samples = [
+        ("IBUFDS", code(Ibufds::default().hdl())),
+        ("BUFIO2", code(Bufio2::default().hdl())),
+        ("IODELAY2", code(Iodelay2::new(true).hdl())),
+        ("IODELAY2", code(Iodelay2::new(false).hdl())),
+        ("ISERDES2", code(Iserdes2x5::default().hdl())),
+    ];
+    for (prim, code) in &samples {
+        let insts: Vec<&str> = code
+            .split(';')
+            .map(str::trim)
+            .filter(|s| s.starts_with(&format!("{prim} ")))
+            .collect();
+        assert!(!insts.is_empty(), "{prim}: no instance in\n{code}");
+        let ports = ports_of(prim);
+        assert!(ports.len() > 2, "{prim}: {ports:?}");
+        for inst in insts {
+            for p in &ports {
+                assert!(
+                    inst.contains(&format!(".{p}(")),
+                    "{prim} instance leaves port {p} unconnected:\n{inst}"
+                );
+            }
+        }
+    }
+    let dir = tools::scratch(Path::new(env!("CARGO_TARGET_TMPDIR")).join("rx_phy_yosys")).unwrap();
+    let f = dir.join("dvi_rx_phy.v");
+    std::fs::write(&f, export_phy()).unwrap();
+    let log = tools::run(
+        Command::new("yosys").arg("-q").arg("-p").arg(format!(
+            "read_verilog -lib +/xilinx/cells_xtra.v +/xilinx/cells_sim.v; read_verilog {}; \
+             hierarchy -check -top dvi_rx_phy",
+            f.display()
+        )),
+        &dir,
+    )
+    .unwrap();
+    assert!(!log.contains("ERROR"), "{log}");
+}
