@@ -15,13 +15,18 @@
 //!   advanced by the harness (one simulation unit = one tap).
 //! - The PLLs of the receiver and the Atlys transmitter fit the device's four.
 
+use refocus_hdl::hdl::dvi_rx_phy::capture::LaneCapture;
+use refocus_hdl::hdl::dvi_rx_phy::gearbox::Gearbox5to10;
 use refocus_hdl::hdl::dvi_rx_phy::phy::DviRxPhy;
 use refocus_hdl::hdl::dvi_rx_phy::{pll_count, DEVICE_PLLS};
+use refocus_hdl::hdl::xilinx::iodelay2::sim_time;
 use refocus_hdl::hdl::xilinx::iodelay2::TAP_PS;
+use refocus_hdl::hdl::xilinx::BufPll;
 use refocus_hdl::sim::tools;
 use rust_hdl::prelude::*;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::{Arc, Mutex};
 
 const PIXEL_MHZ: f64 = 74.25;
 
@@ -53,14 +58,15 @@ struct Lane {
 
 /// Checks a lane's received words (from `first` on) against what was sent: the
 /// longest run at the end of the record with one fixed bit offset must cover at
-/// least `[must_from, end)`. Returns (offset in bits, first word of the run).
+/// least `[must_from, end)`. Returns (offset in bits, first word of the run); a
+/// negative offset means the record lags the sent stream.
 fn check_lane(
     who: &str,
     lane: usize,
     sent: &[u16],
     got: &[Option<u16>],
     must_from: usize,
-) -> (usize, usize) {
+) -> (i64, usize) {
     let sbits = bits_of(sent);
     let n = got.len();
     let tail = 40;
@@ -69,14 +75,15 @@ fn check_lane(
         got[k].map(|w| (0..10).map(|i| (w >> i) & 1 == 1).collect())
     };
     // the offset o with received bit 10k+i == sent bit 10k+i+o for the last words
-    let fits = |k: usize, o: usize| -> bool {
+    let fits = |k: usize, o: i64| -> bool {
         gbits(k).is_some_and(|b| {
-            b.iter()
-                .enumerate()
-                .all(|(i, &x)| sbits.get(10 * k + i + o).is_some_and(|&s| s == x))
+            b.iter().enumerate().all(|(i, &x)| {
+                let j = (10 * k + i) as i64 + o;
+                j >= 0 && sbits.get(j as usize).is_some_and(|&s| s == x)
+            })
         })
     };
-    let offset = (0..200)
+    let offset = (-200..200)
         .find(|&o| (n - tail..n).all(|k| fits(k, o)))
         .unwrap_or_else(|| panic!("{who}: lane {lane}'s last words match no offset"));
     let mut start = n - tail;
@@ -400,4 +407,179 @@ fn rx_wrappers_match_yosys_cells_xtra() {
     )
     .unwrap();
     assert!(!log.contains("ERROR"), "{log}");
+}
+
+// ---------------------------------------------------------------- RustHDL models
+
+/// Simulation units (= taps) per bit in the RustHDL test.
+const BIT_UNITS: u64 = 16;
+
+/// One pixel clock's record: per lane (gearbox word, tracking, tap).
+type RxRec = Vec<(u16, bool, u8)>;
+
+/// Two lanes (capture + gearbox) with the BUFPLL model for the strobe. The harness
+/// is the PLL: from its time base `base` (one toggle = one unit = one tap) it makes
+/// the bit clock (BIT_UNITS), the 2x (5 bits) and pixel (10 bits) clocks with
+/// aligned rising edges, advances the delay lines' time base, drives each lane's
+/// bits at its phase (plus drift) and records the outputs at each pixel clock.
+#[derive(LogicBlock)]
+struct RxHarness {
+    base: Signal<In, Clock>,
+    bufpll: BufPll,
+    cap: [LaneCapture; 2],
+    gb: [Gearbox5to10; 2],
+    _t: u64,
+    _last: bool,
+    _bits: Vec<Vec<bool>>,
+    /// (phase, drift) in units
+    _phase: Vec<(f64, f64)>,
+    _drift: (u64, u64),
+    _pclk: bool,
+    _rec: Arc<Mutex<Vec<RxRec>>>,
+}
+
+impl Logic for RxHarness {
+    fn update(&mut self) {
+        if self.base.val().clk != self._last {
+            self._last = self.base.val().clk;
+            self._t += 1;
+            sim_time::set(self._t);
+        }
+        let t = self._t;
+        let ioclk = Clock::from(t % BIT_UNITS < BIT_UNITS / 2);
+        let gclk = Clock::from(t % (5 * BIT_UNITS) < 5 * BIT_UNITS / 2);
+        let pclk = t % (10 * BIT_UNITS) < 5 * BIT_UNITS;
+        self.bufpll.pllin.next = ioclk;
+        self.bufpll.gclk.next = gclk;
+        self.bufpll.locked.next = true;
+        let (d0, d1) = self._drift;
+        let f = ((t as f64 - d0 as f64) / (d1 - d0) as f64).clamp(0.0, 1.0);
+        for i in 0..2 {
+            let c = &mut self.cap[i];
+            c.gclk.next = gclk;
+            c.ioclk.next = self.bufpll.ioclk.val();
+            c.strobe.next = self.bufpll.serdesstrobe.val();
+            c.reset.next = t < 20 * BIT_UNITS;
+            let (ph, dr) = self._phase[i];
+            let pos = t as f64 - ph - dr * f;
+            let k = (pos / BIT_UNITS as f64).floor();
+            let b = k >= 0.0 && self._bits[i].get(k as usize).copied().unwrap_or(false);
+            c.in_p.next = b;
+            c.in_n.next = !b;
+            self.gb[i].gclk.next = gclk;
+            self.gb[i].pclk.next = Clock::from(pclk);
+            self.gb[i].d5.next = self.cap[i].q.val();
+        }
+        if pclk && !self._pclk {
+            let r: RxRec = (0..2)
+                .map(|i| {
+                    (
+                        self.gb[i].word.val().index() as u16,
+                        self.cap[i].tracking.val(),
+                        self.cap[i].tap.val().index() as u8,
+                    )
+                })
+                .collect();
+            self._rec.lock().unwrap().push(r);
+        }
+        self._pclk = pclk;
+    }
+    fn connect(&mut self) {
+        self.bufpll.pllin.connect();
+        self.bufpll.gclk.connect();
+        self.bufpll.locked.connect();
+        for i in 0..2 {
+            let c = &mut self.cap[i];
+            c.gclk.connect();
+            c.ioclk.connect();
+            c.strobe.connect();
+            c.reset.connect();
+            c.in_p.connect();
+            c.in_n.connect();
+            self.gb[i].gclk.connect();
+            self.gb[i].pclk.connect();
+            self.gb[i].d5.connect();
+        }
+    }
+}
+
+#[test]
+fn rx_capture_rusthdl_aligns_phase_offsets_and_drift() {
+    let t0 = std::time::Instant::now();
+    let n = 560usize;
+    let seed = 0x5eed_0002;
+    eprintln!("rx_phy rust-hdl: seed {seed:#x}");
+    let sent = [words(seed, n), words(seed + 1, n)];
+    // lane phases and drifts in bits
+    let lanes = [(0.30, 0.25), (0.80, -0.25)];
+    let (drift_from, drift_to) = (220usize, 420usize); // words
+    let word_units = 10 * BIT_UNITS;
+    let rec = Arc::new(Mutex::new(vec![]));
+    let mut uut = RxHarness {
+        base: Default::default(),
+        bufpll: BufPll::new(5),
+        cap: Default::default(),
+        gb: Default::default(),
+        _t: 0,
+        _last: false,
+        _bits: sent.iter().map(|w| bits_of(w)).collect(),
+        _phase: lanes
+            .iter()
+            .map(|&(p, d)| (p * BIT_UNITS as f64, d * BIT_UNITS as f64))
+            .collect(),
+        _drift: (drift_from as u64 * word_units, drift_to as u64 * word_units),
+        _pclk: false,
+        _rec: rec.clone(),
+    };
+    uut.connect_all();
+    let total = n as u64 * word_units;
+    let mut sim = Simulation::new();
+    sim.add_clock(1, |x: &mut Box<RxHarness>| x.base.next = !x.base.val());
+    sim.add_testbench(move |mut sim: Sim<RxHarness>| {
+        let x = sim.init()?;
+        let x = sim.wait(total, x)?;
+        sim.done(x)
+    });
+    sim.run(Box::new(uut), total + 10).unwrap();
+    let recs = rec.lock().unwrap().clone();
+    eprintln!(
+        "rust-hdl: {} pixel clocks simulated in {:.1}s",
+        recs.len(),
+        t0.elapsed().as_secs_f64()
+    );
+    let lock = recs
+        .iter()
+        .position(|r| r.iter().all(|l| l.1))
+        .expect("the delay loops never started tracking");
+    // one record per word, the first at the first pixel clock rising edge (t = 0)
+    let must_from = drift_from;
+    assert!(lock + 60 < must_from, "tracking starts too late ({lock})");
+    let mut sample_phase = vec![];
+    for (i, &(phase, drift)) in lanes.iter().enumerate() {
+        let got: Vec<Option<u16>> = recs.iter().map(|r| Some(r[i].0)).collect();
+        let (offset, start) = check_lane("rust-hdl", i, &sent[i], &got, must_from);
+        let tap = |k: usize| recs[k.min(recs.len() - 1)][i].2 as i64;
+        let moved = tap(drift_to + 30) - tap(must_from);
+        let want = -drift * BIT_UNITS as f64;
+        eprintln!(
+            "rust-hdl lane {i}: phase {phase:.2} bit, drift {drift:+.2} bit: aligned from pixel \
+             clock {start} (tracking from {lock}), offset {offset} bits, delay moved {moved:+} \
+             taps (drift = {want:+.1})"
+        );
+        assert!(
+            (moved as f64 - want).abs() <= 2.5,
+            "lane {i}: delay moved {moved} taps, the drift is {want:.1}"
+        );
+        let end_tap = recs.last().unwrap()[i].2 as f64 - 128.0;
+        sample_phase
+            .push(((phase + drift) * BIT_UNITS as f64 + end_tap).rem_euclid(BIT_UNITS as f64));
+    }
+    eprintln!(
+        "rust-hdl: sampling point in the bit per lane (taps of {BIT_UNITS}): {sample_phase:.1?}"
+    );
+    let d = (sample_phase[1] - sample_phase[0]).rem_euclid(BIT_UNITS as f64);
+    assert!(
+        d.min(BIT_UNITS as f64 - d) <= 2.5,
+        "lanes sampled at different points of the bit: {sample_phase:?}"
+    );
 }
