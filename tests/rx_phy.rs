@@ -118,14 +118,21 @@ fn export_phy() -> String {
 
 #[test]
 fn rx_phy_icarus_aligns_phase_offsets_and_drift() {
-    if !tools::require("iverilog").unwrap() {
-        return;
+    if tools::require("iverilog").unwrap() {
+        exported_phy_aligns("icarus");
     }
+}
+
+/// Runs the exported phy with the Verilog models in `who` (Icarus; Verilator 5.006
+/// does not run the IODELAY2 model's delay line correctly, see docs/notes/prims.md)
+/// and checks alignment, tracking and sampling points.
+fn exported_phy_aligns(who: &str) {
     let t0 = std::time::Instant::now();
-    let dir = tools::scratch(Path::new(env!("CARGO_TARGET_TMPDIR")).join("rx_phy_icarus")).unwrap();
+    let dir = tools::scratch(Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("rx_phy_{who}")))
+        .unwrap();
     let n = 1200;
     let seed = 0x5eed_0001;
-    eprintln!("rx_phy icarus: seed {seed:#x}");
+    eprintln!("rx_phy {who}: seed {seed:#x}");
     let lanes = [
         Lane {
             words: words(seed, n),
@@ -154,13 +161,13 @@ fn rx_phy_icarus_aligns_phase_offsets_and_drift() {
             r#"  initial begin : lane{i}_gen
     integer k;
     real t, f;
-    d_p[{i}] = 1'b0;
+    d{i} = 1'b0;
     for (k = 0; k < 10 * N; k = k + 1) begin
       f = (k - 10.0 * {drift_from}) / (10.0 * ({drift_to} - {drift_from}));
       if (f < 0.0) f = 0.0;
       if (f > 1.0) f = 1.0;
       t = (k + {phase} + {drift} * f) * TB;
-      #(t - $realtime) d_p[{i}] = w{i}[k / 10][k % 10];
+      #(t - $realtime) d{i} = w{i}[k / 10][k % 10];
     end
   end
 "#,
@@ -178,13 +185,15 @@ module tb;
   reg [9:0] w1 [0:N-1];
   reg [9:0] w2 [0:N-1];
   reg ck_p = 1'b0;
-  reg [2:0] d_p = 3'b000;
+  // one variable per lane (Verilator 5.006 loses bit-select writes to one vector
+  // from several timed processes)
+  reg d0 = 1'b0, d1 = 1'b0, d2 = 1'b0;
   reg reset = 1'b1;
   wire pclk, rst_pclk, locked;
   wire [9:0] raw0, raw1, raw2;
   wire [7:0] tap0, tap1, tap2;
-  dvi_rx_phy dut(.clk_p(ck_p), .clk_n(~ck_p), .d0_p(d_p[0]), .d0_n(~d_p[0]),
-    .d1_p(d_p[1]), .d1_n(~d_p[1]), .d2_p(d_p[2]), .d2_n(~d_p[2]), .reset(reset),
+  dvi_rx_phy dut(.clk_p(ck_p), .clk_n(~ck_p), .d0_p(d0), .d0_n(~d0),
+    .d1_p(d1), .d1_n(~d1), .d2_p(d2), .d2_n(~d2), .reset(reset),
     .pclk(pclk), .rst_pclk(rst_pclk), .raw0(raw0), .raw1(raw1), .raw2(raw2),
     .locked(locked), .tap0(tap0), .tap1(tap1), .tap2(tap2));
   integer f;
@@ -203,11 +212,15 @@ module tb;
 {lanes}  initial begin
     #100000 reset = 1'b0;
   end
-  always @(posedge pclk)
+  // records only while the sent stream lasts
+  always @(posedge pclk) if ($realtime < (10 * N + 5) * TB)
     $fwrite(f, "%0.1f %b %h %h %h %0d %0d %0d\n", $realtime, locked, raw0, raw1, raw2,
             tap0, tap1, tap2);
   initial begin
-    #((10 * N + 5) * TB) $fclose(f);
+    // whole microseconds: Verilator keeps a delay as a 32-bit count of the 1 fs
+    // precision, a longer single delay would wrap
+    repeat ({run_us}) #1000000 f = f;
+    $fclose(f);
     $display("PASS rx_phy run");
     $finish;
   end
@@ -218,7 +231,8 @@ endmodule
             .iter()
             .enumerate()
             .map(|(i, l)| lane_proc(i, l))
-            .collect::<String>()
+            .collect::<String>(),
+        run_us = ((10 * n + 5) as f64 * tb_ps / 1e6).ceil() as u64
     );
     let dut = dir.join("dvi_rx_phy.v");
     std::fs::write(&dut, export_phy()).unwrap();
@@ -266,7 +280,7 @@ endmodule
         recs.partition_point(|r| r.0 < t)
     };
     eprintln!(
-        "icarus: locked at {:.1} ns (pixel clock {}), drift words {drift_from}..{drift_to}",
+        "{who}: locked at {:.1} ns (pixel clock {}), drift words {drift_from}..{drift_to}",
         recs[lock].0 / 1000.0,
         lock
     );
@@ -279,13 +293,13 @@ endmodule
     let mut sample_phase = vec![];
     for (i, l) in lanes.iter().enumerate() {
         let got: Vec<Option<u16>> = recs.iter().map(|r| r.2[i]).collect();
-        let (offset, start) = check_lane("icarus", i, &l.words, &got, must_from);
+        let (offset, start) = check_lane(who, i, &l.words, &got, must_from);
         // the delay followed the drift: later data = less delay
         let tap_at = |k: usize| recs[k.min(recs.len() - 1)].3[i];
         let moved = tap_at(pclk_of_word(drift_to) + 50) - tap_at(must_from);
         let want = -l.drift * tb_ps / TAP_PS as f64;
         eprintln!(
-            "icarus lane {i}: phase {:.2} bit, drift {:+.2} bit: aligned from pixel clock {start} \
+            "{who} lane {i}: phase {:.2} bit, drift {:+.2} bit: aligned from pixel clock {start} \
              (lock {lock}), offset {offset} bits, delay moved {moved:+} taps (drift = {want:+.1})",
             l.phase, l.drift
         );
@@ -301,7 +315,7 @@ endmodule
     // phase-aligned: every lane sampled at the same point of its bit (the loop
     // compensated the different phase offsets), within 2.5 taps (circular)
     eprintln!(
-        "icarus: sampling point in the bit per lane (taps of {bit_taps:.1}): {sample_phase:.1?}"
+        "{who}: sampling point in the bit per lane (taps of {bit_taps:.1}): {sample_phase:.1?}"
     );
     for p in &sample_phase {
         let d = (p - sample_phase[0]).rem_euclid(bit_taps);
@@ -310,7 +324,7 @@ endmodule
             "lanes sampled at different points of the bit: {sample_phase:?}"
         );
     }
-    eprintln!("rx_phy icarus total {:.1}s", t0.elapsed().as_secs_f64());
+    eprintln!("rx_phy {who} total {:.1}s", t0.elapsed().as_secs_f64());
 }
 
 #[test]
