@@ -202,11 +202,17 @@ fn class3_sizes_are_refused_up_front_with_the_numbers() {
         &d,
     );
     // Inside the documented scene ranges, beyond the memory budget.
-    for (m, l) in [(16, "[4096, 4096]"), (16, "[4096, 600]")] {
+    // The last: a frame inside the budget whose three layers' ground truth is not.
+    let layer = "\n[[layer]]\nshift = 0\ntexture = { kind = \"noise\", seed = 1 }\n";
+    for (m, l, layers) in [
+        (16, "[4096, 4096]", 1),
+        (16, "[4096, 600]", 1),
+        (6, "[682, 455]", 3),
+    ] {
         let sc = d.join(format!("big{m}.toml"));
         std::fs::write(
             &sc,
-            format!("[camera]\nm = {m}\nlenses = {l}\n\n[[layer]]\nshift = 0\ntexture = {{ kind = \"noise\", seed = 1 }}\n"),
+            format!("[camera]\nm = {m}\nlenses = {l}\n{}", layer.repeat(layers)),
         )
         .unwrap();
         refuses_keeping(

@@ -9,7 +9,7 @@ use std::path::PathBuf;
 /// Refocus a raw micro-image frame (PNG or TIFF, 8 or 16 bit, gray or RGB) with
 /// the software reference, bit-exact to the hardware for `exact` and `lut`.
 ///
-/// `--shift A` writes one PNG; `--shift A0..=A1` writes a focal stack, one PNG
+/// `--shift A` writes one PNG; `--shift A0..=A1` (or `A,B,C`) writes a focal stack, one PNG
 /// per shift (`shift_-02.png`, `shift_+00.png`, ...) into the directory `-o`
 /// names (created if needed).
 #[derive(clap::Args, Debug)]
@@ -22,7 +22,8 @@ pub struct Args {
     /// Pixels per side of one micro image (2..=16).
     #[arg(long)]
     pub m: usize,
-    /// Shift a' in upsampled pixels per view (any sign), or a range `A0..=A1`.
+    /// Shift a' in upsampled pixels per view (any sign), or a range `A0..=A1`
+    /// or list `A,B,C` for a focal stack (at most 4096, no repeats).
     #[arg(long, allow_hyphen_values = true)]
     pub shift: String,
     /// Arithmetic model (SPEC §3): float, exact or lut (the paper's).
