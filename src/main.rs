@@ -47,7 +47,31 @@ fn clap_one_line(text: &str) -> String {
     }
 }
 
+/// Safety net for a `println!` that bypasses `output::out` (e.g. in a new
+/// command): its panic on a closed pipe becomes a quiet exit 0, on any other
+/// stdout error a one-line exit 2. Every other panic keeps the default report.
+fn install_stdout_panic_net() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let p = info.payload();
+        let msg = p
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| p.downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if let Some(why) = msg.strip_prefix("failed printing to stdout: ") {
+            if why.contains("Broken pipe") {
+                std::process::exit(0);
+            }
+            eprintln!("error: stdout: {why}");
+            std::process::exit(2);
+        }
+        default(info);
+    }));
+}
+
 fn main() {
+    install_stdout_panic_net();
     let cli = parse_or_exit();
     if let Err(e) = refocus_hdl::cli::run(cli) {
         let msg = e.to_string();

@@ -831,6 +831,18 @@ fn class9_every_message_is_one_clear_line() {
         &d,
     );
     refuses_keeping(&gen_args(&d.join("in.png"), "0"), "is a file", &d);
+    let sc = small_scene(&d, "s.toml", "");
+    let under_file = d.join("in.png/work");
+    refuses_keeping(
+        &["simulate", s(&sc), "--work", s(&under_file)],
+        "is a file",
+        &d,
+    );
+    refuses_keeping(
+        &["tradeoff", "--work", s(&inp), "--out", s(&d.join("t"))],
+        "is a file",
+        &d,
+    );
     refuses_keeping(
         &gen_args(&d.join("g"), "0..=20"),
         "--shifts '0..=20': 21 shifts, at most 16",

@@ -54,7 +54,10 @@ pub fn parse_fault(s: &str) -> std::result::Result<Fault, String> {
 pub fn run(args: Args) -> Result<()> {
     // A run of its own: concurrent runs never share a scratch directory.
     let (work, _scratch) = match &args.work {
-        Some(w) => (w.clone(), None),
+        Some(w) => {
+            crate::output::check_dir_target(w, "--work")?;
+            (w.clone(), None)
+        }
         None => {
             let t = crate::output::TempDir::new("refocus-hdl-simulate")?;
             (t.path().to_path_buf(), Some(t))

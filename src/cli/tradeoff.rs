@@ -74,6 +74,7 @@ pub fn run(args: Args) -> Result<()> {
     // Without --work, a scratch directory of this run only, removed at the end.
     let _scratch = match &args.work {
         Some(w) => {
+            crate::output::check_dir_target(w, "--work")?;
             opt.work = w.clone();
             None
         }
