@@ -121,6 +121,98 @@ pub fn from_dynamic(img: DynamicImage, name: &str) -> (Frame, Vec<String>) {
     )
 }
 
+/// An image with its samples as recorded (8 or 16 bits per sample), for raws
+/// that must be calibrated before they are reduced to 8 bits (SPEC §8).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RawImage {
+    pub width: usize,
+    pub height: usize,
+    pub channels: usize,
+    /// 8 or 16: the range of `data` is `0..2^bits`.
+    pub bits: u32,
+    pub data: Vec<u16>,
+}
+
+impl RawImage {
+    /// The channel mean of every pixel, as `f32`, raster order.
+    pub fn gray_f32(&self) -> Vec<f32> {
+        let c = self.channels;
+        self.data
+            .chunks_exact(c)
+            .map(|p| p.iter().map(|&v| v as f32).sum::<f32>() / c as f32)
+            .collect()
+    }
+}
+
+/// Loads a PNG/TIFF keeping 8- or 16-bit samples (alpha dropped, floating
+/// point refused). Unlike [`load`], nothing is reduced.
+pub fn load_raw(path: &Path) -> Result<RawImage> {
+    let shown = path.display();
+    if !path.is_file() {
+        return Err(Error::input(format!("{shown}: no such image file")));
+    }
+    let img = image::ImageReader::open(path)
+        .map_err(|e| Error::input(format!("{shown}: cannot open: {e}")))?
+        .with_guessed_format()
+        .map_err(|e| Error::input(format!("{shown}: cannot read: {e}")))?
+        .decode()
+        .map_err(|e| Error::input(format!("{shown}: cannot decode image: {e}")))?;
+    let (width, height) = (img.width() as usize, img.height() as usize);
+    let keep = |v: Vec<u16>, n: usize, c: usize| -> Vec<u16> {
+        v.chunks_exact(n).flat_map(|p| p[..c].to_vec()).collect()
+    };
+    let wide = |v: Vec<u8>| v.into_iter().map(u16::from).collect::<Vec<u16>>();
+    let (channels, bits, data) = match img {
+        DynamicImage::ImageLuma8(b) => (1, 8, wide(b.into_raw())),
+        DynamicImage::ImageLumaA8(b) => (1, 8, keep(wide(b.into_raw()), 2, 1)),
+        DynamicImage::ImageRgb8(b) => (3, 8, wide(b.into_raw())),
+        DynamicImage::ImageRgba8(b) => (3, 8, keep(wide(b.into_raw()), 4, 3)),
+        DynamicImage::ImageLuma16(b) => (1, 16, b.into_raw()),
+        DynamicImage::ImageLumaA16(b) => (1, 16, keep(b.into_raw(), 2, 1)),
+        DynamicImage::ImageRgb16(b) => (3, 16, b.into_raw()),
+        DynamicImage::ImageRgba16(b) => (3, 16, keep(b.into_raw(), 4, 3)),
+        _ => {
+            return Err(Error::input(format!(
+                "{shown}: floating-point samples are not supported for raws (8 or 16 bit)"
+            )))
+        }
+    };
+    Ok(RawImage {
+        width,
+        height,
+        channels,
+        bits,
+        data,
+    })
+}
+
+/// Encodes a raw as a gray or RGB PNG of its own depth (8 or 16 bits).
+pub fn encode_raw_png(raw: &RawImage) -> Result<Vec<u8>> {
+    use image::ImageEncoder;
+    let color = match (raw.channels, raw.bits) {
+        (1, 8) => image::ExtendedColorType::L8,
+        (3, 8) => image::ExtendedColorType::Rgb8,
+        (1, 16) => image::ExtendedColorType::L16,
+        (3, 16) => image::ExtendedColorType::Rgb16,
+        (c, b) => {
+            return Err(Error::input(format!(
+                "cannot write a {c}-channel {b}-bit image as PNG"
+            )))
+        }
+    };
+    let bytes: Vec<u8> = if raw.bits == 8 {
+        raw.data.iter().map(|&v| v.min(255) as u8).collect()
+    } else {
+        // The encoder takes native-endian 16-bit samples.
+        raw.data.iter().flat_map(|v| v.to_ne_bytes()).collect()
+    };
+    let mut out = vec![];
+    image::codecs::png::PngEncoder::new(&mut out)
+        .write_image(&bytes, raw.width as u32, raw.height as u32, color)
+        .map_err(|e| Error::input(format!("cannot encode PNG: {e}")))?;
+    Ok(out)
+}
+
 fn strip_alpha(v: &[u8]) -> Vec<u8> {
     v.chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect()
 }

@@ -2,6 +2,7 @@
 //! (Hahne & Aggoun, SPIE 2014), described in RustHDL, simulated against a
 //! software reference and exported as Verilog for Xilinx ISE.
 //!
+//! - [`calib`]: lenslet-grid calibration and alignment of real raws (SPEC §8).
 //! - [`reference`]: the bit-exact software model (SPEC §2–3).
 //! - [`scene`]: TOML scenes rendered into raw micro-image frames (SPEC §7).
 //! - [`hdl`]: the RustHDL cores (FIRs, LUT ROMs, HDMI, Spartan-6 top level).
@@ -9,6 +10,7 @@
 //! - [`sim`]: running exported Verilog in Verilator / Icarus, and Yosys synthesis.
 
 pub mod analysis;
+pub mod calib;
 pub mod cli;
 pub mod error;
 pub mod gen;

@@ -1,7 +1,9 @@
 //! The `refocus-hdl` command line: one file per subcommand.
 
+pub mod calibrate;
 pub mod clocks;
 pub mod generate;
+pub mod prepare;
 pub mod refocus;
 pub mod render;
 pub mod simulate;
@@ -31,6 +33,10 @@ pub enum Command {
     Tradeoff(tradeoff::Args),
     /// Run a scene end to end through the engines it lists.
     Simulate(simulate::Args),
+    /// Find the lenslet grid in a white image (SPEC §8) and write CAL.toml.
+    Calibrate(calibrate::Args),
+    /// Align a raw with its calibration into m × m micro images (SPEC §8).
+    Prepare(prepare::Args),
 }
 
 pub fn run(cli: Cli) -> crate::Result<()> {
@@ -41,5 +47,7 @@ pub fn run(cli: Cli) -> crate::Result<()> {
         Command::Clocks(a) => clocks::run(a),
         Command::Tradeoff(a) => tradeoff::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Calibrate(a) => calibrate::run(a),
+        Command::Prepare(a) => prepare::run(a),
     }
 }

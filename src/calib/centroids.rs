@@ -1,0 +1,183 @@
+//! Sub-pixel micro-image centres in a white image.
+//!
+//! Coarse: local maxima of the image smoothed at the scale of a micro image
+//! (PlenoptiCam uses a Laplacian of Gaussian at that scale; two box blurs are a
+//! cheap Gaussian). Fine: the intensity centroid in a pitch-sized box centred on
+//! the current estimate, with fractional weights for the pixels the box cuts,
+//! iterated. A micro image is point-symmetric about its centre, so the box
+//! centred on the true centre has exactly that centroid: it is the fixed point,
+//! whatever the neighbours, vignetting or micro-image shape.
+
+use super::Plane;
+
+/// Box blur of radius `r` along both axes (edges replicated), twice.
+pub fn smooth(img: &Plane, r: usize) -> Plane {
+    let mut p = img.clone();
+    for _ in 0..2 {
+        p = blur_axis(&p, r, true);
+        p = blur_axis(&p, r, false);
+    }
+    p
+}
+
+fn blur_axis(img: &Plane, r: usize, along_x: bool) -> Plane {
+    let (w, h) = (img.width, img.height);
+    let (len, lines) = if along_x { (w, h) } else { (h, w) };
+    let mut out = vec![0.0f32; w * h];
+    let idx = |line: usize, k: usize| if along_x { line * w + k } else { k * w + line };
+    let n = (2 * r + 1) as f64;
+    for line in 0..lines {
+        let get = |k: i64| img.data[idx(line, k.clamp(0, len as i64 - 1) as usize)] as f64;
+        let mut acc: f64 = (-(r as i64)..=r as i64).map(get).sum();
+        for k in 0..len {
+            out[idx(line, k)] = (acc / n) as f32;
+            acc += get(k as i64 + r as i64 + 1) - get(k as i64 - r as i64);
+        }
+    }
+    Plane::new(w, h, out)
+}
+
+/// Pixels that are the largest within `±k` on both axes and above `threshold`.
+pub fn local_maxima(img: &Plane, k: usize, threshold: f32) -> Vec<(usize, usize)> {
+    let (w, h) = (img.width, img.height);
+    // Separable running maximum.
+    let mut rowmax = vec![0.0f32; w * h];
+    for y in 0..h {
+        for x in 0..w {
+            let (a, b) = (x.saturating_sub(k), (x + k).min(w - 1));
+            rowmax[y * w + x] = img.data[y * w + a..=y * w + b]
+                .iter()
+                .fold(f32::MIN, |m, &v| m.max(v));
+        }
+    }
+    let mut out = vec![];
+    for y in 0..h {
+        let (a, b) = (y.saturating_sub(k), (y + k).min(h - 1));
+        for x in 0..w {
+            let v = img.data[y * w + x];
+            if v <= threshold {
+                continue;
+            }
+            let m = (a..=b).fold(f32::MIN, |m, yy| m.max(rowmax[yy * w + x]));
+            if v >= m {
+                out.push((x, y));
+            }
+        }
+    }
+    // Plateaus give several equal maxima: keep the first of any cluster.
+    let mut kept: Vec<(usize, usize)> = vec![];
+    for p in out {
+        let near = kept
+            .iter()
+            .rev()
+            .take(64)
+            .any(|q| p.0.abs_diff(q.0) <= k && p.1.abs_diff(q.1) <= k);
+        if !near {
+            kept.push(p);
+        }
+    }
+    kept
+}
+
+/// Overlap of pixel `[x − ½, x + ½]` with `[lo, hi]`.
+#[inline]
+fn cover(x: f64, lo: f64, hi: f64) -> f64 {
+    ((x + 0.5).min(hi) - (x - 0.5).max(lo)).max(0.0)
+}
+
+/// The iterated box centroid starting at `(x, y)`, box `pitch` wide, on
+/// `img − background` (negative parts clipped). `None` if the box leaves the
+/// image (a partial micro image has no symmetric centroid) or holds no light.
+pub fn refine(img: &Plane, x: f64, y: f64, pitch: [f64; 2], background: f32) -> Option<[f64; 2]> {
+    let (mut cx, mut cy) = (x, y);
+    let (hx, hy) = (pitch[0] / 2.0, pitch[1] / 2.0);
+    for _ in 0..12 {
+        let (x0, x1, y0, y1) = (cx - hx, cx + hx, cy - hy, cy + hy);
+        if x0 < -0.5 || y0 < -0.5 || x1 > img.width as f64 - 0.5 || y1 > img.height as f64 - 0.5 {
+            return None;
+        }
+        let (xa, xb) = ((x0 + 0.5).floor() as usize, (x1 - 0.5).ceil() as usize);
+        let (ya, yb) = ((y0 + 0.5).floor() as usize, (y1 - 0.5).ceil() as usize);
+        let (xb, yb) = (xb.min(img.width - 1), yb.min(img.height - 1));
+        let (mut sw, mut sx, mut sy) = (0.0f64, 0.0f64, 0.0f64);
+        for py in ya..=yb {
+            let wy = cover(py as f64, y0, y1);
+            if wy == 0.0 {
+                continue;
+            }
+            for px in xa..=xb {
+                let wgt =
+                    wy * cover(px as f64, x0, x1) * (img.at(px, py) - background).max(0.0) as f64;
+                sw += wgt;
+                sx += wgt * px as f64;
+                sy += wgt * py as f64;
+            }
+        }
+        if sw <= 0.0 {
+            return None;
+        }
+        let (nx, ny) = (sx / sw, sy / sw);
+        let moved = (nx - cx).abs() + (ny - cy).abs();
+        cx = nx;
+        cy = ny;
+        if moved < 1e-4 {
+            break;
+        }
+    }
+    Some([cx, cy])
+}
+
+/// A robust low level of the image: its 2nd percentile (of a sample).
+pub fn percentile(img: &Plane, q: f64) -> f32 {
+    let step = (img.data.len() / 100_000).max(1);
+    let mut v: Vec<f32> = img.data.iter().step_by(step).copied().collect();
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[((v.len() - 1) as f64 * q).round() as usize]
+}
+
+/// All micro-image centroids of a white image with the given pitch estimate.
+pub fn find(img: &Plane, pitch: [f64; 2]) -> Vec<[f64; 2]> {
+    let pmin = pitch[0].min(pitch[1]);
+    let bg = percentile(img, 0.02);
+    let hi = percentile(img, 0.99);
+    let s = smooth(img, ((pmin / 6.0).round() as usize).max(1));
+    let k = ((0.4 * pmin).floor() as usize).max(1);
+    let seeds = local_maxima(&s, k, bg + 0.15 * (hi - bg));
+    seeds
+        .into_iter()
+        .filter_map(|(x, y)| refine(img, x as f64, y as f64, pitch, bg))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn refine_finds_the_centre_of_an_offset_disk_from_a_wrong_start() {
+        let (cx, cy) = (20.3, 18.72);
+        let data = (0..40 * 40)
+            .map(|k| {
+                let (x, y) = ((k % 40) as f64, (k / 40) as f64);
+                // Anti-aliased disk by 8×8 supersampling.
+                let mut a = 0.0;
+                for s in 0..64 {
+                    let (sx, sy) = (
+                        x - 0.4375 + (s % 8) as f64 / 8.0,
+                        y - 0.4375 + (s / 8) as f64 / 8.0,
+                    );
+                    if (sx - cx).powi(2) + (sy - cy).powi(2) < 36.0 {
+                        a += 1.0 / 64.0;
+                    }
+                }
+                (10.0 + 200.0 * a) as f32
+            })
+            .collect();
+        let img = Plane::new(40, 40, data);
+        let c = refine(&img, 22.0, 17.0, [15.0, 15.0], 10.0).unwrap();
+        assert!(
+            (c[0] - cx).abs() < 0.02 && (c[1] - cy).abs() < 0.02,
+            "{c:?}"
+        );
+    }
+}
