@@ -85,46 +85,67 @@ fn cover(x: f64, lo: f64, hi: f64) -> f64 {
     ((x + 0.5).min(hi) - (x - 0.5).max(lo)).max(0.0)
 }
 
-/// The iterated box centroid starting at `(x, y)`, box `pitch` wide, on
-/// `img − background` (negative parts clipped). `None` if the box leaves the
-/// image (a partial micro image has no symmetric centroid) or holds no light.
-pub fn refine(img: &Plane, x: f64, y: f64, pitch: [f64; 2], background: f32) -> Option<[f64; 2]> {
-    let (mut cx, mut cy) = (x, y);
+/// The intensity centroid of `img − background` (negative parts clipped) in a
+/// `pitch`-sized box centred at `c`; `None` if the box leaves the image or
+/// holds no light.
+fn box_centroid(img: &Plane, c: [f64; 2], pitch: [f64; 2], background: f32) -> Option<[f64; 2]> {
     let (hx, hy) = (pitch[0] / 2.0, pitch[1] / 2.0);
-    for _ in 0..12 {
-        let (x0, x1, y0, y1) = (cx - hx, cx + hx, cy - hy, cy + hy);
-        if x0 < -0.5 || y0 < -0.5 || x1 > img.width as f64 - 0.5 || y1 > img.height as f64 - 0.5 {
-            return None;
+    let (x0, x1, y0, y1) = (c[0] - hx, c[0] + hx, c[1] - hy, c[1] + hy);
+    if x0 < -0.5 || y0 < -0.5 || x1 > img.width as f64 - 0.5 || y1 > img.height as f64 - 0.5 {
+        return None;
+    }
+    let (xa, xb) = ((x0 + 0.5).floor() as usize, (x1 - 0.5).ceil() as usize);
+    let (ya, yb) = ((y0 + 0.5).floor() as usize, (y1 - 0.5).ceil() as usize);
+    let (xb, yb) = (xb.min(img.width - 1), yb.min(img.height - 1));
+    let (mut sw, mut sx, mut sy) = (0.0f64, 0.0f64, 0.0f64);
+    for py in ya..=yb {
+        let wy = cover(py as f64, y0, y1);
+        if wy == 0.0 {
+            continue;
         }
-        let (xa, xb) = ((x0 + 0.5).floor() as usize, (x1 - 0.5).ceil() as usize);
-        let (ya, yb) = ((y0 + 0.5).floor() as usize, (y1 - 0.5).ceil() as usize);
-        let (xb, yb) = (xb.min(img.width - 1), yb.min(img.height - 1));
-        let (mut sw, mut sx, mut sy) = (0.0f64, 0.0f64, 0.0f64);
-        for py in ya..=yb {
-            let wy = cover(py as f64, y0, y1);
-            if wy == 0.0 {
-                continue;
-            }
-            for px in xa..=xb {
-                let wgt =
-                    wy * cover(px as f64, x0, x1) * (img.at(px, py) - background).max(0.0) as f64;
-                sw += wgt;
-                sx += wgt * px as f64;
-                sy += wgt * py as f64;
-            }
+        for px in xa..=xb {
+            let v = (img.at(px, py) - background).max(0.0) as f64;
+            let wgt = wy * cover(px as f64, x0, x1) * v;
+            sw += wgt;
+            sx += wgt * px as f64;
+            sy += wgt * py as f64;
         }
-        if sw <= 0.0 {
-            return None;
-        }
-        let (nx, ny) = (sx / sw, sy / sw);
-        let moved = (nx - cx).abs() + (ny - cy).abs();
-        cx = nx;
-        cy = ny;
-        if moved < 1e-4 {
+    }
+    (sw > 0.0).then(|| [sx / sw, sy / sw])
+}
+
+/// The fixed point of the box centroid near `(x, y)`: a few plain iterations,
+/// then Newton steps on `centroid(c) − c` with a finite-difference Jacobian
+/// (plain iteration crawls when micro images touch and are nearly flat).
+pub fn refine(img: &Plane, x: f64, y: f64, pitch: [f64; 2], background: f32) -> Option<[f64; 2]> {
+    let mut c = [x, y];
+    for _ in 0..3 {
+        c = box_centroid(img, c, pitch, background)?;
+    }
+    let h = 0.25;
+    for _ in 0..8 {
+        let f0 = box_centroid(img, c, pitch, background)?;
+        let fx = box_centroid(img, [c[0] + h, c[1]], pitch, background)?;
+        let fy = box_centroid(img, [c[0], c[1] + h], pitch, background)?;
+        let g = [f0[0] - c[0], f0[1] - c[1]];
+        // J = dC/dc − I.
+        let (a, b) = ((fx[0] - f0[0]) / h - 1.0, (fy[0] - f0[0]) / h);
+        let (cc, d) = ((fx[1] - f0[1]) / h, (fy[1] - f0[1]) / h - 1.0);
+        let det = a * d - b * cc;
+        let step = if det.abs() > 1e-6 {
+            [-(d * g[0] - b * g[1]) / det, -(-cc * g[0] + a * g[1]) / det]
+        } else {
+            g
+        };
+        let lim = 0.25 * pitch[0].min(pitch[1]);
+        let n = step[0].hypot(step[1]);
+        let k = if n > lim { lim / n } else { 1.0 };
+        c = [c[0] + k * step[0], c[1] + k * step[1]];
+        if n < 1e-4 {
             break;
         }
     }
-    Some([cx, cy])
+    box_centroid(img, c, pitch, background).map(|_| c)
 }
 
 /// A robust low level of the image: its 2nd percentile (of a sample).
@@ -143,10 +164,25 @@ pub fn find(img: &Plane, pitch: [f64; 2]) -> Vec<[f64; 2]> {
     let s = smooth(img, ((pmin / 6.0).round() as usize).max(1));
     let k = ((0.4 * pmin).floor() as usize).max(1);
     let seeds = local_maxima(&s, k, bg + 0.15 * (hi - bg));
-    seeds
+    let mut pts: Vec<[f64; 2]> = seeds
         .into_iter()
         .filter_map(|(x, y)| refine(img, x as f64, y as f64, pitch, bg))
-        .collect()
+        .collect();
+    // Several seeds on one flat-topped micro image converge to one centroid.
+    pts.sort_by(|a, b| a[1].total_cmp(&b[1]).then(a[0].total_cmp(&b[0])));
+    let r = 0.3 * pmin;
+    let mut kept: Vec<[f64; 2]> = Vec::with_capacity(pts.len());
+    for p in pts {
+        let dup = kept
+            .iter()
+            .rev()
+            .take_while(|q| p[1] - q[1] <= r)
+            .any(|q| (p[0] - q[0]).hypot(p[1] - q[1]) <= r);
+        if !dup {
+            kept.push(p);
+        }
+    }
+    kept
 }
 
 #[cfg(test)]

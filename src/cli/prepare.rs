@@ -79,6 +79,18 @@ pub fn aligned_frame(
     Ok(a.frame)
 }
 
+/// [`aligned_frame`] with `prepare`'s defaults (all lenses, bilinear, no white
+/// or dark): what `refocus --calibration` uses.
+pub fn aligned_default(raw: &Path, calibration: &Path, m: usize) -> Result<Frame> {
+    let opts = AlignOptions {
+        m,
+        lenses: None,
+        resample: Resample::Bilinear,
+        full_scale: None,
+    };
+    aligned_frame(raw, calibration, &opts, None, None)
+}
+
 pub fn run(args: Args) -> Result<()> {
     check_png_path(&args.output)?;
     let lenses = args.lenses.as_deref().map(parse_lenses).transpose()?;

@@ -31,6 +31,10 @@ pub struct Args {
     /// Fraction bits F of the lut model's 1/m table (0..=12).
     #[arg(long, default_value_t = 4)]
     pub frac_bits: u32,
+    /// A raw with this calibration (from `calibrate`): aligned first, exactly
+    /// as `prepare --m M` with its defaults does.
+    #[arg(long)]
+    pub calibration: Option<PathBuf>,
 }
 
 /// `A`, `A0..=A1` or `A0..A1` (exclusive end).
@@ -75,7 +79,10 @@ pub fn run(args: Args) -> Result<()> {
     } else {
         check_png_path(&args.output)?;
     }
-    let frame = imageio::load(&args.input)?;
+    let frame = match &args.calibration {
+        Some(cal) => super::prepare::aligned_default(&args.input, cal, args.m)?,
+        None => imageio::load(&args.input)?,
+    };
     reference::check_geometry(frame.width, frame.height, args.m)?;
     let limit = (args.m * (frame.width.max(frame.height) / args.m)) as i64;
     if let Some(a) = shifts.iter().find(|a| a.abs() > limit) {

@@ -23,6 +23,10 @@ pub struct Args {
     /// white where the truth holds exactly).
     #[arg(long, value_name = "DIR")]
     pub truth: Option<PathBuf>,
+    /// Also write the raw sensor image of the scene's `[raw]` camera (8/16-bit
+    /// PNG), with `<stem>_white.png` and its exact grid `<stem>_grid.toml` beside it.
+    #[arg(long, value_name = "RAW.png")]
+    pub raw: Option<PathBuf>,
     /// Render the built-in scene instead of a file.
     #[arg(long, conflicts_with = "scene")]
     pub builtin: bool,
@@ -62,7 +66,10 @@ pub fn run(args: Args) -> Result<()> {
     let r = scene::render(&sc);
     // Encode everything before writing anything.
     let raw = imageio::encode_png(&r.raw)?;
-    let mut files = vec![];
+    let mut files = match &args.raw {
+        Some(p) => scene::raw_camera::output_files(&sc, &r.raw, p)?,
+        None => vec![],
+    };
     if let Some(dir) = &args.truth {
         for t in &r.truth {
             let n = format!("layer{}_{}.png", t.layer, shift_name(t.shift));

@@ -15,9 +15,11 @@
 //! - [`render`](mod@render): the forward model of SPEC §7, layers back to front.
 //! - [`effects`]: vignetting and sensor noise, only when the scene lists them.
 //! - [`truth`]: the refocused image each layer must give at its own shift.
+//! - [`raw_camera`]: the optional `[raw]` sensor (SPEC §8 raws with a known grid).
 
 pub mod effects;
 pub mod parse;
+pub mod raw_camera;
 pub mod render;
 pub mod texture;
 pub mod truth;
@@ -164,6 +166,8 @@ pub struct Scene {
     pub layers: Vec<Layer>,
     pub effects: Effects,
     pub simulate: Simulate,
+    /// `[raw]`: the raw sensor behind the micro lenses, if the scene has one.
+    pub raw: Option<raw_camera::RawCamera>,
 }
 
 /// The built-in scene: the paper's geometry (m = 6, 190 × 120 lenses, RGB) with a

@@ -21,6 +21,7 @@
 //!   `frac_bits` 0..=12 (default 4), `stages` ⊆ {refocus, hdmi} (default
 //!   `["refocus"]`), `engines` ⊆ {reference, rusthdl, verilator, iverilog}
 //!   (default `["reference", "rusthdl"]`); lists may not repeat an entry.
+//! - `[raw]` (optional): the raw sensor, see [`super::raw_camera`] and `docs/notes/calib.md`.
 
 use super::texture::{Direction, Texture};
 use super::{Camera, Effects, Engine, Layer, Noise, Region, Scene, Simulate, Stage, Vignetting};
@@ -41,6 +42,8 @@ struct RawScene {
     effects: Option<RawEffects>,
     #[serde(default)]
     simulate: Option<RawSimulate>,
+    #[serde(default)]
+    raw: Option<Spanned<super::raw_camera::RawSpec>>,
 }
 
 #[derive(Deserialize)]
@@ -322,12 +325,21 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         }
     }
 
+    let raw_camera = match &raw.raw {
+        Some(r) => Some(
+            r.get_ref()
+                .validate()
+                .map_err(|e| cx.err(Some(r.span()), e))?,
+        ),
+        None => None,
+    };
     Ok(Scene {
         name: name.to_string(),
         camera,
         layers,
         effects,
         simulate,
+        raw: raw_camera,
     })
 }
 
