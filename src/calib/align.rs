@@ -9,7 +9,6 @@
 
 use super::calibration::Calibration;
 use super::grid::Grid;
-use super::Plane;
 use crate::error::{Error, Result};
 use crate::imageio::RawImage;
 use crate::reference::Frame;
@@ -106,21 +105,27 @@ fn positions(grid: &Grid, win: (usize, usize, usize, usize), m: usize) -> Vec<[f
     out
 }
 
-fn sample(p: &Plane, pos: &[[f64; 2]], r: Resample) -> Vec<f32> {
+/// Channel `c` of `img` (its only channel for a one-channel image) sampled at
+/// `pos`, read in place (a full-size raw is not converted).
+fn sample(img: &RawImage, c: usize, pos: &[[f64; 2]], r: Resample) -> Vec<f32> {
+    let (w, h, n) = (img.width, img.height, img.channels);
+    let c = if n == 1 { 0 } else { c };
+    let at = |x: usize, y: usize| img.data[(y * w + x) * n + c] as f32;
     match r {
-        Resample::Bilinear => pos.iter().map(|q| p.bilinear(q[0], q[1])).collect(),
-        Resample::Nearest => pos.iter().map(|q| p.nearest(q[0], q[1])).collect(),
+        Resample::Bilinear => pos
+            .iter()
+            .map(|q| super::bilinear(w, h, at, q[0], q[1]))
+            .collect(),
+        Resample::Nearest => pos
+            .iter()
+            .map(|q| super::nearest(w, h, at, q[0], q[1]))
+            .collect(),
     }
-}
-
-/// Plane `c` of `img`, or its only plane for a one-channel image.
-fn plane_of(img: &RawImage, c: usize) -> Plane {
-    Plane::channel(img, if img.channels == 1 { 0 } else { c })
 }
 
 /// The largest M ≤ the pitch whose central M × M of the mean micro image (over
 /// up to 400 lenses spread over the window) stays at or above half its peak.
-pub fn usable_m(img: &Plane, grid: &Grid, win: (usize, usize, usize, usize)) -> usize {
+pub fn usable_m(img: &RawImage, grid: &Grid, win: (usize, usize, usize, usize)) -> usize {
     let pmax = (grid.pitch[0].min(grid.pitch[1]).floor() as usize).clamp(2, 16);
     let (i0, j0, nx, ny) = win;
     let step = ((nx * ny) as f64 / 400.0).sqrt().ceil().max(1.0) as usize;
@@ -133,7 +138,13 @@ pub fn usable_m(img: &Plane, grid: &Grid, win: (usize, usize, usize, usize)) -> 
         let o = grid.turn(du, dv);
         lenses
             .iter()
-            .map(|c| img.bilinear(c[0] + o[0], c[1] + o[1]) as f64)
+            .map(|c| {
+                (0..img.channels)
+                    .map(|ch| {
+                        sample(img, ch, &[[c[0] + o[0], c[1] + o[1]]], Resample::Bilinear)[0] as f64
+                    })
+                    .sum::<f64>()
+            })
             .sum::<f64>()
             / lenses.len() as f64
     };
@@ -184,13 +195,13 @@ pub fn align(
     let (w, h, ch) = (nx * m, ny * m, raw.channels);
     let mut values = vec![0.0f32; w * h * ch];
     for c in 0..ch {
-        let mut v = sample(&plane_of(raw, c), &pos, opts.resample);
-        let d = dark.map(|d| sample(&plane_of(d, c), &pos, opts.resample));
+        let mut v = sample(raw, c, &pos, opts.resample);
+        let d = dark.map(|d| sample(d, c, &pos, opts.resample));
         if let Some(d) = &d {
             v.iter_mut().zip(d).for_each(|(a, b)| *a -= b);
         }
         if let Some(wi) = white {
-            let mut g = sample(&plane_of(wi, c), &pos, opts.resample);
+            let mut g = sample(wi, c, &pos, opts.resample);
             if let Some(d) = &d {
                 g.iter_mut().zip(d).for_each(|(a, b)| *a -= b);
             }
@@ -246,11 +257,7 @@ pub fn align(
             format!(" ({full:.6} = 99.9th percentile of the aligned values; set with --full-scale)")
         }
     )];
-    let bright = match white {
-        Some(wi) => Plane::gray(wi),
-        None => Plane::gray(raw),
-    };
-    let usable = usable_m(&bright, &grid, win);
+    let usable = usable_m(white.unwrap_or(raw), &grid, win);
     if m > usable {
         notes.push(format!(
             "warning: --m {m} exceeds the micro images' bright area ({} image): the usable M is {usable}",

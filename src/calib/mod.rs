@@ -67,21 +67,32 @@ impl Plane {
     /// replicated outside.
     #[inline]
     pub fn bilinear(&self, x: f64, y: f64) -> f32 {
-        let xm = (self.width - 1) as f64;
-        let ym = (self.height - 1) as f64;
-        let (x, y) = (x.clamp(0.0, xm), y.clamp(0.0, ym));
-        let (x0, y0) = (x.floor() as usize, y.floor() as usize);
-        let (x1, y1) = ((x0 + 1).min(self.width - 1), (y0 + 1).min(self.height - 1));
-        let (fx, fy) = ((x - x0 as f64) as f32, (y - y0 as f64) as f32);
-        let top = self.at(x0, y0) * (1.0 - fx) + self.at(x1, y0) * fx;
-        let bot = self.at(x0, y1) * (1.0 - fx) + self.at(x1, y1) * fx;
-        top * (1.0 - fy) + bot * fy
+        bilinear(self.width, self.height, |x, y| self.at(x, y), x, y)
     }
     /// The nearest pixel to `(x, y)` (halves round up), clamped to the image.
     #[inline]
     pub fn nearest(&self, x: f64, y: f64) -> f32 {
-        let xi = (x + 0.5).floor().clamp(0.0, (self.width - 1) as f64) as usize;
-        let yi = (y + 0.5).floor().clamp(0.0, (self.height - 1) as f64) as usize;
-        self.at(xi, yi)
+        nearest(self.width, self.height, |x, y| self.at(x, y), x, y)
     }
+}
+
+/// Bilinear sample of a `w × h` image read through `at`, at `(x, y)` (pixel
+/// centres at integers), edge pixels replicated outside.
+#[inline]
+pub fn bilinear(w: usize, h: usize, at: impl Fn(usize, usize) -> f32, x: f64, y: f64) -> f32 {
+    let (x, y) = (x.clamp(0.0, (w - 1) as f64), y.clamp(0.0, (h - 1) as f64));
+    let (x0, y0) = (x.floor() as usize, y.floor() as usize);
+    let (x1, y1) = ((x0 + 1).min(w - 1), (y0 + 1).min(h - 1));
+    let (fx, fy) = ((x - x0 as f64) as f32, (y - y0 as f64) as f32);
+    let top = at(x0, y0) * (1.0 - fx) + at(x1, y0) * fx;
+    let bot = at(x0, y1) * (1.0 - fx) + at(x1, y1) * fx;
+    top * (1.0 - fy) + bot * fy
+}
+
+/// The nearest pixel to `(x, y)` (halves round up), clamped to the image.
+#[inline]
+pub fn nearest(w: usize, h: usize, at: impl Fn(usize, usize) -> f32, x: f64, y: f64) -> f32 {
+    let xi = (x + 0.5).floor().clamp(0.0, (w - 1) as f64) as usize;
+    let yi = (y + 0.5).floor().clamp(0.0, (h - 1) as f64) as usize;
+    at(xi, yi)
 }
