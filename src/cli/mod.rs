@@ -1,9 +1,11 @@
 //! The `refocus-hdl` command line: one file per subcommand.
 
 pub mod args;
+pub mod calibrate;
 pub mod clocks;
 pub mod focal_stack;
 pub mod generate;
+pub mod prepare;
 pub mod refocus;
 pub mod render;
 pub mod simulate;
@@ -33,6 +35,10 @@ pub enum Command {
     Tradeoff(tradeoff::Args),
     /// Run a scene end to end through the engines it lists.
     Simulate(simulate::Args),
+    /// Find the lenslet grid in a white image (SPEC §8) and write CAL.toml.
+    Calibrate(calibrate::Args),
+    /// Align a raw with its calibration into m × m micro images (SPEC §8).
+    Prepare(prepare::Args),
 }
 
 pub fn run(cli: Cli) -> crate::Result<()> {
@@ -43,5 +49,7 @@ pub fn run(cli: Cli) -> crate::Result<()> {
         Command::Clocks(a) => clocks::run(a),
         Command::Tradeoff(a) => tradeoff::run(a),
         Command::Simulate(a) => simulate::run(a),
+        Command::Calibrate(a) => calibrate::run(a),
+        Command::Prepare(a) => prepare::run(a),
     }
 }

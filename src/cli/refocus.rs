@@ -42,6 +42,10 @@ pub struct Args {
     /// Focus-measure window radius r ((2r+1)² pixels) for --all-in-focus.
     #[arg(long, default_value_t = reference::focus::DEFAULT_RADIUS)]
     pub focus_radius: usize,
+    /// A raw with this calibration (from `calibrate`): aligned first, exactly
+    /// as `prepare --m M` with its defaults does.
+    #[arg(long)]
+    pub calibration: Option<PathBuf>,
 }
 
 pub use super::args::parse_shifts;
@@ -79,7 +83,10 @@ pub fn run(args: Args) -> Result<()> {
         check_png_path(&args.output)?;
         crate::output::check_not_input(&args.output, &[&args.input])?;
     }
-    let frame = imageio::load(&args.input)?;
+    let frame = match &args.calibration {
+        Some(cal) => super::prepare::aligned_default(&args.input, cal, args.m)?,
+        None => imageio::load(&args.input)?,
+    };
     reference::check_geometry(frame.width, frame.height, args.m)?;
     let limit = (args.m * (frame.width.max(frame.height) / args.m)) as u64;
     super::args::check_shift_limit(&shifts, limit, "--shift", "this image")?;

@@ -24,6 +24,10 @@ pub struct Args {
     /// pixel the index of the front-most layer there (255: none).
     #[arg(long, value_name = "DIR")]
     pub truth: Option<PathBuf>,
+    /// Also write the raw sensor image of the scene's `[raw]` camera (8/16-bit
+    /// PNG), with `<stem>_white.png` and its exact grid `<stem>_grid.toml` beside it.
+    #[arg(long, value_name = "RAW.png")]
+    pub raw: Option<PathBuf>,
     /// Render the built-in scene instead of a file.
     #[arg(long, conflicts_with = "scene")]
     pub builtin: bool,
@@ -68,6 +72,14 @@ pub fn run(args: Args) -> Result<()> {
     // Encode everything before writing anything.
     let raw = imageio::encode_png(&r.raw)?;
     let mut truth = None;
+    // `--raw`: the raw sensor image, its white image and its exact grid.
+    let raw_files = match &args.raw {
+        Some(p) => scene::raw_camera::output_files(&sc, &r.raw, p)?,
+        None => vec![],
+    };
+    for (p, _) in &raw_files {
+        crate::output::check_not_input(p, &inputs)?;
+    }
     if let Some(dir) = &args.truth {
         let mut t = crate::output::Tree::new(dir, "--truth");
         for tr in &r.truth {
@@ -90,6 +102,9 @@ pub fn run(args: Args) -> Result<()> {
         t.commit()?;
     }
     imageio::write_atomic(out, &raw)?;
+    for (p, bytes) in &raw_files {
+        imageio::write_atomic(p, bytes)?;
+    }
     let (w, h) = (r.raw.width, r.raw.height);
     eprintln!(
         "rendered {} ({w} x {h} x {}, m = {}, {} layer(s)) -> {}",
