@@ -195,3 +195,33 @@ fn linear_paper_core_synthesises_for_xc6slx45() {
     );
     assert!(r.ramb16 + r.ramb8 > 0, "row banks must be block RAM");
 }
+
+/// `generate --interp linear` writes a linear core (its header says how to
+/// regenerate it); with the Atlys top, which cannot take it yet, it refuses and
+/// names the top.
+#[test]
+fn generate_takes_interp_and_the_atlys_top_refuses_linear() {
+    use clap::Parser;
+    use refocus_hdl::cli::{generate::generate_files, Cli, Command as Sub};
+    let args = |extra: &[&str]| {
+        let mut a = vec![
+            "refocus-hdl",
+            "generate",
+            "--no-synth",
+            "--interp",
+            "linear",
+        ];
+        a.extend_from_slice(extra);
+        match Cli::parse_from(a).command {
+            Sub::Generate(g) => g,
+            _ => unreachable!(),
+        }
+    };
+    let err = generate_files(&args(&[]))
+        .err()
+        .expect("atlys + linear must be refused");
+    assert!(err.to_string().contains("refocus_atlys"), "{err}");
+    let files = generate_files(&args(&["--board", "none", "--m", "3", "--lenses", "4,3"])).unwrap();
+    let core = &files[0].text;
+    assert!(core.contains("--interp linear") && core.contains("interp = linear"));
+}
