@@ -93,11 +93,8 @@ fn linear_sweep(engine: Engine, ms: &[usize], test: &str) {
 
 #[test]
 fn verilator_linear_sweep() {
-    linear_sweep(
-        Engine::Verilator,
-        &[2, 5, 6, 7, 8],
-        "verilator_linear_sweep",
-    );
+    // m = 6 runs as the 720p paper core below, 3 and 4 in Icarus, all m in rust-hdl.
+    linear_sweep(Engine::Verilator, &[2, 5, 7, 8], "verilator_linear_sweep");
 }
 
 #[test]
