@@ -9,7 +9,9 @@
 //! - [`sim`]: running exported Verilog in Verilator / Icarus, and Yosys synthesis.
 
 pub mod analysis;
+pub mod boards;
 pub mod cli;
+pub mod device;
 pub mod error;
 pub mod gen;
 pub mod hdl;

@@ -79,6 +79,9 @@ fn generate_refuses_bad_configurations_with_exit_code_2() {
         vec!["--frac-bits", "13"],
         vec!["--lenses", "190"],
         vec!["--board-shifts", "0,7"],
+        vec!["--video", "4k"],
+        vec!["--lenses", "320,180"],
+        vec!["--board-shifts=0,-40"],
     ] {
         let o = Command::new(exe)
             .args(["generate", "--no-synth", "--out"])
@@ -97,6 +100,122 @@ fn generate_refuses_bad_configurations_with_exit_code_2() {
             "{args:?} wrote files"
         );
     }
+}
+
+fn args(extra: &[&str]) -> Args {
+    let mut v = vec!["refocus-hdl", "generate", "--no-synth"];
+    v.extend(extra);
+    match Cli::parse_from(v).command {
+        Sub::Generate(a) => a,
+        _ => unreachable!(),
+    }
+}
+
+fn file<'a>(files: &'a [refocus_hdl::cli::generate::Generated], path: &str) -> &'a str {
+    &files
+        .iter()
+        .find(|f| f.path == Path::new(path))
+        .unwrap_or_else(|| panic!("{path} not generated"))
+        .text
+}
+
+/// The issue's first example: the top must be the core the user asked for,
+/// and every file's header must carry every option.
+#[test]
+fn board_top_is_built_from_the_core_options() {
+    let a = args(&[
+        "--m",
+        "4",
+        "--lenses",
+        "20,12",
+        "--channels",
+        "1",
+        "--shifts",
+        "0,2",
+    ]);
+    let files = generate_files(&a).unwrap();
+    let top = file(&files, "hdl_out/refocus_atlys.v");
+    assert!(
+        top.contains("m = 4, 20 x 12 lenses, 1 channel(s), lut(F=4); shifts [0, 2, 4, 6]"),
+        "{}",
+        &top[..600]
+    );
+    assert!(
+        top.contains("80 x 48 input at (600, 336) in 720p60"),
+        "{}",
+        &top[..600]
+    );
+    let cmd = "refocus-hdl generate --m 4 --lenses 20,12 --channels 1 --shifts=0,2 --model lut \
+               --frac-bits 4 --board atlys --board-shifts=0,2,4,6 --video 720p60";
+    for f in &files {
+        assert!(
+            f.text.lines().take(8).any(|l| l.contains(cmd)),
+            "{}: header lacks `{cmd}`",
+            f.path.display()
+        );
+    }
+    // the second: an m = 4 mono exact board top is no longer refused for the
+    // paper's RGB 1140-wide banks
+    let a = args(&[
+        "--m",
+        "4",
+        "--shifts",
+        "6",
+        "--lenses",
+        "10,6",
+        "--channels",
+        "1",
+        "--model",
+        "exact",
+    ]);
+    let files = generate_files(&a).unwrap();
+    assert!(file(&files, "hdl_out/refocus_atlys.v")
+        .contains("m = 4, 10 x 6 lenses, 1 channel(s), exact"));
+    // 1080p30, full screen
+    let a = args(&["--lenses", "320,180", "--video", "1080p30"]);
+    let files = generate_files(&a).unwrap();
+    let top = file(&files, "hdl_out/refocus_atlys.v");
+    assert!(top.contains("1920 x 1080 input at (0, 0) in 1080p30 (2200 x 1125)"));
+    assert!(file(&files, "constraints/atlys.ucf").contains("--video 1080p30"));
+}
+
+#[test]
+fn board_refusals_name_the_design_limit_and_parameter() {
+    let msg = |extra: &[&str]| match generate_files(&args(extra)) {
+        Err(e) => {
+            assert_eq!(e.exit_code(), 2, "{e}");
+            e.to_string()
+        }
+        Ok(_) => panic!("{extra:?} was not refused"),
+    };
+    let m = msg(&["--board-shifts", "0,4,8"]);
+    assert!(
+        m.contains("refocus_atlys (720p60)")
+            && m.contains("40 idle lines")
+            && m.contains("gives 30")
+            && m.contains("--board-shifts"),
+        "{m}"
+    );
+    let m = msg(&["--board-shifts=0,-40"]);
+    assert!(
+        m.contains("refocus_atlys (720p60)'s multi-shift core") && m.contains("RAMB16"),
+        "{m}"
+    );
+    let m = msg(&["--shifts=-40"]);
+    assert!(
+        m.contains("the core refocus_core does not fit") && m.contains("--shifts"),
+        "{m}"
+    );
+    let m = msg(&["--lenses", "320,180"]);
+    assert!(
+        m.contains("1280 x 720 active area") && m.contains("--video"),
+        "{m}"
+    );
+    let m = msg(&["--video", "480p"]);
+    assert!(
+        m.contains("--video 480p") && m.contains("720p60, 1080p30, tiny"),
+        "{m}"
+    );
 }
 
 fn core_path() -> PathBuf {

@@ -2,22 +2,21 @@
 //! SPEC §5) for a frame of any size, fed from a frame buffer holding the refocused
 //! frame an engine produced, and decoded back with the software decoder.
 //!
-//! The block ([`HdmiStage`]) is the display half of the Atlys `VideoPipe` without
-//! the test source and the core: a [`VideoTiming`] raster for [`stage_mode`]
-//! (the frame as the active area, short porches), its position `x`, `y` on output
-//! ports for the frame buffer, one register stage for `de`, syncs and the pixel the
-//! buffer returns (combinationally, like a dual-port RAM with registered output
-//! counted as this register; `de` is held low during reset, so the encoders
-//! leave reset in blanking with a cleared disparity), then encoders 0 = blue (c0 = hsync, c1 = vsync),
-//! 1 = green, 2 = red. A mono frame is sent as gray (R = G = B).
+//! The block ([`HdmiStage`]) is the same DVI transmitter ([`DviTx`], the sink of
+//! the Atlys top) behind one register for the frame buffer's read (a dual-port
+//! RAM with registered output): a [`VideoTiming`](crate::hdl::video_timing)
+//! raster for [`stage_mode`] (the frame as the active area, short porches), its
+//! position `x`, `y` on output ports for the frame buffer, which returns the
+//! pixel combinationally; encoders 0 = blue (c0 = hsync, c1 = vsync), 1 = green,
+//! 2 = red. A mono frame is sent as gray (R = G = B).
 //!
 //! The symbols on `tmds*` after clock edge `n + HDMI_DELAY` belong to the raster
 //! position the timing generator showed during cycle `n` (checked against the
 //! software twin symbol by symbol in every run).
 
 use crate::error::{Error, Result};
-use crate::hdl::tmds::{TmdsEncoder, TMDS_LATENCY};
-use crate::hdl::video_timing::{VideoTiming, TIMING_BITS};
+use crate::hdl::dvi_tx::{DviTx, SINK_TMDS_DELAY};
+use crate::hdl::video_timing::TIMING_BITS;
 use crate::reference::tmds::{self, Decoded};
 use crate::reference::video_timing::VideoMode;
 use crate::reference::Frame;
@@ -31,11 +30,11 @@ use std::process::Command;
 /// Name of the exported stage's top module.
 pub const HDMI_TOP: &str = "hdmi_stage";
 
-/// Clock edges from the one that registers a raster position (with its pixel)
-/// to the one after which its TMDS symbols are on `tmds*`: the input register,
-/// then the encoder, whose `TMDS_LATENCY` counts from its own inputs changing
-/// (they are this register's outputs) to its output changing.
-pub const HDMI_DELAY: usize = TMDS_LATENCY;
+/// Clock edges from the one that registers a raster position (with its pixel,
+/// read in the same cycle) to the one after which its TMDS symbols are on
+/// `tmds*`: the sink's delay from the raster position, less the cycle in which
+/// the raster shows it.
+pub const HDMI_DELAY: usize = SINK_TMDS_DELAY - 1;
 
 /// Cycles of reset before the raster runs.
 const RESET_CYCLES: usize = 2;
@@ -59,8 +58,8 @@ pub fn stage_mode(width: usize, height: usize) -> Result<VideoMode> {
     Ok(m)
 }
 
-/// Video timing and three TMDS encoders; the pixel comes from outside for the
-/// raster position on `x`, `y`.
+/// The DVI transmitter behind the frame buffer's read register; the pixel comes
+/// from outside for the raster position on `x`, `y`.
 #[derive(LogicBlock)]
 pub struct HdmiStage {
     pub clock: Signal<In, Clock>,
@@ -72,15 +71,9 @@ pub struct HdmiStage {
     pub tmds0: Signal<Out, Bits<10>>,
     pub tmds1: Signal<Out, Bits<10>>,
     pub tmds2: Signal<Out, Bits<10>>,
-    timing: VideoTiming,
-    de_d: DFF<Bit>,
-    ctrl_d: DFF<Bits<2>>,
-    pix_d: DFF<Bits<24>>,
-    enc0: TmdsEncoder,
-    enc1: TmdsEncoder,
-    enc2: TmdsEncoder,
-    ctrl_c: Signal<Local, Bits<2>>,
-    zero2: Constant<Bits<2>>,
+    sink: DviTx,
+    /// The frame buffer's output register (the sink's one cycle of pixel delay).
+    fb_q: DFF<Bits<24>>,
 }
 
 impl HdmiStage {
@@ -94,15 +87,8 @@ impl HdmiStage {
             tmds0: Default::default(),
             tmds1: Default::default(),
             tmds2: Default::default(),
-            timing: VideoTiming::new(mode, 0)?,
-            de_d: Default::default(),
-            ctrl_d: Default::default(),
-            pix_d: Default::default(),
-            enc0: Default::default(),
-            enc1: Default::default(),
-            enc2: Default::default(),
-            ctrl_c: Default::default(),
-            zero2: Constant::new(0.into()),
+            sink: DviTx::new(mode)?,
+            fb_q: Default::default(),
         })
     }
 }
@@ -110,32 +96,16 @@ impl HdmiStage {
 impl Logic for HdmiStage {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, de_d, ctrl_d, pix_d);
-        clock!(self, clock, timing, enc0, enc1, enc2);
-        self.timing.reset.next = self.reset.val();
-        self.x.next = self.timing.x.val();
-        self.y.next = self.timing.y.val();
-        // blanking during reset: the encoders' disparity starts from 0
-        self.de_d.d.next = self.timing.de.val() & !self.reset.val();
-        self.ctrl_c.next = self
-            .zero2
-            .val()
-            .replace_bit(0, self.timing.hsync.val())
-            .replace_bit(1, self.timing.vsync.val());
-        self.ctrl_d.d.next = self.ctrl_c.val();
-        self.pix_d.d.next = self.pixel.val();
-        self.enc0.de.next = self.de_d.q.val();
-        self.enc1.de.next = self.de_d.q.val();
-        self.enc2.de.next = self.de_d.q.val();
-        self.enc0.ctrl.next = self.ctrl_d.q.val();
-        self.enc1.ctrl.next = self.zero2.val();
-        self.enc2.ctrl.next = self.zero2.val();
-        self.enc0.data.next = self.pix_d.q.val().get_bits::<8>(0);
-        self.enc1.data.next = self.pix_d.q.val().get_bits::<8>(8);
-        self.enc2.data.next = self.pix_d.q.val().get_bits::<8>(16);
-        self.tmds0.next = self.enc0.tmds.val();
-        self.tmds1.next = self.enc1.tmds.val();
-        self.tmds2.next = self.enc2.tmds.val();
+        dff_setup!(self, clock, fb_q);
+        clock!(self, clock, sink);
+        self.sink.reset.next = self.reset.val();
+        self.x.next = self.sink.raster.x.val();
+        self.y.next = self.sink.raster.y.val();
+        self.fb_q.d.next = self.pixel.val();
+        self.sink.pixel.next = self.fb_q.q.val();
+        self.tmds0.next = self.sink.tmds0.val();
+        self.tmds1.next = self.sink.tmds1.val();
+        self.tmds2.next = self.sink.tmds2.val();
     }
 }
 

@@ -41,10 +41,12 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-/// Cycles of one 720p60 frame (1650 × 750).
-pub const HD720_FRAME_CYCLES: usize = 1650 * 750;
+/// Cycles of one 720p60 frame (1650 × 750, from the video-mode catalogue).
+pub const HD720_FRAME_CYCLES: usize =
+    crate::reference::video_timing::VideoMode::CEA_720P60.frame_cycles() as usize;
 /// Line period of 720p60, for the latency in pixel clocks.
-pub const HD720_LINE: usize = 1650;
+pub const HD720_LINE: usize =
+    crate::reference::video_timing::VideoMode::CEA_720P60.h_total() as usize;
 
 /// What to measure.
 #[derive(Clone, Debug)]

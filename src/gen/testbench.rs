@@ -31,8 +31,10 @@ struct CoreTb<'a> {
 /// core allows (small test frames simulate in seconds).
 pub fn tb_raster(cfg: &CoreConfig, t: &CoreTiming) -> (usize, usize) {
     let (w, h) = (cfg.width(), cfg.height());
-    if w >= 1024 && w + t.min_line_idle <= 1650 && h + t.min_frame_idle_lines <= 750 {
-        (1650, 750)
+    let hd = crate::reference::video_timing::VideoMode::CEA_720P60;
+    let (lp, fl) = (hd.h_total() as usize, hd.v_total() as usize);
+    if w >= 1024 && w + t.min_line_idle <= lp && h + t.min_frame_idle_lines <= fl {
+        (lp, fl)
     } else {
         (w + t.min_line_idle + 1, h + t.min_frame_idle_lines + 1)
     }

@@ -1,17 +1,18 @@
-//! `constraints/atlys.ucf`: the pin, IO-standard and clock-period lines that
-//! rust-hdl's `generate_ucf` makes from the top level's signal constraints, inside
-//! an askama template (`templates/atlys.ucf`) adding what they cannot express:
-//! `CONFIG VCCAUX`, timing ignores on the asynchronous inputs, a header.
+//! A board's UCF: the pin, IO-standard and clock-period lines that rust-hdl's
+//! `generate_ucf` makes from the top level's signal constraints (from the board's
+//! pin table), inside an askama template (`templates/atlys.ucf`) adding what they
+//! cannot express, from the board data too: its `CONFIG` lines, timing ignores on
+//! the asynchronous inputs, a header.
 
-use crate::hdl::atlys::{AtlysConfig, RefocusAtlys};
+use crate::boards::BoardConfig;
 use askama::Template;
-use rust_hdl::fpga::toolchains::ise::generate_ucf;
 
 #[derive(Template)]
 #[template(path = "atlys.ucf", escape = "none")]
 struct UcfTemplate<'a> {
     header: &'a str,
     top: &'a str,
+    config_lines: &'a [&'a str],
     lines: Vec<String>,
     async_inputs: Vec<String>,
     pixel_mhz: String,
@@ -30,9 +31,9 @@ fn quote_net(line: &str) -> String {
     }
 }
 
-/// The UCF text for `top` (deterministic: same configuration, same bytes).
-pub fn atlys_ucf(top: &RefocusAtlys, cfg: &AtlysConfig, top_name: &str, header: &str) -> String {
-    let raw = generate_ucf(top);
+/// The UCF text for a top whose rust-hdl constraint lines are `raw`
+/// (deterministic: same configuration, same bytes).
+pub fn board_ucf(cfg: &BoardConfig, raw: &str, top_name: &str, header: &str) -> String {
     let lines: Vec<String> = raw
         .split(";\n")
         .map(|l| l.trim().trim_end_matches(';'))
@@ -42,8 +43,9 @@ pub fn atlys_ucf(top: &RefocusAtlys, cfg: &AtlysConfig, top_name: &str, header: 
     let t = UcfTemplate {
         header,
         top: top_name,
+        config_lines: cfg.board.config_lines,
         lines,
-        async_inputs: (0..4).map(|i| format!("sw<{i}>")).collect(),
+        async_inputs: cfg.board.async_nets(),
         pixel_mhz: format!("{:.6}", cfg.clock.pixel_mhz()),
         serial_mhz: format!("{:.6}", cfg.clock.serial_mhz()),
         ppm: format!("{:+.3}", cfg.clock.ppm()),

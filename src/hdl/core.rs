@@ -116,12 +116,18 @@ impl CoreTiming {
 
 /// Plans and timing for a configuration, without building the hardware.
 pub fn plan(cfg: &CoreConfig) -> Result<(HPlan, VPlan, CoreTiming)> {
+    plan_for(cfg, "the core refocus_core", "--shifts")
+}
+
+/// [`plan`], its refusals naming `design` (the core, or a board top's core) and
+/// the parameter `param` that sets its shifts.
+pub fn plan_for(cfg: &CoreConfig, design: &str, param: &str) -> Result<(HPlan, VPlan, CoreTiming)> {
     cfg.validate()?;
     let hp = HPlan::new(cfg.m, cfg.lenses.0, &cfg.shifts)?;
     let vp = VPlan::new(cfg.m, cfg.lenses.1, cfg.width(), &cfg.shifts)?;
     if cfg.width() + hp.dh > 4095 || cfg.height() + vp.dv > 4095 {
         return Err(Error::DoesNotFit(format!(
-            "{} x {} plus the filter leads ({} columns, {} rows) exceeds the 12-bit counters",
+            "{design}: {} x {} plus the filter leads ({} columns, {} rows) exceeds the 12-bit counters; change --lenses or {param}",
             cfg.width(),
             cfg.height(),
             hp.dh,
@@ -132,13 +138,13 @@ pub fn plan(cfg: &CoreConfig) -> Result<(HPlan, VPlan, CoreTiming)> {
     if bram > XC6SLX45_RAMB16 as f64 {
         let fits = largest_fitting_shift(cfg);
         return Err(Error::DoesNotFit(format!(
-            "row banks need about {bram:.1} RAMB16 ({} channel(s), banks of {:?} rows of {} words); the XC6SLX45 has {XC6SLX45_RAMB16}. {}",
+            "{design} does not fit: its row banks need about {bram:.1} RAMB16 ({} channel(s), banks of {:?} rows of {} words); the XC6SLX45 has {XC6SLX45_RAMB16}. {}",
             cfg.channels,
             vp.slots,
             vp.width,
             match fits {
-                Some(a) => format!("The largest shift of this sign that fits is {a}."),
-                None => "No shift of this sign fits.".to_string(),
+                Some(a) => format!("The largest shift of this sign that fits is {a}: change {param}."),
+                None => format!("No shift of this sign fits: change {param} or --lenses."),
             }
         )));
     }
@@ -152,8 +158,8 @@ pub fn plan(cfg: &CoreConfig) -> Result<(HPlan, VPlan, CoreTiming)> {
     Ok((hp, vp, timing))
 }
 
-/// RAMB16 blocks of the XC6SLX45 (SPEC §6).
-pub const XC6SLX45_RAMB16: usize = 116;
+/// RAMB16 blocks of the XC6SLX45 (SPEC §6), from [`crate::device::XC6SLX45`].
+pub const XC6SLX45_RAMB16: usize = crate::device::XC6SLX45.capacity.ramb16;
 
 /// Block RAM the row banks take, in RAMB16 equivalents: each bank is packed in
 /// RAMB8BWER halves (1024 × 9 or 512 × 18), as Yosys and XST map them.

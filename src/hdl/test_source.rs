@@ -10,14 +10,18 @@
 //!
 //! Interface: `valid` marks the cycles that carry a sensor pixel (exactly `W` per
 //! line, `H` lines per frame); `frame_reset` (any cycle before the frame's first
-//! pixel) and `reset` restart at pixel (0, 0). Outputs are registered: `out_valid`,
-//! `out_sof` (pixel (0, 0)) and `out_data` (R in the top byte) follow `valid` by
-//! [`TEST_SOURCE_LATENCY`] cycle.
+//! pixel) and `reset` restart at pixel (0, 0). The output stream `out` is
+//! registered: `valid`, `sof` (pixel (0, 0)) and `data` (RGB, R in the top byte)
+//! follow `valid` by [`TEST_SOURCE_LATENCY`] cycle.
 
+use crate::hdl::stream::{Latency, PixelOut};
 use crate::reference::test_source::{TestSourceConfig, BIAS};
 use rust_hdl::prelude::*;
 
 pub const TEST_SOURCE_LATENCY: usize = 1;
+
+/// Width of the lens counters `s`, `t` (up to 4095 lenses a side).
+const LENS_BITS: usize = 12;
 
 #[derive(LogicBlock)]
 pub struct TestSource {
@@ -25,13 +29,11 @@ pub struct TestSource {
     pub reset: Signal<In, Bit>,
     pub frame_reset: Signal<In, Bit>,
     pub valid: Signal<In, Bit>,
-    pub out_valid: Signal<Out, Bit>,
-    pub out_sof: Signal<Out, Bit>,
-    pub out_data: Signal<Out, Bits<24>>,
+    pub out: PixelOut<24>,
     u: DFF<Bits<4>>,
-    s: DFF<Bits<8>>,
+    s: DFF<Bits<LENS_BITS>>,
     v: DFF<Bits<4>>,
-    t: DFF<Bits<8>>,
+    t: DFF<Bits<LENS_BITS>>,
     xb: DFF<Bits<12>>,
     xf: DFF<Bits<12>>,
     yb: DFF<Bits<12>>,
@@ -41,12 +43,12 @@ pub struct TestSource {
     odata: DFF<Bits<24>>,
     front: Signal<Local, Bit>,
     last_u: Constant<Bits<4>>,
-    last_s: Constant<Bits<8>>,
-    last_t: Constant<Bits<8>>,
+    last_s: Constant<Bits<LENS_BITS>>,
+    last_t: Constant<Bits<LENS_BITS>>,
     one4: Constant<Bits<4>>,
-    one8: Constant<Bits<8>>,
+    one_l: Constant<Bits<LENS_BITS>>,
     zero4: Constant<Bits<4>>,
-    zero8: Constant<Bits<8>>,
+    zero_l: Constant<Bits<LENS_BITS>>,
     inc_b: Constant<Bits<12>>,
     inc_f: Constant<Bits<12>>,
     wrap_b: Constant<Bits<12>>,
@@ -79,9 +81,7 @@ impl TestSource {
             reset: Default::default(),
             frame_reset: Default::default(),
             valid: Default::default(),
-            out_valid: Default::default(),
-            out_sof: Default::default(),
-            out_data: Default::default(),
+            out: Default::default(),
             u: Default::default(),
             s: Default::default(),
             v: Default::default(),
@@ -98,9 +98,9 @@ impl TestSource {
             last_s: Constant::new(((cfg.n_s - 1) as u64).into()),
             last_t: Constant::new(((cfg.n_t - 1) as u64).into()),
             one4: Constant::new(1.into()),
-            one8: Constant::new(1.into()),
+            one_l: Constant::new(1.into()),
             zero4: Constant::new(0.into()),
-            zero8: Constant::new(0.into()),
+            zero_l: Constant::new(0.into()),
             inc_b: m12(cfg.back_shift),
             inc_f: m12(cfg.front_shift),
             wrap_b: m12(m - (m - 1) * cfg.back_shift),
@@ -129,17 +129,17 @@ impl Logic for TestSource {
             if self.u.q.val() == self.last_u.val() {
                 self.u.d.next = self.zero4.val();
                 if self.s.q.val() == self.last_s.val() {
-                    self.s.d.next = self.zero8.val();
+                    self.s.d.next = self.zero_l.val();
                     self.xb.d.next = self.init_b.val();
                     self.xf.d.next = self.init_f.val();
                     if self.v.q.val() == self.last_u.val() {
                         self.v.d.next = self.zero4.val();
                         if self.t.q.val() == self.last_t.val() {
-                            self.t.d.next = self.zero8.val();
+                            self.t.d.next = self.zero_l.val();
                             self.yb.d.next = self.init_b.val();
                             self.yf.d.next = self.init_f.val();
                         } else {
-                            self.t.d.next = self.t.q.val() + self.one8.val();
+                            self.t.d.next = self.t.q.val() + self.one_l.val();
                             self.yb.d.next = self.yb.q.val() + self.wrap_b.val();
                             self.yf.d.next = self.yf.q.val() + self.wrap_f.val();
                         }
@@ -149,7 +149,7 @@ impl Logic for TestSource {
                         self.yf.d.next = self.yf.q.val() + self.inc_f.val();
                     }
                 } else {
-                    self.s.d.next = self.s.q.val() + self.one8.val();
+                    self.s.d.next = self.s.q.val() + self.one_l.val();
                     self.xb.d.next = self.xb.q.val() + self.wrap_b.val();
                     self.xf.d.next = self.xf.q.val() + self.wrap_f.val();
                 }
@@ -161,9 +161,9 @@ impl Logic for TestSource {
         }
         if self.reset.val() | self.frame_reset.val() {
             self.u.d.next = self.zero4.val();
-            self.s.d.next = self.zero8.val();
+            self.s.d.next = self.zero_l.val();
             self.v.d.next = self.zero4.val();
-            self.t.d.next = self.zero8.val();
+            self.t.d.next = self.zero_l.val();
             self.xb.d.next = self.init_b.val();
             self.xf.d.next = self.init_f.val();
             self.yb.d.next = self.init_b.val();
@@ -191,11 +191,18 @@ impl Logic for TestSource {
         self.ov.d.next = self.valid.val();
         self.osof.d.next = self.valid.val()
             & (self.u.q.val() == self.zero4.val())
-            & (self.s.q.val() == self.zero8.val())
+            & (self.s.q.val() == self.zero_l.val())
             & (self.v.q.val() == self.zero4.val())
-            & (self.t.q.val() == self.zero8.val());
-        self.out_valid.next = self.ov.q.val();
-        self.out_sof.next = self.osof.q.val();
-        self.out_data.next = self.odata.q.val();
+            & (self.t.q.val() == self.zero_l.val());
+        self.out.valid.next = self.ov.q.val();
+        self.out.sof.next = self.osof.q.val();
+        self.out.data.next = self.odata.q.val();
+    }
+}
+
+impl Latency for TestSource {
+    /// From the edge sampling `valid` to the edge after which `out` holds that pixel.
+    fn latency_cycles(&self, _line_period: usize) -> usize {
+        TEST_SOURCE_LATENCY
     }
 }

@@ -34,20 +34,9 @@ pub struct Limits {
     pub bufpll_max: f64,
 }
 
-/// Spartan-6 speed grade −3 (XC6SLX45-3CSG324 on the Atlys).
-pub const SPARTAN6_M3: Limits = Limits {
-    pll_clkin: (19.0, 540.0),
-    pll_pfd: (19.0, 400.0),
-    pll_vco: (400.0, 1080.0),
-    pll_divclk_max: 52,
-    pll_mult_max: 64,
-    pll_out_div_max: 128,
-    dcm_clkin: (0.5, 375.0),
-    dcm_clkfx: (5.0, 375.0),
-    dcm_m: (2, 256),
-    dcm_d: (1, 256),
-    bufpll_max: 1080.0,
-};
+/// Spartan-6 speed grade −3 (XC6SLX45-3CSG324 on the Atlys): the device
+/// description's ([`crate::device::XC6SLX45`]).
+pub const SPARTAN6_M3: Limits = crate::device::XC6SLX45.clock;
 
 /// One clock plan.
 #[derive(Clone, Copy, Debug, PartialEq)]

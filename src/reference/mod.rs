@@ -10,6 +10,7 @@ pub mod refocus;
 pub mod shift;
 pub mod test_source;
 pub mod tmds;
+pub mod video_pipe;
 pub mod video_timing;
 
 pub use bound::{exact_error_bound, lut_error_bound};

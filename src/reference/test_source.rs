@@ -48,6 +48,19 @@ impl Default for TestSourceConfig {
 }
 
 impl TestSourceConfig {
+    /// The two planes for an `m`, `n_s × n_t` window: the default's shifts, checker
+    /// sizes and colours, the front rectangle over the same share of the window
+    /// (x from 1/3 to 2/3, y from 5/18 to 13/18: the default's for 1140 × 720).
+    pub fn for_window(m: usize, n_s: usize, n_t: usize) -> Self {
+        let (w, h) = ((m * n_s) as i64, (m * n_t) as i64);
+        TestSourceConfig {
+            m,
+            n_s,
+            n_t,
+            front_rect: [w / 3, h * 5 / 18, 2 * w / 3, h * 13 / 18],
+            ..TestSourceConfig::default()
+        }
+    }
     pub fn width(&self) -> usize {
         self.m * self.n_s
     }
@@ -60,9 +73,9 @@ impl TestSourceConfig {
         if !(2..=16).contains(&self.m) {
             return bad(format!("test source: m = {} outside 2..=16", self.m));
         }
-        if self.n_s == 0 || self.n_s > 256 || self.n_t == 0 || self.n_t > 256 {
+        if self.n_s == 0 || self.n_s > 4095 || self.n_t == 0 || self.n_t > 4095 {
             return bad(format!(
-                "test source: {} x {} lenses outside 1..=256",
+                "test source: {} x {} lenses outside 1..=4095",
                 self.n_s, self.n_t
             ));
         }
@@ -111,8 +124,37 @@ impl TestSourceConfig {
 
     /// The whole sensor frame (RGB).
     pub fn frame(&self) -> Frame {
-        Frame::from_fn(self.width(), self.height(), 3, |x, y, c| {
-            (self.pixel(x, y) >> (16 - 8 * c)) as u8
+        self.frame_channels(3)
+    }
+
+    /// The sensor frame as a core with `channels` sees it: RGB, or mono = the
+    /// green byte (as `hdl::stream::RgbToBus` takes it).
+    pub fn frame_channels(&self, channels: usize) -> Frame {
+        Frame::from_fn(self.width(), self.height(), channels, |x, y, c| {
+            let rgb = self.pixel(x, y);
+            if channels == 3 {
+                (rgb >> (16 - 8 * c)) as u8
+            } else {
+                (rgb >> 8) as u8
+            }
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn for_window_is_the_default_for_the_paper_geometry() {
+        assert_eq!(
+            TestSourceConfig::for_window(6, 190, 120),
+            TestSourceConfig::default()
+        );
+        let c = TestSourceConfig::for_window(6, 320, 180);
+        c.validate().unwrap();
+        assert_eq!(c.front_rect, [640, 300, 1280, 780]);
+        let mono = c.frame_channels(1);
+        assert_eq!(mono.get(0, 0, 0), (c.pixel(0, 0) >> 8) as u8);
     }
 }

@@ -50,6 +50,22 @@ impl VideoMode {
         vsync_pos: true,
     };
 
+    /// CEA-861 VIC 34, 1920 × 1080 at 30 Hz, 74.25 MHz (the 720p60 pixel clock):
+    /// 1920 active, 88 front porch, 44 sync, 148 back porch (2200 total); 1080
+    /// active, 4, 5, 36 (1125 total); both syncs active high.
+    pub const CEA_1080P30: VideoMode = VideoMode {
+        h_active: 1920,
+        h_front: 88,
+        h_sync: 44,
+        h_back: 148,
+        v_active: 1080,
+        v_front: 4,
+        v_sync: 5,
+        v_back: 36,
+        hsync_pos: true,
+        vsync_pos: true,
+    };
+
     /// A tiny mode for RustHDL simulation (24 × 12 total), with negative syncs so
     /// that polarity is exercised.
     pub const TINY: VideoMode = VideoMode {
@@ -65,13 +81,13 @@ impl VideoMode {
         vsync_pos: false,
     };
 
-    pub fn h_total(&self) -> u32 {
+    pub const fn h_total(&self) -> u32 {
         self.h_active + self.h_front + self.h_sync + self.h_back
     }
-    pub fn v_total(&self) -> u32 {
+    pub const fn v_total(&self) -> u32 {
         self.v_active + self.v_front + self.v_sync + self.v_back
     }
-    pub fn frame_cycles(&self) -> u64 {
+    pub const fn frame_cycles(&self) -> u64 {
         self.h_total() as u64 * self.v_total() as u64
     }
     pub fn hsync_start(&self) -> u32 {
@@ -149,9 +165,97 @@ impl VideoMode {
     }
 }
 
+/// A video mode by name, with its pixel clock: the one catalogue every command,
+/// board and test takes its rasters from (after LiteX's named `video_timings`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct VideoFormat {
+    /// `--video` spelling.
+    pub name: &'static str,
+    /// CEA-861 video identification code (none for the test mode).
+    pub vic: Option<u8>,
+    pub mode: VideoMode,
+    /// Nominal pixel clock in MHz.
+    pub pixel_mhz: f64,
+}
+
+impl VideoFormat {
+    /// Frames per second at the nominal pixel clock.
+    pub fn fps(&self) -> f64 {
+        self.pixel_mhz * 1e6 / self.mode.frame_cycles() as f64
+    }
+    /// Blank lines per frame (`v_total − v_active`).
+    pub fn blank_lines(&self) -> u32 {
+        self.mode.v_total() - self.mode.v_active
+    }
+    /// "1650 x 750" — the raster as the messages print it.
+    pub fn raster(&self) -> String {
+        format!("{} x {}", self.mode.h_total(), self.mode.v_total())
+    }
+}
+
+/// 720p60 (the default and the paper's), 1080p30 at the same 74.25 MHz, and a
+/// tiny raster (24 × 12 cycles) for simulating whole boards in rust-hdl and in
+/// Verilog with primitive models; it keeps the 74.25 MHz clock plan.
+pub const VIDEO_FORMATS: &[VideoFormat] = &[
+    VideoFormat {
+        name: "720p60",
+        vic: Some(4),
+        mode: VideoMode::CEA_720P60,
+        pixel_mhz: 74.25,
+    },
+    VideoFormat {
+        name: "1080p30",
+        vic: Some(34),
+        mode: VideoMode::CEA_1080P30,
+        pixel_mhz: 74.25,
+    },
+    VideoFormat {
+        name: "tiny",
+        vic: None,
+        mode: VideoMode::TINY,
+        pixel_mhz: 74.25,
+    },
+];
+
+/// The catalogue entry named `name`; the error lists the names.
+pub fn video_format(name: &str) -> crate::Result<VideoFormat> {
+    VIDEO_FORMATS
+        .iter()
+        .find(|f| f.name == name)
+        .copied()
+        .ok_or_else(|| {
+            let names: Vec<&str> = VIDEO_FORMATS.iter().map(|f| f.name).collect();
+            crate::Error::usage(format!(
+                "--video {name}: unknown video mode (one of {})",
+                names.join(", ")
+            ))
+        })
+}
+
+/// 720p60, the default.
+pub fn default_format() -> VideoFormat {
+    VIDEO_FORMATS[0]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cea_1080p30_numbers() {
+        let f = video_format("1080p30").unwrap();
+        let m = f.mode;
+        assert_eq!((m.h_total(), m.v_total()), (2200, 1125));
+        assert_eq!((m.hsync_start(), m.hsync_end()), (2008, 2052));
+        assert_eq!((m.vsync_start(), m.vsync_end()), (1084, 1089));
+        assert!((f.fps() - 30.0).abs() < 1e-9);
+        assert!((video_format("720p60").unwrap().fps() - 60.0).abs() < 1e-9);
+        assert_eq!(f.blank_lines(), 45);
+        assert!(video_format("1080p60")
+            .unwrap_err()
+            .to_string()
+            .contains("720p60, 1080p30, tiny"));
+    }
 
     #[test]
     fn cea_720p60_numbers() {

@@ -62,11 +62,13 @@ impl StreamTiming {
             lead_in: 4,
         }
     }
-    /// 720p60: 1650 × 750 cycles a frame, input lines at the start of each line.
+    /// 720p60 (the video-mode catalogue's): 1650 × 750 cycles a frame, input lines at the start of each line.
     pub fn hd720() -> Self {
+        const HD720: crate::reference::video_timing::VideoMode =
+            crate::reference::video_timing::VideoMode::CEA_720P60;
         StreamTiming {
-            line_period: 1650,
-            frame_lines: 750,
+            line_period: HD720.h_total() as usize,
+            frame_lines: HD720.v_total() as usize,
             extra_idle: vec![],
             lead_in: 4,
         }

@@ -155,3 +155,105 @@ fn parse_outputs(text: &str, who: &str) -> Result<Vec<OutPixel>> {
         })
         .collect()
 }
+
+/// How a self-checking testbench is built and judged.
+pub struct SelfCheck<'a> {
+    /// Verilog files (testbench and designs), absolute or relative to `dir`.
+    pub files: &'a [&'a Path],
+    /// Testbench top module.
+    pub top: &'a str,
+    /// A line the run must print; any `FAIL` in the output is an error.
+    pub pass: &'a str,
+    /// Verilator only: instances whose width warnings are another block's
+    /// business (checked in their own tests).
+    pub skip_width: &'a [&'a str],
+}
+
+/// Builds and runs a self-checking testbench in `dir`: Icarus (`-g2012`) or
+/// Verilator (`--binary --timing -Wall`, where any width warning on arithmetic,
+/// comparison or assignment is an error, SPEC pitfall 1). Returns the output.
+pub fn run_selfcheck(sim: Simulator, dir: &Path, tb: &SelfCheck) -> Result<String> {
+    let out = match sim {
+        Simulator::Icarus => {
+            let exe = dir.join("iv.out");
+            let mut c = Command::new("iverilog");
+            c.arg("-g2012").arg("-s").arg(tb.top).arg("-o").arg(&exe);
+            c.args(tb.files);
+            run(&mut c, dir)?;
+            run(Command::new("vvp").arg("-n").arg(&exe), dir)?
+        }
+        Simulator::Verilator => {
+            let obj = dir.join("obj_dir");
+            let mut c = Command::new("verilator");
+            c.args(["--binary", "--timing", "-O2", "-Wall", "-Wno-DECLFILENAME"])
+                .args([
+                    "-Wno-UNUSEDSIGNAL",
+                    "-Wno-UNUSEDPARAM",
+                    "-Wno-PINCONNECTEMPTY",
+                ])
+                .args(["-Wno-VARHIDDEN", "-Wno-fatal"])
+                .arg("--top-module")
+                .arg(tb.top)
+                .arg("-Mdir")
+                .arg(&obj)
+                .args(["-j", "2"]);
+            c.args(tb.files);
+            let build = run(&mut c, dir)?;
+            let bad = arithmetic_width_warnings(&build, tb.skip_width);
+            if !bad.is_empty() {
+                return Err(Error::Tool(format!(
+                    "verilator width warnings:\n{}",
+                    bad.join("\n")
+                )));
+            }
+            run(&mut Command::new(obj.join(format!("V{}", tb.top))), dir)?
+        }
+    };
+    if out.contains("FAIL") {
+        return Err(Error::Tool(format!(
+            "{} reported a mismatch:\n{out}",
+            sim.tool()
+        )));
+    }
+    if !out.contains(tb.pass) {
+        return Err(Error::Tool(format!(
+            "{}: no '{}' line:\n{out}",
+            sim.tool(),
+            tb.pass
+        )));
+    }
+    Ok(out)
+}
+
+/// Verilator WIDTH warnings other than the bitwise zero-extensions rust-hdl emits
+/// for `bit_cast` (`x & N'hmask`) and `replace_bit` (`(b << i)`, `a ^ b` on 1-bit
+/// selects), which Verilog extends correctly from the assignment context.
+/// Testbenches (`tb_*.v`) and instances under `skip` are not checked.
+pub fn arithmetic_width_warnings(log: &str, skip: &[&str]) -> Vec<String> {
+    let benign = [
+        "Operator AND ",
+        "Operator OR ",
+        "Operator XOR ",
+        "Operator SHIFTL ",
+    ];
+    let lines: Vec<&str> = log.lines().collect();
+    let mut bad = vec![];
+    for (i, l) in lines.iter().enumerate() {
+        if !l.contains("%Warning-WIDTH")
+            || l.contains("/tb_")
+            || benign.iter().any(|b| l.contains(b))
+        {
+            continue;
+        }
+        let inst = lines
+            .get(i + 1)
+            .filter(|n| n.contains("In instance"))
+            .map(|n| n.trim().to_string())
+            .unwrap_or_default();
+        if skip.iter().any(|s| inst.contains(s)) {
+            continue;
+        }
+        bad.push(format!("{l} {inst}"));
+    }
+    bad
+}

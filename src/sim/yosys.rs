@@ -9,22 +9,10 @@ use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 use std::process::Command;
 
-/// XC6SLX45 capacity (SPEC §6).
-pub const XC6SLX45: Capacity = Capacity {
-    lut: 27_288,
-    ff: 54_576,
-    ramb16: 116,
-    dsp: 58,
-};
+pub use crate::device::Capacity;
 
-#[derive(Clone, Copy, Debug)]
-pub struct Capacity {
-    pub lut: usize,
-    pub ff: usize,
-    /// RAMB16BWER; a RAMB8BWER is half of one.
-    pub ramb16: usize,
-    pub dsp: usize,
-}
+/// XC6SLX45 capacity: [`crate::device::XC6SLX45`]'s, for the reports.
+pub const XC6SLX45: Capacity = crate::device::XC6SLX45.capacity;
 
 /// What Yosys mapped a design to.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -2,6 +2,8 @@
 //! rust-hdl's simulator, Icarus and Verilator, each against the reference.
 #![allow(dead_code)]
 
+pub mod hdmi;
+
 use refocus_hdl::hdl::core::{plan, CoreConfig};
 use refocus_hdl::reference::{Frame, Model};
 use refocus_hdl::sim::engine::{check, Engine, Job};

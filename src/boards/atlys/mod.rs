@@ -1,0 +1,317 @@
+//! The Digilent Atlys (XC6SLX45-3CSG324) and its top level `refocus_atlys`
+//! (SPEC §5–6): clocking from the 100 MHz oscillator, the pixel domain
+//! ([`VideoPipe`]: test source → refocusing core → DVI transmitter), the serial
+//! half ([`DviPhy`]) on HDMI out J2, PLL lock on LED 0, `sync_error` on LED 1,
+//! slide switches 0–3 choosing the shift at run time, shown on LEDs 2–5.
+//!
+//! The top is built from a [`BoardConfig`]: the same `--m`, `--lenses`,
+//! `--channels`, `--model`, `--frac-bits` as the core, the switch-selectable
+//! `--board-shifts`, and `--video`. Its port names are fixed (the pin table's).
+
+pub mod pins;
+
+use crate::boards::{join, Board, BoardConfig};
+use crate::hdl::clocking::Clocking;
+use crate::hdl::dvi_phy::DviPhy;
+use crate::hdl::video_pipe::VideoPipe;
+use rust_hdl::prelude::*;
+
+/// Name of the exported top module.
+pub const TOP: &str = "refocus_atlys";
+
+/// The board as data.
+pub const ATLYS: Board = Board {
+    name: "atlys",
+    title: "Digilent Atlys",
+    device: &crate::device::XC6SLX45,
+    clock_port: pins::CLOCK_PORT,
+    clock_mhz: pins::CLOCK_MHZ,
+    pins: pins::PINS,
+    async_inputs: pins::ASYNC_INPUTS,
+    config_lines: pins::CONFIG_LINES,
+};
+
+/// The Atlys top level; `DW = 8·C` is the core's bus width.
+#[derive(LogicBlock)]
+pub struct RefocusAtlys<const DW: usize> {
+    pub clk100: Signal<In, Clock>,
+    pub reset_n: Signal<In, Bit>,
+    pub sw: Signal<In, Bits<4>>,
+    pub led_locked: Signal<Out, Bit>,
+    pub led_sync_error: Signal<Out, Bit>,
+    pub led_shift: Signal<Out, Bits<4>>,
+    pub hdmi_clk_p: Signal<Out, Bit>,
+    pub hdmi_clk_n: Signal<Out, Bit>,
+    pub hdmi_d0_p: Signal<Out, Bit>,
+    pub hdmi_d0_n: Signal<Out, Bit>,
+    pub hdmi_d1_p: Signal<Out, Bit>,
+    pub hdmi_d1_n: Signal<Out, Bit>,
+    pub hdmi_d2_p: Signal<Out, Bit>,
+    pub hdmi_d2_n: Signal<Out, Bit>,
+    pub clocking: Clocking,
+    pub video: VideoPipe<DW>,
+    pub phy: DviPhy,
+}
+
+impl<const DW: usize> RefocusAtlys<DW> {
+    pub fn new(cfg: &BoardConfig) -> crate::Result<Self> {
+        let mut top = RefocusAtlys {
+            clk100: Default::default(),
+            reset_n: Default::default(),
+            sw: Default::default(),
+            led_locked: Default::default(),
+            led_sync_error: Default::default(),
+            led_shift: Default::default(),
+            hdmi_clk_p: Default::default(),
+            hdmi_clk_n: Default::default(),
+            hdmi_d0_p: Default::default(),
+            hdmi_d0_n: Default::default(),
+            hdmi_d1_p: Default::default(),
+            hdmi_d1_n: Default::default(),
+            hdmi_d2_p: Default::default(),
+            hdmi_d2_n: Default::default(),
+            clocking: Clocking::new(&cfg.clock),
+            video: VideoPipe::new(cfg)?,
+            phy: Default::default(),
+        };
+        top.add_pins(cfg)?;
+        Ok(top)
+    }
+
+    fn add_pins(&mut self, cfg: &BoardConfig) -> crate::Result<()> {
+        for p in cfg.board.pins {
+            let sig: &mut dyn PinTarget = match p.port {
+                "clk100" => &mut self.clk100,
+                "reset_n" => &mut self.reset_n,
+                "sw" => &mut self.sw,
+                "led_locked" => &mut self.led_locked,
+                "led_sync_error" => &mut self.led_sync_error,
+                "led_shift" => &mut self.led_shift,
+                "hdmi_clk_p" => &mut self.hdmi_clk_p,
+                "hdmi_clk_n" => &mut self.hdmi_clk_n,
+                "hdmi_d0_p" => &mut self.hdmi_d0_p,
+                "hdmi_d0_n" => &mut self.hdmi_d0_n,
+                "hdmi_d1_p" => &mut self.hdmi_d1_p,
+                "hdmi_d1_n" => &mut self.hdmi_d1_n,
+                "hdmi_d2_p" => &mut self.hdmi_d2_p,
+                "hdmi_d2_n" => &mut self.hdmi_d2_n,
+                other => {
+                    return Err(crate::Error::Tool(format!(
+                        "the {} pin table names a port refocus_atlys does not have: {other}",
+                        cfg.board.title
+                    )))
+                }
+            };
+            sig.pin(p.bit, p.loc, p.iostandard);
+        }
+        self.clk100.add_constraint(PinConstraint {
+            index: 0,
+            constraint: Constraint::Timing(Timing::Periodic(PeriodicTiming {
+                net: cfg.board.clock_port.into(),
+                period_nanoseconds: 1000.0 / cfg.clock.input_mhz,
+                duty_cycle: 50.0,
+            })),
+        });
+        Ok(())
+    }
+}
+
+/// Adds LOC and IOSTANDARD to one bit of a port.
+trait PinTarget {
+    fn pin(&mut self, bit: usize, loc: &str, std: &str);
+}
+
+impl<D: Direction, T: Synth> PinTarget for Signal<D, T> {
+    fn pin(&mut self, bit: usize, loc: &str, std: &str) {
+        self.add_location(bit, loc);
+        let kind = match std {
+            "LVCMOS33" => SignalType::LowVoltageCMOS_3v3,
+            other => SignalType::Custom(other.into()),
+        };
+        self.add_signal_type(bit, kind);
+    }
+}
+
+impl<const DW: usize> Logic for RefocusAtlys<DW> {
+    #[hdl_gen]
+    fn update(&mut self) {
+        self.clocking.clk100.next = self.clk100.val();
+        self.clocking.reset_n.next = self.reset_n.val();
+        self.video.clock.next = self.clocking.pclk.val();
+        self.video.reset.next = self.clocking.rst_pclk.val();
+        self.video.sw.next = self.sw.val();
+        self.phy.tmds0.next = self.video.tmds0.val();
+        self.phy.tmds1.next = self.video.tmds1.val();
+        self.phy.tmds2.next = self.video.tmds2.val();
+        self.phy.pclk.next = self.clocking.pclk.val();
+        self.phy.pclk2x.next = self.clocking.pclk2x.val();
+        self.phy.ioclk.next = self.clocking.ioclk.val();
+        self.phy.strobe.next = self.clocking.strobe.val();
+        self.phy.rst.next = self.clocking.rst_pclk2x.val();
+        self.hdmi_d0_p.next = self.phy.d0_p.val();
+        self.hdmi_d0_n.next = self.phy.d0_n.val();
+        self.hdmi_d1_p.next = self.phy.d1_p.val();
+        self.hdmi_d1_n.next = self.phy.d1_n.val();
+        self.hdmi_d2_p.next = self.phy.d2_p.val();
+        self.hdmi_d2_n.next = self.phy.d2_n.val();
+        self.hdmi_clk_p.next = self.phy.clk_p.val();
+        self.hdmi_clk_n.next = self.phy.clk_n.val();
+        self.led_locked.next = self.clocking.locked.val();
+        self.led_sync_error.next = self.video.sync_error.val();
+        self.led_shift.next = self.video.shift_index.val();
+    }
+}
+
+/// Header lines of the exported top (before the regenerate line).
+pub fn describe(cfg: &BoardConfig) -> Vec<String> {
+    let (x0, y0) = cfg.window();
+    let c = &cfg.core;
+    vec![
+        format!(
+            "{TOP}: {} ({}) top level: built-in plenoptic test source,",
+            cfg.board.title,
+            cfg.board.device.part_name().to_uppercase()
+        ),
+        format!(
+            "refocusing core (m = {}, {} x {} lenses, {} channel(s), {}; shifts [{}] by slide switches sw[3:0]),",
+            c.m,
+            c.lenses.0,
+            c.lenses.1,
+            c.channels,
+            c.model,
+            join(&c.shifts).replace(',', ", ")
+        ),
+        format!(
+            "{} x {} input at ({x0}, {y0}) in {} ({}), HDMI out on J2.",
+            c.width(),
+            c.height(),
+            cfg.video.name,
+            cfg.video.raster()
+        ),
+        format!(
+            "Pixel clock {:.6} MHz ({:+.3} ppm), serial {:.3} Mb/s per lane.",
+            cfg.clock.pixel_mhz(),
+            cfg.clock.ppm(),
+            cfg.clock.serial_mhz()
+        ),
+    ]
+}
+
+/// Builds the top for `cfg` (its bus width from the channel count) and hands it
+/// to `f`.
+pub fn with_top<R>(
+    cfg: &BoardConfig,
+    f: impl FnOnce(&dyn AtlysTop) -> crate::Result<R>,
+) -> crate::Result<R> {
+    cfg.validate()?;
+    match cfg.core.channels {
+        3 => {
+            let mut top = RefocusAtlys::<24>::new(cfg)?;
+            top.connect_all();
+            f(&top)
+        }
+        1 => {
+            let mut top = RefocusAtlys::<8>::new(cfg)?;
+            top.connect_all();
+            f(&top)
+        }
+        c => Err(crate::Error::usage(format!(
+            "{}: channels = {c} (must be 1 or 3)",
+            cfg.design()
+        ))),
+    }
+}
+
+/// What the generators need of a top, whatever its bus width.
+pub trait AtlysTop {
+    /// Exported Verilog with top module [`TOP`] and these header lines.
+    fn verilog(&self, header: &[String]) -> crate::Result<String>;
+    /// rust-hdl's UCF lines for the pin constraints.
+    fn ucf_lines(&self) -> String;
+}
+
+impl<const DW: usize> AtlysTop for RefocusAtlys<DW> {
+    fn verilog(&self, header: &[String]) -> crate::Result<String> {
+        crate::gen::verilog::export_verilog(self, TOP, header)
+    }
+    fn ucf_lines(&self) -> String {
+        rust_hdl::fpga::toolchains::ise::generate_ucf(self)
+    }
+}
+
+/// The exported top's Verilog for `cfg`, with `regenerate` (a command line) in
+/// its header: the stable entry point for simulating or synthesising the top.
+pub fn top_verilog_with(cfg: &BoardConfig, regenerate: &str) -> crate::Result<String> {
+    with_top(cfg, |top| {
+        let mut h = describe(cfg);
+        h.push(crate::gen::header::regenerate_line(regenerate));
+        top.verilog(&h)
+    })
+}
+
+/// [`top_verilog_with`] with the `generate` command line that makes `cfg`.
+pub fn top_verilog(cfg: &BoardConfig) -> crate::Result<String> {
+    top_verilog_with(cfg, &regenerate_command(cfg))
+}
+
+/// The `generate` command line for a board config (core options as the top's,
+/// `--shifts` left at its default).
+pub fn regenerate_command(cfg: &BoardConfig) -> String {
+    let c = &cfg.core;
+    crate::gen::header::GenerateOptions {
+        m: c.m,
+        lenses: c.lenses,
+        channels: c.channels,
+        shifts: vec![4],
+        model: c.model,
+        board: Some(cfg.board.name.to_string()),
+        board_shifts: c.shifts.clone(),
+        video: cfg.video.name.to_string(),
+    }
+    .command()
+}
+
+/// One file of the board's project: path relative to the output root, and text.
+pub struct ProjectFile {
+    pub path: std::path::PathBuf,
+    pub text: String,
+}
+
+/// Where the UCF goes, relative to the output root.
+pub const UCF_PATH: &str = "constraints/atlys.ucf";
+
+/// The top's Verilog, its UCF and the ISE build script and Makefile
+/// (`hdl_out/refocus_atlys.v`, `constraints/atlys.ucf`, `hdl_out/ise/build.tcl`,
+/// `hdl_out/ise/Makefile`), each with `regenerate` in its header.
+pub fn project_files(cfg: &BoardConfig, regenerate: &str) -> crate::Result<Vec<ProjectFile>> {
+    let header = crate::gen::header::regenerate_line(regenerate);
+    let (v, ucf) = with_top(cfg, |top| {
+        let mut h = describe(cfg);
+        h.push(header.clone());
+        Ok((
+            top.verilog(&h)?,
+            crate::gen::ucf::board_ucf(cfg, &top.ucf_lines(), TOP, &header),
+        ))
+    })?;
+    let ucf_rel = format!("../../{UCF_PATH}");
+    let sources = vec![format!("../{TOP}.v")];
+    let dev = cfg.board.device;
+    Ok(vec![
+        ProjectFile {
+            path: format!("hdl_out/{TOP}.v").into(),
+            text: v,
+        },
+        ProjectFile {
+            path: UCF_PATH.into(),
+            text: ucf,
+        },
+        ProjectFile {
+            path: "hdl_out/ise/build.tcl".into(),
+            text: crate::gen::ise::build_tcl(dev, TOP, &sources, &ucf_rel, &header),
+        },
+        ProjectFile {
+            path: "hdl_out/ise/Makefile".into(),
+            text: crate::gen::ise::makefile(dev, TOP, &sources, &ucf_rel, &header),
+        },
+    ])
+}

@@ -1,0 +1,237 @@
+//! Boards as data (after rust-hdl's `OpalKellyBSP` trait with its per-board
+//! `pins.rs`, and litex-boards' platform files): a [`Board`] says which part it
+//! carries, its pins, its input clock, the UCF lines the pins cannot express and
+//! which inputs are asynchronous; a [`BoardConfig`] is one top level to build on
+//! it — video mode, the core's geometry, channels, model and switch-selectable
+//! shifts, the test source and the clock plan. The top levels themselves live
+//! under each board (`atlys`).
+
+pub mod atlys;
+
+use crate::device::Device;
+use crate::error::{Error, Result};
+use crate::hdl::core::{self, CoreConfig};
+use crate::reference::clock_plan::{self, ClockPlan};
+use crate::reference::test_source::TestSourceConfig;
+use crate::reference::video_timing::{default_format, VideoFormat};
+
+/// One bit of a top-level port on a package pin.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Pin {
+    /// Port of the top level.
+    pub port: &'static str,
+    /// Bit of that port.
+    pub bit: usize,
+    /// Package pin (UCF `LOC`).
+    pub loc: &'static str,
+    /// UCF `IOSTANDARD`.
+    pub iostandard: &'static str,
+}
+
+/// A board: everything about it that is not the design.
+#[derive(Clone, Copy, Debug)]
+pub struct Board {
+    pub name: &'static str,
+    /// Human-readable, for headers.
+    pub title: &'static str,
+    pub device: &'static Device,
+    /// The oscillator's port and frequency (MHz).
+    pub clock_port: &'static str,
+    pub clock_mhz: f64,
+    pub pins: &'static [Pin],
+    /// Ports driven asynchronously to every clock (buttons, switches): UCF `TIG`.
+    pub async_inputs: &'static [&'static str],
+    /// UCF lines the pin table cannot express (`CONFIG VCCAUX`, ...).
+    pub config_lines: &'static [&'static str],
+}
+
+impl Board {
+    /// Every pin of `port`, by bit.
+    pub fn port_pins(&self, port: &str) -> Vec<&'static Pin> {
+        let mut v: Vec<&Pin> = self.pins.iter().filter(|p| p.port == port).collect();
+        v.sort_by_key(|p| p.bit);
+        v
+    }
+    /// The UCF net names (`sw<0>` for a bus bit, `reset_n` for a single bit) of
+    /// the asynchronous inputs.
+    pub fn async_nets(&self) -> Vec<String> {
+        let mut nets = vec![];
+        for port in self.async_inputs {
+            let pins = self.port_pins(port);
+            if pins.len() == 1 && pins[0].bit == 0 && !self.is_bus(port) {
+                nets.push(port.to_string());
+            } else {
+                nets.extend(pins.iter().map(|p| format!("{}<{}>", p.port, p.bit)));
+            }
+        }
+        nets
+    }
+    /// Whether `port` is a bus (more than one bit or declared as one) on this board.
+    fn is_bus(&self, port: &str) -> bool {
+        self.pins.iter().any(|p| p.port == port && p.bit > 0)
+    }
+}
+
+/// One top level for a board: what `generate --board ...` builds it from.
+#[derive(Clone, Debug)]
+pub struct BoardConfig {
+    pub board: &'static Board,
+    pub video: VideoFormat,
+    /// The top's core: `--m`, `--lenses`, `--channels`, `--model`, `--frac-bits`,
+    /// and as `shifts` the switch-selectable `--board-shifts`.
+    pub core: CoreConfig,
+    /// The built-in source's picture (its geometry is the core's).
+    pub source: TestSourceConfig,
+    pub clock: ClockPlan,
+}
+
+impl BoardConfig {
+    /// A top for `board` at `video` with `core`; the test source renders its two
+    /// planes for the core's `m` and window, clocks from the board's oscillator.
+    pub fn new(board: &'static Board, video: VideoFormat, core: CoreConfig) -> Result<Self> {
+        let clock = clock_plan::plan(board.clock_mhz, video.pixel_mhz, &board.device.clock)?;
+        Ok(BoardConfig {
+            board,
+            video,
+            source: TestSourceConfig::for_window(core.m, core.lenses.0, core.lenses.1),
+            core,
+            clock,
+        })
+    }
+    /// The Atlys at 720p60 with the paper's core (m = 6, 190 × 120, RGB, lut
+    /// F = 4) and the given switch-selectable shifts.
+    pub fn paper(shifts: &[i64]) -> Result<Self> {
+        let core = CoreConfig {
+            shifts: shifts.to_vec(),
+            ..CoreConfig::paper()
+        };
+        Self::new(&atlys::ATLYS, default_format(), core)
+    }
+    /// The Atlys in the tiny test mode (24 × 12 cycles a frame): m = 2, 6 × 3
+    /// lenses, RGB, shifts {0, 2}, a test picture with features at this size.
+    pub fn tiny() -> Result<Self> {
+        let core = CoreConfig {
+            m: 2,
+            lenses: (6, 3),
+            shifts: vec![0, 2],
+            ..CoreConfig::paper()
+        };
+        let mut cfg = Self::new(
+            &atlys::ATLYS,
+            crate::reference::video_timing::video_format("tiny")?,
+            core,
+        )?;
+        cfg.source = TestSourceConfig {
+            m: 2,
+            n_s: 6,
+            n_t: 3,
+            back_shift: 1,
+            front_shift: 2,
+            back_log2: 1,
+            front_log2: 0,
+            front_rect: [3, 1, 8, 4],
+            ..TestSourceConfig::default()
+        };
+        Ok(cfg)
+    }
+
+    /// The design refusals name: `refocus_atlys (720p60)`.
+    pub fn design(&self) -> String {
+        format!(
+            "the {} top refocus_{} ({})",
+            self.board.title, self.board.name, self.video.name
+        )
+    }
+
+    /// Top-left corner of the input window, centred in the active area.
+    pub fn window(&self) -> (usize, usize) {
+        let m = &self.video.mode;
+        (
+            (m.h_active as usize).saturating_sub(self.core.width()) / 2,
+            (m.v_active as usize).saturating_sub(self.core.height()) / 2,
+        )
+    }
+
+    /// Every check before any hardware is built; each refusal names this top,
+    /// the limit with its numbers, and the parameter to change.
+    pub fn validate(&self) -> Result<()> {
+        let d = self.design();
+        self.source.validate()?;
+        if (self.source.m, self.source.n_s, self.source.n_t)
+            != (self.core.m, self.core.lenses.0, self.core.lenses.1)
+        {
+            return Err(Error::usage(format!(
+                "{d}: the test source's geometry differs from the core's"
+            )));
+        }
+        let mode = &self.video.mode;
+        let (w, h) = (self.core.width(), self.core.height());
+        if w > mode.h_active as usize || h > mode.v_active as usize {
+            return Err(Error::DoesNotFit(format!(
+                "{d}: the {w} x {h} input (m = {}, {} x {} lenses) does not fit the {} x {} active area; \
+                 change --lenses or --m, or choose a larger --video",
+                self.core.m, self.core.lenses.0, self.core.lenses.1, mode.h_active, mode.v_active
+            )));
+        }
+        if self.core.shifts.is_empty() || self.core.shifts.len() > 16 {
+            return Err(Error::usage(format!(
+                "{d}: the 4 slide switches select among 1 to 16 shifts; --board-shifts gives {}",
+                self.core.shifts.len()
+            )));
+        }
+        let design = format!("{d}'s multi-shift core (a' in {:?})", self.core.shifts);
+        let (_, _, t) = core::plan_for(&self.core, &design, "--board-shifts")?;
+        let line_idle = mode.h_total() as usize - w;
+        let blank = mode.v_total() as usize - h;
+        if t.min_line_idle > line_idle {
+            return Err(Error::DoesNotFit(format!(
+                "{d}: the core needs {} idle cycles after each line; the {} raster leaves {line_idle} \
+                 ({} - {w} input pixels); change --lenses or --m",
+                t.min_line_idle,
+                self.video.raster(),
+                mode.h_total()
+            )));
+        }
+        if t.min_frame_idle_lines > blank {
+            let fits = self.largest_shift_within_blank();
+            return Err(Error::DoesNotFit(format!(
+                "{d}: its core for --board-shifts {} needs {} idle lines per frame (its vertical lead); \
+                 the {} raster gives {blank} ({} - {h} input lines): shifts past the vertical blank are \
+                 not supported yet. {}",
+                join(&self.core.shifts),
+                t.min_frame_idle_lines,
+                self.video.raster(),
+                mode.v_total(),
+                match fits {
+                    Some(a) => format!("The largest shift of this sign that fits is {a}: change --board-shifts."),
+                    None => "No shift of this sign fits: change --board-shifts or --lenses.".into(),
+                }
+            )));
+        }
+        Ok(())
+    }
+
+    /// The largest `|a'|` (of the sign of the extreme board shift) whose vertical
+    /// lead fits the raster's blank lines.
+    pub fn largest_shift_within_blank(&self) -> Option<i64> {
+        let worst = *self.core.shifts.iter().max_by_key(|a| a.abs())?;
+        let sign = if worst < 0 { -1 } else { 1 };
+        let blank = (self.video.mode.v_total() as usize).checked_sub(self.core.height())?;
+        (0..=worst.abs()).rev().map(|mag| sign * mag).find(|&a| {
+            let c = CoreConfig {
+                shifts: vec![a],
+                ..self.core.clone()
+            };
+            core::plan(&c).is_ok_and(|(_, _, t)| t.min_frame_idle_lines <= blank)
+        })
+    }
+}
+
+/// `0,2,4,6`.
+pub fn join(shifts: &[i64]) -> String {
+    shifts
+        .iter()
+        .map(|s| s.to_string())
+        .collect::<Vec<_>>()
+        .join(",")
+}
