@@ -183,7 +183,24 @@ fn check_pipe_words(
 
 #[test]
 fn video_pipe_rusthdl_tiny_mode_matches_reference() {
-    let cfg = BoardConfig::tiny().unwrap();
+    tiny_pipe_rusthdl(&BoardConfig::tiny().unwrap());
+}
+
+/// The window filling the active area (as a 1080p30 input does): the source
+/// must restart before pixel (0, 0), not at it.
+#[test]
+fn video_pipe_rusthdl_tiny_mode_full_screen_window() {
+    let mut cfg = BoardConfig::tiny().unwrap();
+    cfg.core.lenses = (8, 3);
+    cfg.core.shifts = vec![0, 1];
+    cfg.source.n_s = 8;
+    cfg.validate().unwrap();
+    assert_eq!(cfg.window(), (0, 0));
+    tiny_pipe_rusthdl(&cfg);
+}
+
+fn tiny_pipe_rusthdl(cfg: &BoardConfig) {
+    let cfg = cfg.clone();
     let mut uut = VideoPipe::<24>::new(&cfg).unwrap();
     uut.connect_all();
     let n = 3 * cfg.video.mode.frame_cycles() as usize + 20;
