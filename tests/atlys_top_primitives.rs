@@ -13,12 +13,9 @@
 //! (`hdl::atlys::expected_frame`), for two consecutive whole frames; the raw words
 //! must also equal the software encoder's (`hdl::atlys::expected_symbols`).
 
-use refocus_hdl::hdl::atlys::{expected_frame, expected_symbols, AtlysConfig, RefocusAtlys};
-use refocus_hdl::reference::test_source::TestSourceConfig;
+use refocus_hdl::hdl::atlys::{expected_frame, expected_symbols, AtlysConfig};
 use refocus_hdl::reference::tmds::{self as swtmds, Decoded};
-use refocus_hdl::reference::video_timing::VideoMode;
 use refocus_hdl::sim::tools;
-use rust_hdl::prelude::*;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -28,23 +25,8 @@ const SW: usize = 1;
 /// The one place the top is built (the board engineer is restructuring this API on
 /// branch `board`: adapt here). Tiny video mode, a small RGB test source.
 fn tiny_top() -> (AtlysConfig, String) {
-    let mut cfg = AtlysConfig::paper(&[0, 2]).unwrap();
-    cfg.mode = VideoMode::TINY;
-    cfg.source = TestSourceConfig {
-        m: 2,
-        n_s: 6,
-        n_t: 3,
-        back_shift: 1,
-        front_shift: 2,
-        back_log2: 1,
-        front_log2: 0,
-        front_rect: [3, 1, 8, 4],
-        ..TestSourceConfig::default()
-    };
-    let mut top = RefocusAtlys::new(&cfg).unwrap();
-    top.connect_all();
-    let header = ["refocus_atlys, tiny mode (tests/atlys_top_primitives.rs)".to_string()];
-    let v = refocus_hdl::gen::verilog::export_verilog(&top, "refocus_atlys", &header).unwrap();
+    let cfg = AtlysConfig::tiny().unwrap();
+    let v = refocus_hdl::boards::atlys::top_verilog(&cfg).unwrap();
     (cfg, v)
 }
 
@@ -66,7 +48,7 @@ const TX_PRIMS: &[&str] = &[
 /// Simulated time after reset release (ps): lock (~2 µs) plus five tiny frames.
 fn run_ps(cfg: &AtlysConfig) -> u64 {
     let pixel_ps = 1e6 / cfg.clock.pixel_mhz();
-    2_500_000 + (5.0 * cfg.mode.frame_cycles() as f64 * pixel_ps) as u64
+    2_500_000 + (5.0 * cfg.video.mode.frame_cycles() as f64 * pixel_ps) as u64
 }
 
 fn testbench(cfg: &AtlysConfig, out: &Path) -> String {
@@ -201,7 +183,7 @@ fn recover_words(ev: &[Event], pixel_ps: f64) -> Vec<Option<[u16; 3]>> {
 /// Compares the recovered words with the reference for two consecutive whole
 /// display frames; returns the word index where the first checked frame starts.
 fn check_frames(cfg: &AtlysConfig, words: &[Option<[u16; 3]>], who: &str) -> usize {
-    let fc = cfg.mode.frame_cycles() as usize;
+    let fc = cfg.video.mode.frame_cycles() as usize;
     let frame = expected_frame(cfg, SW).unwrap();
     assert_ne!(
         frame.data,
@@ -212,17 +194,23 @@ fn check_frames(cfg: &AtlysConfig, words: &[Option<[u16; 3]>], who: &str) -> usi
         frame.data.iter().any(|&v| v != 0),
         "a black test frame proves little"
     );
-    let b = cfg.border() as u32;
+    let (b, top) = cfg.window();
+    let (b, top) = (b as u32, top as u32);
     // per raster position: (de, hsync, vsync, rgb) and the software encoder's words
     let mut enc = [swtmds::TmdsEncoder::new(); 3];
     let expected: Vec<(Shown, [u16; 3])> = (0..fc as u64)
         .map(|i| {
-            let (x, y) = cfg.mode.advance(i);
-            let p = cfg.mode.at(x, y);
+            let (x, y) = cfg.video.mode.advance(i);
+            let p = cfg.video.mode.at(x, y);
             let mut rgb = [0u8; 3];
-            if p.de && x >= b && x < b + frame.width as u32 && y < frame.height as u32 {
+            if p.de
+                && x >= b
+                && x < b + frame.width as u32
+                && y >= top
+                && y < top + frame.height as u32
+            {
                 for (c, v) in rgb.iter_mut().enumerate() {
-                    *v = frame.get((x - b) as usize, y as usize, c);
+                    *v = frame.get((x - b) as usize, (y - top) as usize, c);
                 }
             }
             (
@@ -262,7 +250,7 @@ fn check_frames(cfg: &AtlysConfig, words: &[Option<[u16; 3]>], who: &str) -> usi
     );
     for k in 0..2 * fc {
         let (w, e) = (&words[start + k], &expected[k % fc]);
-        let (x, y) = cfg.mode.advance(k as u64);
+        let (x, y) = cfg.video.mode.advance(k as u64);
         assert!(
             decoded_ok(w, &e.0),
             "{who}: display ({x}, {y}) of frame {}: decoded {:?}, want {:?}",

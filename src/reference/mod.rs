@@ -13,6 +13,7 @@ pub mod shift;
 pub mod stack;
 pub mod test_source;
 pub mod tmds;
+pub mod video_pipe;
 pub mod video_timing;
 
 pub use bound::{exact_error_bound, linear_lut_error_bound, lut_error_bound};

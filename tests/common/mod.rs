@@ -2,6 +2,7 @@
 //! rust-hdl's simulator, Icarus and Verilator, each against the reference.
 #![allow(dead_code)]
 
+pub mod hdmi;
 pub mod linear_model;
 
 use refocus_hdl::hdl::core::{plan, CoreConfig};
