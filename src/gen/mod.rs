@@ -1,6 +1,7 @@
 //! Generated files: Verilog export, testbenches, constraints, ISE build scripts.
 
 pub mod core;
+pub mod dvi_rx;
 pub mod ise;
 pub mod testbench;
 pub mod ucf;

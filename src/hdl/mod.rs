@@ -7,6 +7,7 @@ pub mod channel;
 pub mod clocking;
 pub mod core;
 pub mod divider;
+pub mod dvi_rx;
 pub mod hfir;
 pub mod lut_rom;
 pub mod plan;
