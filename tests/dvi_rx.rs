@@ -618,3 +618,61 @@ fn decoder_verilog_icarus_matches() {
     // A printed-seed sample of the phase scenarios, plus all disturbances.
     cross_check(&stimulus(&[0, 4, 7]), "icarus");
 }
+
+#[test]
+fn checked_in_decoder_has_spec_ports_and_is_width_lint_clean() {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("hdl_out/dvi_rx_decoder.v");
+    let v = std::fs::read_to_string(&p).unwrap();
+    assert!(
+        v.starts_with(&format!("// latency: {L}\n")),
+        "latency header"
+    );
+    assert!(v.contains(
+        "module dvi_rx_decoder(clock,reset,raw0,raw1,raw2,locked,de,hsync,vsync,red,green,blue);"
+    ));
+    for decl in [
+        "input wire  clock;",
+        "input wire  reset;",
+        "input wire  [9:0] raw0;",
+        "input wire  [9:0] raw1;",
+        "input wire  [9:0] raw2;",
+        "output reg  locked;",
+        "output reg  [7:0] red;",
+        "output reg  [7:0] blue;",
+    ] {
+        assert!(v.contains(decl), "missing `{decl}`");
+    }
+    if !require("verilator").unwrap() {
+        return;
+    }
+    let dir = scratch(
+        PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+            .join("dvi_rx")
+            .join("lint"),
+    )
+    .unwrap();
+    // Same waivers as the core's lint (tests/generated.rs); WIDTH is never waived.
+    let o = Command::new("verilator")
+        .args([
+            "--lint-only",
+            "-Wall",
+            "-Wno-DECLFILENAME",
+            "-Wno-UNUSEDSIGNAL",
+            "-Wno-UNUSEDPARAM",
+            "-Wno-UNSIGNED",
+            "--top-module",
+            "dvi_rx_decoder",
+        ])
+        .arg(&p)
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let log = String::from_utf8_lossy(&o.stderr);
+    let warnings: Vec<&str> = log.lines().filter(|l| l.starts_with("%Warning")).collect();
+    assert!(
+        warnings.is_empty(),
+        "lint warnings:\n{}",
+        warnings.join("\n")
+    );
+    assert!(o.status.success(), "{log}");
+}

@@ -142,6 +142,8 @@ pub fn generate_files(args: &Args) -> Result<Vec<Generated>> {
             ],
         )?,
     });
+    // HDMI input (issue 10, dvirx): the receiver's decoder and the EDID.
+    files.extend(crate::gen::dvi_rx::dvi_rx_files()?);
     if args.board == Board::Atlys {
         files.extend(atlys_files(args)?);
     }

@@ -3,6 +3,7 @@
 pub mod bound;
 pub mod clock_plan;
 pub mod dvi_rx;
+pub mod edid;
 pub mod frame;
 pub mod interp;
 pub mod lut;
