@@ -224,13 +224,14 @@ impl Stim {
                             refocus_hdl::reference::dvi_rx::capture(&syms[i], delays[i], false)
                         })
                         .collect();
-                    let maxf = delays.iter().map(|d| (d + 9) / 10).max().unwrap();
-                    for w in 0..n {
+                    let maxf = delays.iter().map(|d| d.div_ceil(10)).max().unwrap();
+                    let lanes = words[0].iter().zip(&words[1]).zip(&words[2]);
+                    for (w, ((&a, &b), &c)) in lanes.enumerate().take(n) {
                         let g = grace && w < GRACE;
                         self.push(
                             In {
                                 reset: false,
-                                raw: [words[0][w], words[1][w], words[2][w]],
+                                raw: [a, b, c],
                             },
                             g,
                         );

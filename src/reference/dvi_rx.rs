@@ -33,7 +33,7 @@ pub fn is_control(sym: u16) -> bool {
 /// The serial front end's output for one lane: the symbols sent LSB first, delayed
 /// by `delay_bits` bits (idle bits `fill` before the first symbol), cut into
 /// 10-bit words (bit 0 received first). Word `n` completes symbol `k` where
-/// `n = k + (delay_bits + 9) / 10`.
+/// `n = k + ⌈delay_bits / 10⌉`.
 pub fn capture(symbols: &[u16], delay_bits: usize, fill: bool) -> Vec<u16> {
     let mut bits = vec![fill; delay_bits];
     for &s in symbols {
@@ -52,7 +52,7 @@ pub fn capture(symbols: &[u16], delay_bits: usize, fill: bool) -> Vec<u16> {
 /// Raw word index (from the first word) in which symbol `k` of a lane delayed by
 /// `delay_bits` completes.
 pub fn completing_word(k: usize, delay_bits: usize) -> usize {
-    k + (delay_bits + 9) / 10
+    k + delay_bits.div_ceil(10)
 }
 
 #[cfg(test)]
@@ -110,7 +110,7 @@ mod tests {
                 if completing_word(k, d) < w.len() {
                     let got = (0..10).fold(0u16, |a, i| a | (bits[d + 10 * k + i] as u16) << i);
                     assert_eq!(got, s);
-                    assert_eq!(completing_word(k, d), (d + 10 * k + 9) / 10);
+                    assert_eq!(completing_word(k, d), (d + 10 * k).div_ceil(10));
                 }
             }
         }
