@@ -314,7 +314,9 @@ fn find(start: u64, from: usize, f: impl Fn(u32, u32) -> bool) -> usize {
 
 /// `phases`: which of the ten phase/skew scenarios to include (all in rust-hdl and
 /// Verilator; Icarus, ~50× slower, takes a sample).
-fn stimulus(phases: &[usize]) -> Stim {
+/// `stuck`: include the all-zero input that only the watchdog catches (4,200
+/// clocks, left out in Icarus).
+fn stimulus(phases: &[usize], stuck: bool) -> Stim {
     let seed = 0x5eed_d1f1u64;
     eprintln!("dvi_rx stimulus seed {seed:#x}");
     let mut rng = Rng(seed);
@@ -377,14 +379,22 @@ fn stimulus(phases: &[usize]) -> Stim {
                 cycles: 3 * frame,
                 corrupt: vec![],
             },
-            Piece::Zeros(WATCHDOG + 100),
-            Piece::Video {
-                delays: delays(4),
-                start: 7,
-                cycles: 2 * frame,
-                corrupt: vec![],
-            },
-        ],
+        ]
+        .into_iter()
+        .chain(
+            [
+                Piece::Zeros(WATCHDOG + 100),
+                Piece::Video {
+                    delays: delays(4),
+                    start: 7,
+                    cycles: 2 * frame,
+                    corrupt: vec![],
+                },
+            ]
+            .into_iter()
+            .filter(|_| stuck),
+        )
+        .collect::<Vec<_>>(),
         false,
     );
     s.exp.truncate(s.cycles.len());
@@ -601,7 +611,7 @@ fn cross_check(s: &Stim, sim: &str) {
 
 #[test]
 fn decoder_rusthdl_locks_and_decodes_bit_exact() {
-    let s = stimulus(&(0..10).collect::<Vec<_>>());
+    let s = stimulus(&(0..10).collect::<Vec<_>>(), true);
     assert!(
         s.err_req.iter().any(|&(_, e)| e >= 1),
         "a counted corruption"
@@ -611,13 +621,13 @@ fn decoder_rusthdl_locks_and_decodes_bit_exact() {
 
 #[test]
 fn decoder_verilog_verilator_matches() {
-    cross_check(&stimulus(&(0..10).collect::<Vec<_>>()), "verilator");
+    cross_check(&stimulus(&(0..10).collect::<Vec<_>>(), true), "verilator");
 }
 
 #[test]
 fn decoder_verilog_icarus_matches() {
     // A printed-seed sample of the phase scenarios, plus all disturbances.
-    cross_check(&stimulus(&[0, 4, 7]), "icarus");
+    cross_check(&stimulus(&[0, 4, 7], false), "icarus");
 }
 
 #[test]
