@@ -1,5 +1,5 @@
 //! The EDID on DDC (SPEC §10): the 128 bytes of `reference::edid::edid_bytes` in a
-//! ROM behind an [`I2cSlave`] at address 0x50. Ports: `clock` (any clock ≥ 40× SCL,
+//! ROM behind an [`I2cSlave`] at address 0x50. Ports: `clock` (any clock ≥ 64× SCL,
 //! e.g. the board's 100 MHz), `reset`, `scl`, `sda` (pin levels), `sda_oe` (drive
 //! SDA low; the board top makes the open-drain tristate).
 

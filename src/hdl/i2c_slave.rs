@@ -1,5 +1,5 @@
 //! I²C slave for DDC (SPEC §10): a read-only memory at a 7-bit device address
-//! (0x50 for EDID), clocked by a fast system clock (≥ 40× SCL).
+//! (0x50 for EDID), clocked by a fast system clock (≥ 64× SCL, as tested: SDA is seen 13 clocks late).
 //!
 //! SCL and SDA pass a two-flop synchroniser and a glitch filter (a level is taken
 //! only after [`FILTER`] stable clocks; SDA waits [`SDA_EXTRA`] clocks more, which
