@@ -2,6 +2,7 @@
 
 pub mod core;
 pub mod dvi_rx;
+pub mod header;
 pub mod ise;
 pub mod testbench;
 pub mod ucf;
