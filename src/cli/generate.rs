@@ -185,6 +185,11 @@ pub fn generate_files(args: &Args) -> Result<Vec<Generated>> {
             ],
         )?,
     });
+    // HDMI input (issue 10, dvirx): the receiver's decoder and the EDID.
+    files.extend(crate::gen::dvi_rx::dvi_rx_files(
+        &video_format(&args.video)?,
+        &regen,
+    )?);
     if let Some(b) = &board {
         for f in crate::boards::atlys::project_files(b, &regen)? {
             files.push(Generated {

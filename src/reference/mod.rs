@@ -2,6 +2,8 @@
 
 pub mod bound;
 pub mod clock_plan;
+pub mod dvi_rx;
+pub mod edid;
 pub mod focus;
 pub mod frame;
 pub mod interp;
