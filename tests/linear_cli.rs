@@ -109,6 +109,23 @@ fn refocus_interp_linear_single_and_stack() {
     assert!(!bad.exists());
 }
 
+#[test]
+fn tradeoff_interp_bad_value_exits_2() {
+    let d = dir("tradeoff");
+    let out = run(&[
+        "tradeoff",
+        "--quick",
+        "--interp",
+        "cubic",
+        "--out",
+        s(&d.join("o")),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("cubic") && err.contains("linear"), "{err}");
+    assert!(!d.join("o").exists());
+}
+
 fn scene(simulate: &str) -> String {
     format!(
         r#"

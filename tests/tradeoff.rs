@@ -1,10 +1,14 @@
 //! `tradeoff --quick`: the table's errors against float stay within the proven
-//! bounds (`lut_error_bound`, `exact_error_bound`; exact ≤ 0.5), every hardware
-//! run is bit-exact with the reference, Yosys reports real resources, and the
-//! Markdown, CSV and PNG are written (the PNG with text when a font is found).
+//! bounds (`lut_error_bound`, `linear_lut_error_bound`, `exact_error_bound`;
+//! exact ≤ 0.5) for both interpolations, every hardware run is bit-exact with the
+//! reference, Yosys reports real resources, linear rows say why they have no
+//! hardware yet, the focus sweep is reported, and the Markdown, CSV and PNGs are
+//! written (with text when a font is found).
 
 use refocus_hdl::analysis::{plot, tradeoff};
-use refocus_hdl::reference::{exact_error_bound, lut_error_bound, Model};
+use refocus_hdl::reference::{
+    exact_error_bound, linear_lut_error_bound, lut_error_bound, Interp, Model,
+};
 use refocus_hdl::sim::tools;
 use std::path::PathBuf;
 
@@ -20,14 +24,27 @@ fn quick_tradeoff_within_bounds() {
     opt.progress = false;
     let t = tradeoff::measure(&opt).unwrap();
     let names: Vec<String> = t.rows.iter().map(|r| r.name()).collect();
-    assert_eq!(names, ["float", "lut F=0", "lut F=4", "exact"]);
+    assert_eq!(
+        names,
+        [
+            "float",
+            "lut F=0",
+            "lut F=4",
+            "exact",
+            "float linear",
+            "lut F=0 linear",
+            "lut F=4 linear",
+            "exact linear"
+        ]
+    );
 
     for r in &t.rows {
         assert!(r.mismatches.is_empty(), "{}: {:?}", r.name(), r.mismatches);
-        let bound = match r.model {
-            Model::Float => 0.0,
-            Model::Exact => exact_error_bound(),
-            Model::Lut { frac_bits } => lut_error_bound(opt.m, frac_bits),
+        let bound = match (r.model, r.interp) {
+            (Model::Float, _) => 0.0,
+            (Model::Exact, _) => exact_error_bound(),
+            (Model::Lut { frac_bits }, Interp::Nearest) => lut_error_bound(opt.m, frac_bits),
+            (Model::Lut { frac_bits }, Interp::Linear) => linear_lut_error_bound(opt.m, frac_bits),
         };
         assert_eq!(r.bound.unwrap_or(0.0), bound);
         for (what, e) in [("scene", &r.scene), ("noise", &r.noise)] {
@@ -44,16 +61,47 @@ fn quick_tradeoff_within_bounds() {
             assert!(r.scene.max_abs <= 0.5 && r.noise.max_abs <= 0.5);
         }
         // the default scene has ground truth (two layers at integer shifts)
+        // SPEC §7's truth is the nearest filtering of the texture: nearest rows
+        // meet it closely; linear blurs differently (measured 28.3 dB for float).
         let truth = r.truth.expect("truth");
+        let min_psnr = if r.interp == Interp::Nearest {
+            30.0
+        } else {
+            25.0
+        };
         assert!(
-            truth.n > 0 && truth.psnr() > 30.0,
+            truth.n > 0 && truth.psnr() > min_psnr,
             "{}: {truth:?}",
             r.name()
         );
-        if r.model != Model::Float {
+        if r.model != Model::Float && r.interp == Interp::Nearest {
             assert!(r.latency.unwrap() > 0);
+            assert!((r.latency_us().unwrap() - r.latency.unwrap() as f64 / 74.25).abs() < 1e-9);
             assert!(r.rusthdl_hz.unwrap() > 0.0);
+            assert!(r.hw_note.is_none());
         }
+        if r.model != Model::Float && r.interp == Interp::Linear {
+            // No linear core yet: every hardware column empty, and the row says why.
+            assert!(r.latency.is_none() && r.rusthdl_hz.is_none() && r.resources.is_none());
+            let note = r.hw_note.as_deref().unwrap();
+            assert!(
+                note.contains("refocus_core") && note.contains("linear"),
+                "{note}"
+            );
+        }
+        // The focus sweep ran over a' ± 6 and the in-focus shift is in it.
+        assert_eq!(r.sweep.shifts.len(), 13);
+        assert!(r.sweep_contrast().is_some());
+    }
+    // The focus sweep of the linear rows peaks at the scene's shift and separates
+    // it from far shifts better than nearest (tests/focus_sweep.rs has the study).
+    for (n, l) in t.rows[..4].iter().zip(&t.rows[4..]) {
+        assert_eq!(l.sweep_peak(), opt.shift, "{}", l.name());
+        assert!(
+            l.sweep_contrast().unwrap() > n.sweep_contrast().unwrap(),
+            "{}",
+            l.name()
+        );
     }
     // F = 0 is measurably worse than F = 4 and exact (the point of the table).
     assert!(t.rows[1].noise.max_abs > t.rows[2].noise.max_abs);
@@ -64,7 +112,11 @@ fn quick_tradeoff_within_bounds() {
     if require_tools() {
         assert!(yosys && verilator, "CI must have yosys and verilator");
     }
-    for r in t.rows.iter().filter(|r| r.model != Model::Float) {
+    for r in t
+        .rows
+        .iter()
+        .filter(|r| r.model != Model::Float && r.interp == Interp::Nearest)
+    {
         if yosys {
             let res = r.resources.as_ref().expect("resources");
             assert!(
@@ -81,7 +133,7 @@ fn quick_tradeoff_within_bounds() {
     // Files: the CSV rows carry the same errors, within the bounds.
     let out = tmp.join("out");
     let files = t.write(&out, "refocus-hdl tradeoff --quick").unwrap();
-    assert_eq!(files.len(), 3);
+    assert_eq!(files.len(), 4);
     let csv = std::fs::read_to_string(out.join("tradeoff.csv")).unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -92,7 +144,7 @@ fn quick_tradeoff_within_bounds() {
         let c: Vec<&str> = l.split(',').collect();
         assert_eq!(c.len(), header.len(), "{l}");
         rows += 1;
-        if c[0] == "float" {
+        if c[0].starts_with("float") {
             continue;
         }
         let b: f64 = c[cb].parse().unwrap();
@@ -104,13 +156,61 @@ fn quick_tradeoff_within_bounds() {
             assert!(c[cs].parse::<f64>().unwrap() <= 0.5);
         }
     }
-    assert_eq!(rows, 4);
+    assert_eq!(rows, 8);
     let md = std::fs::read_to_string(out.join("tradeoff.md")).unwrap();
-    assert!(md.contains("| model | bound |"), "{md}");
-    assert!(md.contains("| lut F=4 |") && md.contains("| exact |"));
+    assert!(md.contains("| model | interp | bound |"), "{md}");
+    assert!(md.contains("| lut F=4 | nearest |") && md.contains("| exact | nearest |"));
+    assert!(md.contains("| lut F=4 linear | linear |"), "{md}");
+    assert!(md.contains("does not support --interp linear"), "{md}");
     let png = png::Decoder::new(std::fs::File::open(out.join("tradeoff.png")).unwrap());
     let reader = png.read_info().unwrap();
     assert_eq!((reader.info().width, reader.info().height), (1280, 540));
+    let png = png::Decoder::new(std::fs::File::open(out.join("tradeoff_focus.png")).unwrap());
+    let reader = png.read_info().unwrap();
+    assert_eq!((reader.info().width, reader.info().height), (960, 540));
+}
+
+/// Linear rows alone need no tools (no linear core yet): bounds, the reason for
+/// the empty hardware columns, the focus sweep, and both figures written.
+#[test]
+fn linear_rows_without_hardware() {
+    let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tradeoff_linear");
+    let mut opt = tradeoff::Options::paper().quick();
+    opt.interps = vec![Interp::Linear];
+    opt.work = tmp.join("work");
+    opt.progress = false;
+    let t = tradeoff::measure(&opt).unwrap();
+    assert_eq!(t.rows.len(), 4);
+    for r in &t.rows {
+        assert_eq!(r.interp, Interp::Linear);
+        if let Model::Lut { frac_bits } = r.model {
+            assert_eq!(r.bound, Some(linear_lut_error_bound(opt.m, frac_bits)));
+            assert!(r.scene.max_abs <= r.bound.unwrap() && r.noise.max_abs <= r.bound.unwrap());
+        }
+        if r.model == Model::Exact {
+            assert!(r.scene.max_abs <= 0.5 && r.noise.max_abs <= 0.5);
+        }
+        if r.model != Model::Float {
+            assert!(r
+                .hw_note
+                .as_deref()
+                .unwrap()
+                .contains("does not support --interp linear"));
+        }
+        assert!(r.latency.is_none() && r.resources.is_none() && r.verilator_s.is_none());
+        assert_eq!(r.sweep_peak(), opt.shift, "{}", r.name());
+    }
+    assert!(t.recommended().is_none());
+    let out = tmp.join("out");
+    let files = t
+        .write(&out, "refocus-hdl tradeoff --quick --interp linear")
+        .unwrap();
+    assert_eq!(files.len(), 4);
+    let md = std::fs::read_to_string(out.join("tradeoff.md")).unwrap();
+    assert!(
+        md.contains("| lut F=4 linear | linear |") && md.contains("| n/a |"),
+        "{md}"
+    );
 }
 
 /// The figure's text needs a font (fontconfig + sans-serif); CI must have one.

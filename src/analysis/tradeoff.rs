@@ -1,7 +1,8 @@
 //! `refocus-hdl tradeoff`: what each arithmetic choice (`lut` with `F` fraction
-//! bits, `exact`) costs in accuracy, time and logic.
+//! bits, `exact`) and each interpolation (nearest, SPEC §2; linear, SPEC §9)
+//! costs in accuracy, time and logic.
 //!
-//! For every variant:
+//! For every variant (model × interpolation):
 //!
 //! - **accuracy** against `float` (the real mean `S/m²`) at the configured shift,
 //!   on a realistic frame (the rendered scene: the built-in default scene unless
@@ -18,33 +19,49 @@
 //!   build once, the run timed separately (median of repeated runs of the built
 //!   binary, which reads the stimulus file and writes every output pixel);
 //! - **logic**: Yosys `synth_xilinx -family xc6s` of the exported core (LUT, FF,
-//!   RAMB16, RAMB8, DSP48A1, LUT levels between registers).
+//!   RAMB16, RAMB8, DSP48A1, LUT levels between registers);
+//! - **focus**: a focus sweep ([`focus_sweep`](super::focus_sweep)) of a rendered
+//!   one-layer scene (checker of period `⌈3m/2⌉` in focus at the configured
+//!   shift, mono) over `a' ± 6`: the sharpest shift and the in-focus/far contrast
+//!   (shifts ≥ 3 away).
 //!
-//! Every hardware run is also compared with the reference bit for bit.
+//! Linear rows are measured against linear `float` (`T/4m⁴`) and the same scene
+//! truth. Their hardware columns come from the core once it takes `interp`
+//! ([`tradeoff_hw::hw_config`](super::tradeoff_hw::hw_config)); until then they are
+//! "n/a" with the reason in the report. Every hardware run is also compared with
+//! the reference bit for bit.
 //!
 //! `quick` (for tests) measures fewer variants and puts the hardware on a small
 //! core (Verilator then runs that core's stream and is scaled by cycles too).
 
-use super::metrics::{fmt_psnr, ErrorStats};
-use super::plot;
-use crate::error::{Error, Result};
+use super::focus_sweep::{focus_sweep, FocusSweep};
+use super::metrics::ErrorStats;
+use super::progress::Progress;
+use super::tradeoff_hw::{
+    hw_config, hw_small_config, run_small, verilator_full_frame, verilator_small,
+};
+use crate::error::Result;
 use crate::gen::core::{core_verilog, CORE_TOP};
 use crate::hdl::core::{plan, CoreConfig};
-use crate::reference::{self, exact_error_bound, lut_error_bound, Frame, Model};
+use crate::reference::{
+    self, exact_error_bound, linear_lut_error_bound, lut_error_bound, Frame, Interp, Model,
+};
 use crate::scene::{self, Scene};
-use crate::sim::engine::{run_hw, Engine, Job};
-use crate::sim::stimulus::{assemble, first_mismatch, StreamTiming};
+use crate::sim::engine::Engine;
 use crate::sim::tools;
-use crate::sim::yosys::{synth_xc6s, Resources, XC6SLX45};
-use std::fmt::Write as _;
-use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use crate::sim::yosys::{synth_xc6s, Resources};
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 /// Cycles of one 720p60 frame (1650 × 750).
 pub const HD720_FRAME_CYCLES: usize = 1650 * 750;
 /// Line period of 720p60, for the latency in pixel clocks.
 pub const HD720_LINE: usize = 1650;
+/// The 720p60 pixel clock, for latencies in µs.
+pub const PIXEL_CLOCK_HZ: f64 = 74.25e6;
+/// Focus sweep: shifts `a' − SWEEP..=a' + SWEEP`, contrast against shifts this far.
+pub const SWEEP: i64 = 6;
+pub const SWEEP_FAR: i64 = 3;
 
 /// What to measure.
 #[derive(Clone, Debug)]
@@ -56,6 +73,8 @@ pub struct Options {
     /// The realistic frame's scene (`None`: the built-in default scene).
     pub scene: Option<PathBuf>,
     pub variants: Vec<Model>,
+    /// Interpolations measured (every variant under each).
+    pub interps: Vec<Interp>,
     pub quick: bool,
     pub work: PathBuf,
     pub progress: bool,
@@ -75,6 +94,7 @@ impl Options {
             shift: 4,
             scene: None,
             variants,
+            interps: vec![Interp::Nearest, Interp::Linear],
             quick: false,
             work: std::env::temp_dir().join("refocus-hdl-tradeoff"),
             progress: true,
@@ -116,6 +136,7 @@ impl Options {
 #[derive(Clone, Debug)]
 pub struct Row {
     pub model: Model,
+    pub interp: Interp,
     /// Proven bound on `|model − float|` (`None` for float).
     pub bound: Option<f64>,
     pub scene: ErrorStats,
@@ -132,16 +153,38 @@ pub struct Row {
     pub verilator_s: Option<f64>,
     pub verilator_build_s: Option<f64>,
     pub resources: Option<Resources>,
+    /// Why the hardware columns are empty, if they are (e.g. no linear core yet).
+    pub hw_note: Option<String>,
+    /// Focus sweep of the one-layer scene under this model and interpolation.
+    pub sweep: FocusSweep,
+    /// The shift that scene is in focus at.
+    pub sweep_truth: i64,
     /// Bit-exactness problems of any hardware run.
     pub mismatches: Vec<String>,
 }
 
 impl Row {
+    /// `lut F=4`, `exact`, ... for nearest; `lut F=4 linear` for linear.
     pub fn name(&self) -> String {
-        match self.model {
+        let m = match self.model {
             Model::Lut { frac_bits } => format!("lut F={frac_bits}"),
             m => m.to_string(),
+        };
+        match self.interp {
+            Interp::Nearest => m,
+            i => format!("{m} {i}"),
         }
+    }
+    /// Latency in µs at the 74.25 MHz pixel clock.
+    pub fn latency_us(&self) -> Option<f64> {
+        self.latency.map(|l| l as f64 / PIXEL_CLOCK_HZ * 1e6)
+    }
+    /// Sharpest shift of the focus sweep, and its in-focus/far contrast.
+    pub fn sweep_peak(&self) -> i64 {
+        self.sweep.peak()
+    }
+    pub fn sweep_contrast(&self) -> Option<f64> {
+        self.sweep.contrast(self.sweep_truth, SWEEP_FAR)
     }
     pub fn rusthdl_s(&self) -> Option<f64> {
         self.rusthdl_hz.map(|hz| HD720_FRAME_CYCLES as f64 / hz)
@@ -159,7 +202,7 @@ pub struct Tradeoff {
     pub wall: Duration,
 }
 
-fn noise_frame(w: usize, h: usize, c: usize) -> Frame {
+pub(crate) fn noise_frame(w: usize, h: usize, c: usize) -> Frame {
     let mut s = 0x9E37_79B9_7F4A_7C15u64;
     Frame::from_fn(w, h, c, |_, _, _| {
         s ^= s << 13;
@@ -169,62 +212,53 @@ fn noise_frame(w: usize, h: usize, c: usize) -> Frame {
     })
 }
 
-fn median(mut v: Vec<f64>) -> f64 {
+pub(crate) fn median(mut v: Vec<f64>) -> f64 {
     v.sort_by(|a, b| a.partial_cmp(b).unwrap());
     v[v.len() / 2]
 }
 
-/// Progress: a bar on a terminal, otherwise one line per step.
-struct Progress {
-    bar: Option<indicatif::ProgressBar>,
-    on: bool,
-    step: usize,
-    total: usize,
-    t0: Instant,
+/// The focus-sweep checker's period, `⌈3m/2⌉` fine pixels (9 for m = 6: detail
+/// near the lens pitch, where tests/focus_sweep.rs shows linear helps).
+pub fn sweep_period(m: usize) -> usize {
+    (3 * m).div_ceil(2)
 }
 
-impl Progress {
-    fn new(total: usize, on: bool) -> Self {
-        let bar = (on && std::io::stderr().is_terminal()).then(|| {
-            let b = indicatif::ProgressBar::new(total as u64);
-            b.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "{elapsed_precise} [{bar:30}] {pos}/{len} {msg}",
-                )
-                .unwrap()
-                .progress_chars("=> "),
-            );
-            b
-        });
-        Progress {
-            bar,
-            on,
-            step: 0,
-            total,
-            t0: Instant::now(),
-        }
+/// The one-layer scene of the focus sweep: a checker of period [`sweep_period`] in
+/// focus at `shift`, mono, wide enough for the clamp-free border of `shift ± SWEEP`.
+pub fn sweep_scene(m: usize, shift: i64) -> Result<Scene> {
+    let margin = super::focus_sweep::sweep_margin(m, &[shift.abs() + SWEEP]);
+    let lenses = (2 * margin + 60).div_ceil(m);
+    let toml = format!(
+        "[camera]\nm = {m}\nlenses = [{lenses}, {lenses}]\nchannels = 1\n\n[[layer]]\nshift = {shift}\n\
+         texture = {{ kind = \"checker\", period = {} }}\n",
+        sweep_period(m)
+    );
+    scene::parse_scene(&toml, "<focus sweep>", std::path::Path::new("."))
+}
+
+/// `T/4m⁴` or `S/m²` as reals.
+fn float_of(f: &Frame, m: usize, a: i64, interp: Interp) -> Result<Vec<f64>> {
+    match interp {
+        Interp::Nearest => reference::refocus_float(f, m, a),
+        Interp::Linear => reference::refocus_linear_float(f, m, a),
     }
-    fn start(&mut self, what: &str) {
-        self.step += 1;
-        match &self.bar {
-            Some(b) => {
-                b.set_message(what.to_string());
-                b.set_position((self.step - 1) as u64);
-            }
-            None if self.on => eprintln!(
-                "tradeoff [{:>3}/{}] {:>6.1}s {what}",
-                self.step,
-                self.total,
-                self.t0.elapsed().as_secs_f64()
-            ),
-            None => {}
-        }
+}
+
+fn bound_of(m: usize, model: Model, interp: Interp) -> Option<f64> {
+    match (model, interp) {
+        (Model::Float, _) => None,
+        (Model::Exact, _) => Some(exact_error_bound()),
+        (Model::Lut { frac_bits }, Interp::Nearest) => Some(lut_error_bound(m, frac_bits)),
+        (Model::Lut { frac_bits }, Interp::Linear) => Some(linear_lut_error_bound(m, frac_bits)),
     }
-    fn finish(&self) {
-        if let Some(b) = &self.bar {
-            b.finish_and_clear();
-        }
+}
+
+fn stats(got: &[f64], want: &[f64]) -> ErrorStats {
+    let mut s = ErrorStats::default();
+    for (&g, &w) in got.iter().zip(want) {
+        s.add(g, w);
     }
+    s
 }
 
 /// Runs every measurement.
@@ -240,50 +274,58 @@ pub fn measure(opt: &Options) -> Result<Tradeoff> {
             plan(&opt.core_config(v))?;
         }
     }
-    let hw: Vec<Model> = opt
-        .variants
+    let pairs: Vec<(Interp, Model)> = opt
+        .interps
+        .iter()
+        .flat_map(|&i| opt.variants.iter().map(move |&v| (i, v)))
+        .collect();
+    let hw: Vec<(Interp, Model)> = pairs
         .iter()
         .copied()
-        .filter(|&v| v != Model::Float)
+        .filter(|&(i, v)| hw_config(opt, v, i).is_ok())
         .collect();
     let have_yosys = !hw.is_empty() && tools::require("yosys")?;
     let have_verilator = !hw.is_empty() && tools::require("verilator")?;
-    let steps =
-        1 + opt.variants.len() + hw.len() * (1 + have_yosys as usize + have_verilator as usize);
+    let steps = 2 + pairs.len() + hw.len() * (1 + have_yosys as usize + have_verilator as usize);
     let mut pr = Progress::new(steps, opt.progress);
 
     let cam = &sc.camera;
     let m = cam.m;
-    pr.start(&format!("rendering {}", sc.name));
+    pr.start(&format!("rendering {} and the focus-sweep scene", sc.name));
     let rendered = scene::render(&sc);
     let frame = rendered.raw.clone();
     let noise = noise_frame(frame.width, frame.height, frame.channels);
-    let float_scene = reference::refocus_float(&frame, m, opt.shift)?;
-    let float_noise = reference::refocus_float(&noise, m, opt.shift)?;
+    let sweep_sc = sweep_scene(opt.m, opt.shift)?;
+    let sweep_raw = scene::render(&sweep_sc).raw;
+    let sweep_shifts: Vec<i64> = (opt.shift - SWEEP..=opt.shift + SWEEP).collect();
     let reps = if opt.quick { 3 } else { 9 };
 
     let mut rows = vec![];
-    for &v in &opt.variants {
-        pr.start(&format!("{v}: accuracy and reference time"));
+    let mut floats: Vec<(Interp, Vec<f64>, Vec<f64>)> = vec![];
+    for &(interp, v) in &pairs {
+        pr.start(&format!(
+            "{v} {interp}: accuracy, reference time, focus sweep"
+        ));
+        if !floats.iter().any(|f| f.0 == interp) {
+            floats.push((
+                interp,
+                float_of(&frame, m, opt.shift, interp)?,
+                float_of(&noise, m, opt.shift, interp)?,
+            ));
+        }
+        let (_, float_scene, float_noise) = floats.iter().find(|f| f.0 == interp).unwrap();
         let out8 = |f: &Frame, a: i64| -> Result<Vec<f64>> {
             Ok(match v {
-                Model::Float => reference::refocus_float(f, m, a)?,
-                _ => reference::refocus(f, m, a, v)?
+                Model::Float => float_of(f, m, a, interp)?,
+                _ => reference::refocus_interp(f, m, a, v, interp)?
                     .data
                     .iter()
                     .map(|&x| x as f64)
                     .collect(),
             })
         };
-        let stats = |got: &[f64], want: &[f64]| {
-            let mut s = ErrorStats::default();
-            for (&g, &w) in got.iter().zip(want) {
-                s.add(g, w);
-            }
-            s
-        };
-        let scene_err = stats(&out8(&frame, opt.shift)?, &float_scene);
-        let noise_err = stats(&out8(&noise, opt.shift)?, &float_noise);
+        let scene_err = stats(&out8(&frame, opt.shift)?, float_scene);
+        let noise_err = stats(&out8(&noise, opt.shift)?, float_noise);
         let mut truth = None;
         for t in &rendered.truth {
             let got = out8(&frame, t.shift)?;
@@ -301,27 +343,21 @@ pub fn measure(opt: &Options) -> Result<Tradeoff> {
         let mut times = vec![];
         for _ in 0..reps {
             let t0 = Instant::now();
-            match v {
-                Model::Float => {
-                    std::hint::black_box(reference::refocus_float(&frame, m, opt.shift)?);
-                }
-                _ => {
-                    std::hint::black_box(reference::refocus(&frame, m, opt.shift, v)?);
-                }
-            }
+            std::hint::black_box(out8(&frame, opt.shift)?);
             times.push(t0.elapsed().as_secs_f64());
         }
-        let latency = match v {
-            Model::Float => None,
-            _ => Some(plan(&opt.core_config(v))?.2.latency_cycles(HD720_LINE)),
+        // The float yardstick's sweep is scored on its 8-bit rounding (= exact).
+        let sweep_model = if v == Model::Float { Model::Exact } else { v };
+        let sweep = focus_sweep(&sweep_raw, opt.m, &sweep_shifts, sweep_model, interp)?;
+        let (latency, hw_note) = match hw_config(opt, v, interp) {
+            Ok(cfg) => (Some(plan(&cfg)?.2.latency_cycles(HD720_LINE)), None),
+            Err(_) if v == Model::Float => (None, None),
+            Err(e) => (None, Some(e.to_string())),
         };
         rows.push(Row {
             model: v,
-            bound: match v {
-                Model::Float => None,
-                Model::Exact => Some(exact_error_bound()),
-                Model::Lut { frac_bits } => Some(lut_error_bound(m, frac_bits)),
-            },
+            interp,
+            bound: bound_of(m, v, interp),
             scene: scene_err,
             noise: noise_err,
             truth,
@@ -331,20 +367,26 @@ pub fn measure(opt: &Options) -> Result<Tradeoff> {
             verilator_s: None,
             verilator_build_s: None,
             resources: None,
+            hw_note,
+            sweep,
+            sweep_truth: opt.shift,
             mismatches: vec![],
         });
     }
 
-    for row in rows.iter_mut().filter(|r| r.model != Model::Float) {
-        let v = row.model;
+    for row in rows.iter_mut() {
+        let (v, interp) = (row.model, row.interp);
+        let (Ok(full), Ok(small)) = (hw_config(opt, v, interp), hw_small_config(opt, v, interp))
+        else {
+            continue;
+        };
         let tag = match v {
-            Model::Lut { frac_bits } => format!("lut{frac_bits}"),
-            _ => "exact".into(),
+            Model::Lut { frac_bits } => format!("lut{frac_bits}_{interp}"),
+            _ => format!("exact_{interp}"),
         };
         // rust-hdl on the reduced core
-        let small = opt.small_config(v);
         pr.start(&format!(
-            "{v}: rust-hdl on {} x {} lenses",
+            "{v} {interp}: rust-hdl on {} x {} lenses",
             small.lenses.0, small.lenses.1
         ));
         let (hz, mm) = run_small(
@@ -356,26 +398,16 @@ pub fn measure(opt: &Options) -> Result<Tradeoff> {
         row.mismatches.extend(mm);
 
         if have_verilator {
-            pr.start(&format!("{v}: Verilator"));
+            pr.start(&format!("{v} {interp}: Verilator"));
             if opt.quick {
                 let dir = opt.work.join(format!("{tag}_verilator"));
-                let t0 = Instant::now();
-                let (hz, mm) = run_small(Engine::Verilator, &small, &dir)?;
-                let total = t0.elapsed().as_secs_f64();
-                let cycles = total * hz;
-                let mut runs = vec![];
-                for _ in 0..3 {
-                    let t0 = Instant::now();
-                    tools::run(&mut std::process::Command::new("./obj/Vstream_tb"), &dir)?;
-                    runs.push(t0.elapsed().as_secs_f64());
-                }
-                let run = median(runs);
-                row.verilator_build_s = Some((total - run).max(0.0));
-                row.verilator_s = Some(HD720_FRAME_CYCLES as f64 * run / cycles);
+                let (build, run, mm) = verilator_small(&small, &dir)?;
+                row.verilator_build_s = Some(build);
+                row.verilator_s = Some(run);
                 row.mismatches.extend(mm);
             } else {
                 let (build, run, mm) = verilator_full_frame(
-                    &opt.core_config(v),
+                    &full,
                     &sc,
                     &frame,
                     &opt.work.join(format!("{tag}_verilator")),
@@ -386,13 +418,9 @@ pub fn measure(opt: &Options) -> Result<Tradeoff> {
             }
         }
         if have_yosys {
-            let cfg = if opt.quick {
-                small.clone()
-            } else {
-                opt.core_config(v)
-            };
-            pr.start(&format!("{v}: Yosys synth_xilinx xc6s"));
-            let (verilog, _) = core_verilog(&cfg)?;
+            let cfg: &CoreConfig = if opt.quick { &small } else { &full };
+            pr.start(&format!("{v} {interp}: Yosys synth_xilinx xc6s"));
+            let (verilog, _) = core_verilog(cfg)?;
             row.resources = Some(synth_xc6s(
                 &verilog,
                 CORE_TOP,
@@ -411,15 +439,15 @@ pub fn measure(opt: &Options) -> Result<Tradeoff> {
     let small = opt.small_config(Model::Exact);
     let mut method = vec![
         format!(
-            "Accuracy: against `float` at a' = {} on the rendered scene ({} x {} x {}) and on a uniform noise frame of the same size; \
-             PSNR vs truth: each layer with an integer shift refocused at its own shift, on its truth mask, pooled.",
+            "Accuracy: against `float` of the same interpolation (nearest `S/m²`, linear `T/4m⁴`) at a' = {} on the rendered scene ({} x {} x {}) and on a uniform noise frame of the same size; \
+             PSNR vs truth: each layer with an integer shift refocused at its own shift, on its truth mask, pooled (the truth is SPEC §7's, the nearest filtering of the texture, for both interpolations).",
             opt.shift, frame.width, frame.height, frame.channels
         ),
         format!(
-            "Latency: `CoreTiming::latency_cycles({HD720_LINE})` (input pixel to the same output pixel) of the {} x {}-lens core.",
-            opt.lenses.0, opt.lenses.1
+            "Latency: `CoreTiming::latency_cycles({HD720_LINE})` (input pixel to the same output pixel) of the {} x {}-lens core; µs at {} MHz.",
+            opt.lenses.0, opt.lenses.1, PIXEL_CLOCK_HZ / 1e6
         ),
-        format!("Reference: `reference::refocus` on the scene frame, release build, median of {reps} runs."),
+        format!("Reference: `reference::refocus_interp` on the scene frame, release build, one thread, median of {reps} runs."),
         format!(
             "rust-hdl: the core simulated on {} x {} lenses ({} x {} pixels, tight timing), cycles per second x {HD720_FRAME_CYCLES} cycles per 720p frame.",
             small.lenses.0, small.lenses.1, small.width(), small.height()
@@ -441,6 +469,19 @@ pub fn measure(opt: &Options) -> Result<Tradeoff> {
         "Logic: Yosys `synth_xilinx -flatten -family xc6s` of the exported `refocus_core` for {} x {} lenses; LUT levels = most LUTs between two registers.",
         hw_cfg.lenses.0, hw_cfg.lenses.1
     ));
+    let sw = &sweep_sc.camera;
+    method.push(format!(
+        "Focus sweep: a {} x {} mono one-layer scene, checker of period {} in focus at a' = {}, refocused at a' = {}..={} (float rows: their 8-bit rounding, = exact); \
+         sharpness = gradient energy (mean squared neighbour difference) inside the clamp-free border (`analysis::focus_sweep`); \
+         peak = sharpest shift; contrast = sharpness at a' = {} over the largest at shifts ≥ {SWEEP_FAR} away.",
+        sw.m * sw.lenses.0,
+        sw.m * sw.lenses.1,
+        sweep_period(opt.m),
+        opt.shift,
+        opt.shift - SWEEP,
+        opt.shift + SWEEP,
+        opt.shift
+    ));
     method.push(
         "Every hardware run (rust-hdl, Verilator) was compared with the reference bit for bit."
             .into(),
@@ -461,245 +502,4 @@ pub fn measure(opt: &Options) -> Result<Tradeoff> {
         method,
         wall: t_all.elapsed(),
     })
-}
-
-/// The reduced core in `engine` on a noise frame at tight timing: cycles per
-/// second of the whole run, and any mismatch with the reference.
-fn run_small(engine: Engine, cfg: &CoreConfig, dir: &Path) -> Result<(f64, Vec<String>)> {
-    let (_, _, t) = plan(cfg)?;
-    let st = StreamTiming::tight(
-        cfg.width(),
-        cfg.height(),
-        t.min_line_idle,
-        t.min_frame_idle_lines,
-    );
-    let f = noise_frame(cfg.width(), cfg.height(), cfg.channels);
-    let job = Job::new(cfg, &[f], &[0], &st)?;
-    let cycles = job.stim.len() + job.drain;
-    let t0 = Instant::now();
-    let out = run_hw(engine, cfg, &job, dir)?;
-    let secs = t0.elapsed().as_secs_f64();
-    let mm = match assemble(&out, cfg.width(), cfg.height(), cfg.channels) {
-        Ok(g) => first_mismatch(&job.expected, &g, engine.name()),
-        Err(e) => Some(format!("{}: {e}", engine.name())),
-    };
-    Ok((cycles as f64 / secs, mm.into_iter().collect()))
-}
-
-/// One whole 720p frame through the full core in Verilator: build time, run
-/// time (median of 3 runs of the built binary), mismatches.
-fn verilator_full_frame(
-    cfg: &CoreConfig,
-    sc: &Scene,
-    scene_frame: &Frame,
-    dir: &Path,
-) -> Result<(f64, f64, Vec<String>)> {
-    let f = if (
-        scene_frame.width,
-        scene_frame.height,
-        scene_frame.channels,
-        sc.camera.m,
-    ) == (cfg.width(), cfg.height(), cfg.channels, cfg.m)
-    {
-        scene_frame.clone()
-    } else {
-        noise_frame(cfg.width(), cfg.height(), cfg.channels)
-    };
-    let job = Job::new(cfg, &[f], &[0], &StreamTiming::hd720())?;
-    let t0 = Instant::now();
-    let out = run_hw(Engine::Verilator, cfg, &job, dir)?;
-    let first = t0.elapsed().as_secs_f64();
-    let mm = match assemble(&out, cfg.width(), cfg.height(), cfg.channels) {
-        Ok(g) => first_mismatch(&job.expected, &g, "verilator"),
-        Err(e) => Some(format!("verilator: {e}")),
-    };
-    let mut runs = vec![];
-    for _ in 0..3 {
-        let t0 = Instant::now();
-        tools::run(&mut std::process::Command::new("./obj/Vstream_tb"), dir)?;
-        runs.push(t0.elapsed().as_secs_f64());
-    }
-    let run = median(runs);
-    Ok(((first - run).max(0.0), run, mm.into_iter().collect()))
-}
-
-/// The resource a core uses the largest share of, and that share (0..1).
-pub fn scarcest(x: &Resources) -> (&'static str, f64) {
-    let c = XC6SLX45;
-    [
-        ("LUT", x.lut as f64 / c.lut as f64),
-        ("FF", x.ff as f64 / c.ff as f64),
-        ("block RAM", x.ramb16_equiv() / c.ramb16 as f64),
-        ("DSP48A1", x.dsp as f64 / c.dsp as f64),
-    ]
-    .into_iter()
-    .fold(("LUT", -1.0), |a, b| if b.1 > a.1 { b } else { a })
-}
-
-fn opt_f(v: Option<f64>, digits: usize) -> String {
-    v.map_or("n/a".into(), |x| format!("{x:.digits$}"))
-}
-
-impl Tradeoff {
-    fn cells(&self, r: &Row) -> Vec<String> {
-        let res = r.resources.as_ref();
-        let ru = |f: fn(&Resources) -> usize| res.map_or("n/a".into(), |x| f(x).to_string());
-        let hw = r.model != Model::Float;
-        let dash = |s: String| if hw { s } else { "-".into() };
-        vec![
-            r.name(),
-            r.bound.map_or("-".into(), |b| format!("{b:.3}")),
-            format!("{:.3}", r.scene.max_abs),
-            format!("{:.4}", r.scene.mean_abs()),
-            fmt_psnr(r.scene.psnr()),
-            format!("{:.3}", r.noise.max_abs),
-            format!("{:.4}", r.noise.mean_abs()),
-            fmt_psnr(r.noise.psnr()),
-            r.truth.map_or("n/a".into(), |t| fmt_psnr(t.psnr())),
-            r.latency.map_or("-".into(), |l| l.to_string()),
-            format!("{:.2}", r.ref_s * 1e3),
-            dash(opt_f(r.rusthdl_s(), 0)),
-            dash(opt_f(r.verilator_s, 3)),
-            dash(ru(|x| x.lut)),
-            dash(ru(|x| x.ff)),
-            dash(ru(|x| x.ramb16)),
-            dash(ru(|x| x.ramb8)),
-            dash(ru(|x| x.dsp)),
-            dash(ru(|x| x.lut_levels)),
-        ]
-    }
-
-    const HEADER: [&'static str; 19] = [
-        "model",
-        "bound",
-        "scene max",
-        "scene mean",
-        "scene PSNR dB",
-        "noise max",
-        "noise mean",
-        "noise PSNR dB",
-        "truth PSNR dB",
-        "latency clk",
-        "ref ms/frame",
-        "rust-hdl s/frame",
-        "Verilator s/frame",
-        "LUT",
-        "FF",
-        "RAMB16",
-        "RAMB8",
-        "DSP48A1",
-        "LUT levels",
-    ];
-
-    /// The CSV file (one row per variant, the columns of the Markdown table
-    /// plus the Verilator build time).
-    pub fn csv(&self) -> String {
-        let mut s = Self::HEADER.join(",");
-        s.push_str(",Verilator build s,mismatches\n");
-        for r in &self.rows {
-            let mut c = self.cells(r);
-            c.push(opt_f(r.verilator_build_s, 1));
-            c.push(r.mismatches.len().to_string());
-            s.push_str(&c.join(","));
-            s.push('\n');
-        }
-        s
-    }
-
-    /// The variant this measurement recommends: among those within 1 LSB of
-    /// float on both frames, the one using the smallest share of the XC6SLX45's
-    /// scarcest resource for it (LUT, FF, block RAM in RAMB16 equivalents, DSP),
-    /// then the fewest LUTs; `None` when nothing was synthesised.
-    pub fn recommended(&self) -> Option<&Row> {
-        self.rows
-            .iter()
-            .filter(|r| r.model != Model::Float && r.resources.is_some())
-            .filter(|r| r.scene.max_abs <= 1.0 && r.noise.max_abs <= 1.0)
-            .min_by(|a, b| {
-                let key = |r: &Row| {
-                    let x = r.resources.as_ref().unwrap();
-                    (scarcest(x).1, x.lut)
-                };
-                key(a).partial_cmp(&key(b)).unwrap()
-            })
-    }
-
-    /// The Markdown report.
-    pub fn markdown(&self, command: &str) -> String {
-        let mut s = String::new();
-        let _ = writeln!(s, "# Accuracy versus cost of the arithmetic models\n");
-        let _ = writeln!(
-            s,
-            "Configuration: {}; realistic frame: {}.\n",
-            self.config, self.scene
-        );
-        let _ = writeln!(
-            s,
-            "Generated by `{command}` in {:.0} s.\n",
-            self.wall.as_secs_f64()
-        );
-        let _ = writeln!(s, "| {} |", Self::HEADER.join(" | "));
-        let _ = writeln!(s, "|{}", "---|".repeat(Self::HEADER.len()));
-        for r in &self.rows {
-            let _ = writeln!(s, "| {} |", self.cells(r).join(" | "));
-        }
-        let _ = writeln!(s, "\nErrors are in 8-bit levels; `bound` is the proven worst case against float \
-            (`reference::bound`); `float` is the yardstick (its own truth PSNR is the best any model can reach).\n");
-        let _ = writeln!(s, "How each column was measured:\n");
-        for m in &self.method {
-            let _ = writeln!(s, "- {m}");
-        }
-        let _ = writeln!(
-            s,
-            "- Capacity of the XC6SLX45: {} LUT, {} FF, {} RAMB16, {} DSP48A1.",
-            XC6SLX45.lut, XC6SLX45.ff, XC6SLX45.ramb16, XC6SLX45.dsp
-        );
-        let bad: Vec<String> = self
-            .rows
-            .iter()
-            .flat_map(|r| r.mismatches.clone())
-            .collect();
-        if bad.is_empty() {
-            let _ = writeln!(s, "\nAll hardware runs were bit-exact with the reference.");
-        } else {
-            let _ = writeln!(s, "\n**Mismatches:** {}", bad.join("; "));
-        }
-        if let Some(r) = self.recommended() {
-            let x = r.resources.as_ref().unwrap();
-            let (what, share) = scarcest(x);
-            let _ = writeln!(
-                s,
-                "\nCheapest variant within 1 LSB of float on both frames (smallest share of the scarcest \
-                 XC6SLX45 resource, then fewest LUTs): **{}** (max error {:.3} / {:.3}, {} LUT, {} FF, \
-                 {} RAMB16 + {} RAMB8, {} DSP48A1; scarcest: {what} {:.1}%).",
-                r.name(),
-                r.scene.max_abs,
-                r.noise.max_abs,
-                x.lut,
-                x.ff,
-                x.ramb16,
-                x.ramb8,
-                x.dsp,
-                100.0 * share
-            );
-        }
-        s
-    }
-
-    /// Writes `tradeoff.md`, `tradeoff.csv` and `tradeoff.png` into `dir`.
-    pub fn write(&self, dir: &Path, command: &str) -> Result<Vec<PathBuf>> {
-        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-        let md = dir.join("tradeoff.md");
-        let csv = dir.join("tradeoff.csv");
-        let png = dir.join("tradeoff.png");
-        let mut text = self.markdown(command);
-        if plot::plot(self, &png)? {
-            text.push_str("\n![accuracy versus cost](tradeoff.png)\n");
-        } else {
-            text.push_str("\n(The figure has no text: no usable font was found.)\n\n![accuracy versus cost](tradeoff.png)\n");
-        }
-        std::fs::write(&md, text).map_err(|e| Error::io(&md, e))?;
-        std::fs::write(&csv, self.csv()).map_err(|e| Error::io(&csv, e))?;
-        Ok(vec![md, csv, png])
-    }
 }

@@ -1,13 +1,15 @@
-//! `refocus-hdl tradeoff [--m 6 --shift 4 --lenses 190,120] [--scene FILE] [--out DIR] [--quick]`.
+//! `refocus-hdl tradeoff [--m 6 --shift 4 --lenses 190,120] [--interp I] [--scene FILE] [--out DIR] [--quick]`.
 
 use crate::analysis::tradeoff::{measure, Options};
 use crate::error::{Error, Result};
+use crate::reference::Interp;
 use std::path::PathBuf;
 
 /// Measure, for each arithmetic choice (lut F = 0..=8 and exact, with float as
-/// the yardstick), the accuracy against float and the ground truth, the cost in
-/// time (latency, reference, rust-hdl, Verilator) and in logic (Yosys xc6s);
-/// writes tradeoff.md, tradeoff.csv and tradeoff.png into --out.
+/// the yardstick) under each interpolation, the accuracy against float and the
+/// ground truth, the cost in time (latency, reference, rust-hdl, Verilator) and
+/// in logic (Yosys xc6s), and a focus sweep; writes tradeoff.md, tradeoff.csv,
+/// tradeoff.png and tradeoff_focus.png into --out.
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Pixels per side of a micro image.
@@ -31,6 +33,9 @@ pub struct Args {
     /// Scratch directory for Verilator and Yosys.
     #[arg(long, value_name = "DIR")]
     pub work: Option<PathBuf>,
+    /// Only this interpolation (nearest or linear); default: both, side by side.
+    #[arg(long)]
+    pub interp: Option<Interp>,
     /// Fewer variants (lut F = 0, 4, exact) and a small core for the hardware.
     #[arg(long)]
     pub quick: bool,
@@ -53,6 +58,9 @@ pub fn run(args: Args) -> Result<()> {
     if args.quick {
         opt = opt.quick();
     }
+    if let Some(i) = args.interp {
+        opt.interps = vec![i];
+    }
     if let Some(w) = &args.work {
         opt.work = w.clone();
     }
@@ -65,6 +73,9 @@ pub fn run(args: Args) -> Result<()> {
     }
     if let Some(s) = &args.scene {
         command.push_str(&format!(" --scene {}", s.display()));
+    }
+    if let Some(i) = args.interp {
+        command.push_str(&format!(" --interp {i}"));
     }
     if args.quick {
         command.push_str(" --quick");
