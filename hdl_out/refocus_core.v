@@ -2,7 +2,7 @@
 // Do not edit: regenerate with
 //   refocus-hdl generate --m 6 --lenses 190,120 --channels 3 --shifts=4 --model lut --frac-bits 4 --board atlys --board-shifts=0,2,4,6 --video 720p60
 //
-// m = 6, lenses = 190 x 120, input = output = 1140 x 720 pixels, channels = 3, model = lut(F=4)
+// m = 6, lenses = 190 x 120, input = output = 1140 x 720 pixels, channels = 3, model = lut(F=4), interp = nearest
 // shifts a' = [4]
 // latency: 20 line periods + 35 cycles from input pixel (x, y) to output pixel (x, y)
 // least idle: 21 cycles after each line; 20 x (the last line's period) after each frame's last pixel
@@ -72,6 +72,7 @@ module refocus_core(clock,reset,in_valid,in_sof,in_data,out_valid,out_sof,out_da
     wire  vctl__advance;
     wire  [4:0] vctl__nphase;
     wire  [11:0] vctl__nlens;
+    wire  [4:0] vctl__phase;
     wire  vctl__frame_start;
     wire  vctl__frame_reset;
     wire  [3:0] vctl__sel;
@@ -193,6 +194,7 @@ module refocus_core(clock,reset,in_valid,in_sof,in_data,out_valid,out_sof,out_da
         .advance(vctl__advance),
         .nphase(vctl__nphase),
         .nlens(vctl__nlens),
+        .phase(vctl__phase),
         .frame_start(vctl__frame_start),
         .frame_reset(vctl__frame_reset),
         .sel(vctl__sel),
@@ -4148,6 +4150,16 @@ module refocus_core__hctl(clock,reset,in_valid,in_sof,shift_sel,step,first,u,s,s
         spipe__4__d = spipe__3__q;
         vpipe__5__d = vpipe__4__q;
         spipe__5__d = spipe__4__q;
+        out_valid = vpipe__0__q;
+        out_sof = spipe__0__q;
+        out_valid = vpipe__1__q;
+        out_sof = spipe__1__q;
+        out_valid = vpipe__2__q;
+        out_sof = spipe__2__q;
+        out_valid = vpipe__3__q;
+        out_sof = spipe__3__q;
+        out_valid = vpipe__4__q;
+        out_sof = spipe__4__q;
         out_valid = vpipe__5__q;
         out_sof = spipe__5__q;
         if (reset) begin
@@ -4238,7 +4250,7 @@ module refocus_core__inw(din,dout);
     always @(*) dout = din;
 endmodule // refocus_core__inw
 
-module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,advance,nphase,nlens,frame_start,frame_reset,sel,out_valid,out_sof);
+module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,advance,nphase,nlens,phase,frame_start,frame_reset,sel,out_valid,out_sof);
 
     // Module arguments
     input wire  clock;
@@ -4254,6 +4266,7 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,ad
     output reg  advance;
     output reg  [4:0] nphase;
     output reg  [11:0] nlens;
+    output reg  [4:0] phase;
     output reg  frame_start;
     output reg  frame_reset;
     output reg  [3:0] sel;
@@ -4561,6 +4574,7 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,ad
         we = in_step;
         kcol = rkcol__q;
         vrow = rvrow__q;
+        phase = rphase__q;
         sel = rsel__q;
         row_done = step & (rkcol__q == c_w1);
         advance = row_done & (rho__q >= c_dv);
@@ -4649,6 +4663,20 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,ad
             rphase__d = c_zero5;
             rlens__d = c_zero12;
         end
+        out_valid = vpipe__0__q;
+        out_sof = spipe__0__q;
+        out_valid = vpipe__1__q;
+        out_sof = spipe__1__q;
+        out_valid = vpipe__2__q;
+        out_sof = spipe__2__q;
+        out_valid = vpipe__3__q;
+        out_sof = spipe__3__q;
+        out_valid = vpipe__4__q;
+        out_sof = spipe__4__q;
+        out_valid = vpipe__5__q;
+        out_sof = spipe__5__q;
+        out_valid = vpipe__6__q;
+        out_sof = spipe__6__q;
         out_valid = vpipe__7__q;
         out_sof = spipe__7__q;
     end
