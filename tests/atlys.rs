@@ -186,6 +186,28 @@ fn video_pipe_rusthdl_tiny_mode_matches_reference() {
     tiny_pipe_rusthdl(&BoardConfig::tiny().unwrap());
 }
 
+/// The board top takes `--interp linear` like every other core parameter: the
+/// lead follows the linear core's latency and the picture is SPEC §9's.
+#[test]
+fn video_pipe_rusthdl_tiny_mode_linear_core() {
+    let mut cfg = BoardConfig::tiny().unwrap();
+    cfg.core.interp = refocus_hdl::reference::Interp::Linear;
+    cfg.core.shifts = vec![1, 2];
+    cfg.validate().unwrap();
+    let mut near = cfg.clone();
+    near.core.interp = refocus_hdl::reference::Interp::Nearest;
+    assert_ne!(
+        refocus_hdl::reference::video_pipe::expected_frame(&cfg, 0)
+            .unwrap()
+            .data,
+        refocus_hdl::reference::video_pipe::expected_frame(&near, 0)
+            .unwrap()
+            .data,
+        "at a' = 1 linear must show another picture than nearest"
+    );
+    tiny_pipe_rusthdl(&cfg);
+}
+
 /// The window filling the active area (as a 1080p30 input does): the source
 /// must restart before pixel (0, 0), not at it.
 #[test]

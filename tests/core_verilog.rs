@@ -194,10 +194,9 @@ fn linear_paper_core_synthesises_for_xc6slx45() {
 }
 
 /// `generate --interp linear` writes a linear core (its header says how to
-/// regenerate it); with the Atlys top, which cannot take it yet, it refuses and
-/// names the top.
+/// regenerate it), and the Atlys top takes it like every other core option.
 #[test]
-fn generate_takes_interp_and_the_atlys_top_refuses_linear() {
+fn generate_takes_interp_for_the_core_and_the_atlys_top() {
     use clap::Parser;
     use refocus_hdl::cli::{generate::generate_files, Cli, Command as Sub};
     let args = |extra: &[&str]| {
@@ -207,6 +206,10 @@ fn generate_takes_interp_and_the_atlys_top_refuses_linear() {
             "--no-synth",
             "--interp",
             "linear",
+            "--m",
+            "3",
+            "--lenses",
+            "4,3",
         ];
         a.extend_from_slice(extra);
         match Cli::parse_from(a).command {
@@ -214,11 +217,47 @@ fn generate_takes_interp_and_the_atlys_top_refuses_linear() {
             _ => unreachable!(),
         }
     };
-    let err = generate_files(&args(&[]))
-        .err()
-        .expect("atlys + linear must be refused");
-    assert!(err.to_string().contains("refocus_atlys"), "{err}");
-    let files = generate_files(&args(&["--board", "none", "--m", "3", "--lenses", "4,3"])).unwrap();
+    let files = generate_files(&args(&["--board", "none"])).unwrap();
     let core = &files[0].text;
     assert!(core.contains("--interp linear") && core.contains("interp = linear"));
+    let files = generate_files(&args(&["--board-shifts", "0,1"])).unwrap();
+    let top = files
+        .iter()
+        .find(|f| f.path.ends_with("refocus_atlys.v"))
+        .expect("the Atlys top is written");
+    assert!(
+        top.text.contains("--interp linear"),
+        "header carries --interp"
+    );
+    // the top's core is the linear one: its logic differs from the nearest top's
+    let nearest = Cli::parse_from([
+        "refocus-hdl",
+        "generate",
+        "--no-synth",
+        "--m",
+        "3",
+        "--lenses",
+        "4,3",
+        "--board-shifts",
+        "0,1",
+    ]);
+    let Sub::Generate(n) = nearest.command else {
+        unreachable!()
+    };
+    let nf = generate_files(&n).unwrap();
+    let ntop = nf
+        .iter()
+        .find(|f| f.path.ends_with("refocus_atlys.v"))
+        .unwrap();
+    let body = |t: &str| {
+        t.lines()
+            .filter(|l| !l.starts_with("//"))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_ne!(
+        body(&top.text),
+        body(&ntop.text),
+        "linear must change the top's logic"
+    );
 }

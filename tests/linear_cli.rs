@@ -157,7 +157,7 @@ fn scene_interp_parses_with_default_and_errors() {
 }
 
 #[test]
-fn simulate_linear_reference_runs_and_hardware_refuses() {
+fn simulate_linear_reference_and_hardware_agree() {
     let p = Path::new(".");
     let opt = Options {
         work: Path::new(env!("CARGO_TARGET_TMPDIR")).join("linear_cli_sim"),
@@ -179,12 +179,13 @@ fn simulate_linear_reference_runs_and_hardware_refuses() {
     assert!(tl.float.max_abs > 1.0, "{:?}", tl.float);
     let b = refocus_hdl::reference::linear_lut_error_bound(6, 4);
     assert!((tl.model.max_abs - tl.float.max_abs).abs() <= b);
-    // Hardware engines: refused before any work, naming the design and engine.
-    let e = run_scene("engines = [\"reference\", \"rusthdl\"]\ninterp = \"linear\"").unwrap_err();
-    assert_eq!(e.exit_code(), 2);
-    let msg = e.to_string();
+    // The rust-hdl engine runs the linear core and must match the reference.
+    let hw = run_scene("engines = [\"reference\", \"rusthdl\"]\ninterp = \"linear\"").unwrap();
+    assert!(hw.passed(), "{}", hw.text());
     assert!(
-        msg.contains("refocus_core") && msg.contains("rusthdl") && msg.contains("linear"),
-        "{msg}"
+        hw.runs
+            .iter()
+            .any(|r| r.engine == "rusthdl" && r.skipped.is_none()),
+        "the rust-hdl engine ran"
     );
 }

@@ -385,20 +385,12 @@ pub fn simulate_scene(sc: &Scene, opt: &Options) -> Result<Report> {
         channels: cam.channels,
         shifts: shifts.clone(),
         model,
-        interp: Default::default(),
+        interp,
     };
     if has_refocus && !hw.is_empty() {
         if model == Model::Float {
             return Err(Error::usage(format!(
                 "{}: model = \"float\" has no hardware (engines {}): use exact or lut, or only the reference",
-                sc.name,
-                hw.iter().map(|e| e.name()).collect::<Vec<_>>().join(", ")
-            )));
-        }
-        if interp != Interp::Nearest {
-            // The refocusing core (design refocus_core) has no `interp` yet.
-            return Err(Error::usage(format!(
-                "{}: the refocusing core (refocus_core, engines {}) does not support interp = \"{interp}\" yet: use nearest, or only the reference engine",
                 sc.name,
                 hw.iter().map(|e| e.name()).collect::<Vec<_>>().join(", ")
             )));

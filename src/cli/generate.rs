@@ -146,12 +146,6 @@ pub struct Generated {
 /// Every file `generate` writes for these arguments (nothing is written).
 pub fn generate_files(args: &Args) -> Result<Vec<Generated>> {
     let cfg = args.core_config()?;
-    if args.board == Board::Atlys && args.interp != Interp::Nearest {
-        return Err(Error::usage(format!(
-            "the Atlys top (refocus_atlys) does not support --interp {} yet: use --board none for the core alone",
-            args.interp
-        )));
-    }
     let regen = args.options()?.command();
     // the board top is checked before anything is built
     let board = match args.board {

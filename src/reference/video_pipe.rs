@@ -12,11 +12,12 @@ use crate::reference::Frame;
 /// the core's channels (mono: the green byte).
 pub fn expected_frame(cfg: &BoardConfig, sel: usize) -> crate::Result<Frame> {
     let shift = cfg.core.shifts[sel.min(cfg.core.shifts.len() - 1)];
-    crate::reference::refocus(
+    crate::reference::refocus_interp(
         &cfg.source.frame_channels(cfg.core.channels),
         cfg.core.m,
         shift,
         cfg.core.model,
+        cfg.core.interp,
     )
 }
 
