@@ -93,13 +93,17 @@ fn truncated_frame_recovers() {
 fn linear_sampled_single_shift_cores() {
     let mut r = seeded("linear_sampled_single_shift_cores");
     for m in 2..=8usize {
-        for (j, a) in sample_shifts(&mut r, m, 2).into_iter().enumerate() {
-            let model = MODELS[(m + j) % MODELS.len()];
-            let channels = if (m + j) % 2 == 0 { 3 } else { 1 };
-            let cfg = linear(m, small_lenses(m), channels, vec![a], model);
-            let job = checked_linear_job(&cfg, (m * 10 + j) as u32);
-            run(Engine::RustHdl, &cfg, &job, &format!("lin_m{m}_{a}"));
-        }
+        // one sampled shift per m, the sign alternating with m; the other sign
+        // runs in the Verilog sweeps (m 3, 4, 5, 8), the 720p paper core (m 6)
+        // and the specials (m 7 at ±2m, m 2)
+        let j = m % 2;
+        let a = sample_shifts(&mut r, m, 2)[j];
+        let model = MODELS[m % MODELS.len()];
+        // mono and RGB alternate with m / 2: m 2, 3, 6, 7 RGB; 4, 5, 8 mono
+        let channels = if (m / 2) % 2 == 1 { 3 } else { 1 };
+        let cfg = linear(m, small_lenses(m), channels, vec![a], model);
+        let job = checked_linear_job(&cfg, (m * 10 + j) as u32);
+        run(Engine::RustHdl, &cfg, &job, &format!("lin_m{m}_{a}"));
     }
 }
 

@@ -93,8 +93,10 @@ fn linear_sweep(engine: Engine, ms: &[usize], test: &str) {
 
 #[test]
 fn verilator_linear_sweep() {
-    // m = 6 runs as the 720p paper core below, 3 and 4 in Icarus, all m in rust-hdl.
-    linear_sweep(Engine::Verilator, &[2, 5, 7, 8], "verilator_linear_sweep");
+    // m = 6 runs as the 720p paper core below, 3 and 4 in Icarus, all m in
+    // rust-hdl; here one odd m that is not a power of 2 and the largest (each
+    // is one Verilator build).
+    linear_sweep(Engine::Verilator, &[5, 8], "verilator_linear_sweep");
 }
 
 #[test]
@@ -164,9 +166,13 @@ fn verilator_linear_paper_720p_frames() {
     );
 }
 
-/// Yosys `synth_xilinx -family xc6s` of the linear paper core (lut F = 4): it
-/// fits the XC6SLX45, has no latches or undriven nets, and no register-to-
-/// register path is deeper than 6 LUTs (74.25 MHz on the −3 part).
+/// Yosys `synth_xilinx -family xc6s` of the linear core at the paper's geometry
+/// (m = 6, 190 × 120, a' = 4, lut F = 4), one channel: it fits the XC6SLX45,
+/// has no latches or undriven nets, and no register-to-register path is deeper
+/// than 6 LUTs (74.25 MHz on the −3 part). Mono keeps this run at a third of
+/// the RGB core's four CPU minutes (its 36 ROMs of 1.5 K entries dominate);
+/// the channels are identical datapaths, and the RGB core's resources are
+/// measured by `generate --board none --interp linear` (README).
 #[test]
 fn linear_paper_core_synthesises_for_xc6slx45() {
     if !refocus_hdl::sim::tools::require("yosys").unwrap() {
@@ -174,6 +180,7 @@ fn linear_paper_core_synthesises_for_xc6slx45() {
     }
     let mut cfg = CoreConfig::paper();
     cfg.interp = refocus_hdl::reference::Interp::Linear;
+    cfg.channels = 1;
     let (v, _) = core_verilog(&cfg).unwrap();
     let r = synth_xc6s(&v, CORE_TOP, &workdir("lin_synth"), &[]).unwrap();
     eprintln!("{}", r.summary(&XC6SLX45));
