@@ -17,10 +17,19 @@ use refocus_hdl::sim::yosys::{synth_xc6s, XC6SLX45};
 
 fn sweep(engine: Engine, ms: &[usize]) {
     for &m in ms {
-        let mut models = vec![Model::Exact, Model::Lut { frac_bits: 4 }];
-        if m == 3 || m == 6 {
-            models.extend([Model::Lut { frac_bits: 0 }, Model::Lut { frac_bits: 8 }]);
-        }
+        // Every model for m = 3 and the paper's m = 6; elsewhere one model a
+        // build, exact for odd m and lut F = 4 for even m (rust-hdl runs both
+        // for every m in tests/core_rusthdl.rs): a third fewer Verilog builds.
+        let models = match m {
+            3 | 6 => vec![
+                Model::Exact,
+                Model::Lut { frac_bits: 4 },
+                Model::Lut { frac_bits: 0 },
+                Model::Lut { frac_bits: 8 },
+            ],
+            _ if m % 2 == 1 => vec![Model::Exact],
+            _ => vec![Model::Lut { frac_bits: 4 }],
+        };
         for (mi, model) in models.into_iter().enumerate() {
             for (gi, shifts) in shift_groups(m).into_iter().enumerate() {
                 let channels = if (m + mi) % 2 == 0 { 3 } else { 1 };
