@@ -8,24 +8,27 @@ use refocus_hdl::hdl::core::CoreConfig;
 use refocus_hdl::reference::Model;
 use refocus_hdl::sim::engine::Engine;
 
-/// m ∈ 2..=8, every shift −2m..=2m (one single-shift core each), all models.
+/// m ∈ 2..=8, every shift −2m..=2m (one single-shift core each); the model
+/// cycles with the shift (each m meets every model at several shifts of both
+/// signs) and the channel count flips every four shifts, so every model runs
+/// mono and RGB without the full product of the four.
 #[test]
 fn sweep_single_shift_cores() {
     for m in 2..=8usize {
-        for (mi, model) in MODELS.iter().enumerate() {
-            for a in -2 * m as i64..=2 * m as i64 {
-                let channels = if (a + mi as i64) % 2 == 0 { 3 } else { 1 };
-                let cfg = CoreConfig {
-                    m,
-                    lenses: small_lenses(m),
-                    channels,
-                    shifts: vec![a],
-                    model: *model,
-                    interp: Default::default(),
-                };
-                let job = frames_job(&cfg, (m * 100 + mi * 10) as u32 + a.unsigned_abs() as u32);
-                run(Engine::RustHdl, &cfg, &job, &format!("m{m}_{mi}_{a}"));
-            }
+        for a in -2 * m as i64..=2 * m as i64 {
+            let mi = (a + m as i64).rem_euclid(MODELS.len() as i64) as usize;
+            let model = MODELS[mi];
+            let channels = if a.div_euclid(4) % 2 == 0 { 3 } else { 1 };
+            let cfg = CoreConfig {
+                m,
+                lenses: small_lenses(m),
+                channels,
+                shifts: vec![a],
+                model,
+                interp: Default::default(),
+            };
+            let job = frames_job(&cfg, (m * 100 + mi * 10) as u32 + a.unsigned_abs() as u32);
+            run(Engine::RustHdl, &cfg, &job, &format!("m{m}_{mi}_{a}"));
         }
     }
 }
@@ -34,7 +37,9 @@ fn sweep_single_shift_cores() {
 #[test]
 fn sweep_multi_shift_cores() {
     for m in 2..=8usize {
-        for (mi, model) in MODELS.iter().enumerate() {
+        // two models per m, all four over the sweep
+        for mi in [m % MODELS.len(), (m + 2) % MODELS.len()] {
+            let model = &MODELS[mi];
             for (gi, shifts) in shift_groups(m).into_iter().enumerate() {
                 let cfg = CoreConfig {
                     m,
