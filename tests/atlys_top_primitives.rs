@@ -325,18 +325,8 @@ fn atlys_top_with_primitive_models_verilator_decodes_to_reference() {
     let t0 = std::time::Instant::now();
     let dir = work_dir("atlys_prims_verilator");
     let (cfg, files, out) = prepare(&dir);
-    let mut c = Command::new("verilator");
-    c.args([
-        "--binary",
-        "--timing",
-        "-O1",
-        "-Wno-fatal",
-        "-Wno-lint",
-        "-Wno-style",
-    ])
-    .args(["--default-language", "1364-2005"])
-    .args(["--top-module", "tb", "-Mdir", "obj", "-j", "2"])
-    .args(&files);
+    let mut c = tools::verilator_command("tb", tools::CxxEffort::Long);
+    c.args(["--default-language", "1364-2005"]).args(&files);
     tools::run(&mut c, &dir).unwrap();
     let log = tools::run(&mut Command::new(dir.join("obj/Vtb")), &dir).unwrap();
     eprintln!("{}", log.trim());

@@ -141,25 +141,7 @@ fn verilator_linear_paper_720p_frames() {
     write_tb_data(&cfg, &dir).unwrap();
     let top = format!("{CORE_TOP}_tb");
     tools::run(
-        std::process::Command::new("verilator")
-            .args([
-                "--binary",
-                "--timing",
-                "-O1",
-                "-Wno-fatal",
-                "-Wno-lint",
-                "-Wno-style",
-            ])
-            .args([
-                "-j",
-                "2",
-                "--top-module",
-                &top,
-                "-Mdir",
-                "obj",
-                "tb.v",
-                "core.v",
-            ]),
+        tools::verilator_command(&top, tools::CxxEffort::Long).args(["tb.v", "core.v"]),
         &dir,
     )
     .unwrap();

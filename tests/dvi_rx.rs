@@ -17,7 +17,7 @@ use refocus_hdl::hdl::dvi_rx::decoder::DviRxDecoder;
 use refocus_hdl::hdl::dvi_rx::DVI_RX_LATENCY;
 use refocus_hdl::reference::tmds::{reachable_disparities, TmdsEncoder, CTRL_TOKENS};
 use refocus_hdl::reference::video_timing::VideoMode;
-use refocus_hdl::sim::tools::{require, run, scratch};
+use refocus_hdl::sim::tools::{require, run, scratch, verilator_command, CxxEffort};
 use rust_hdl::prelude::*;
 use std::collections::BTreeSet;
 use std::path::PathBuf;
@@ -559,22 +559,7 @@ fn run_verilog(s: &Stim, sim: &str) -> Option<Vec<(u32, u32)>> {
         run(Command::new("vvp").args(["-n", "sim.vvp"]), &dir).unwrap()
     } else {
         run(
-            Command::new("verilator").args([
-                "--binary",
-                "--timing",
-                "-O1",
-                "-Wno-fatal",
-                "-Wno-lint",
-                "-Wno-style",
-                "--top-module",
-                "tb",
-                "-Mdir",
-                "obj",
-                "-j",
-                "2",
-                "tb.v",
-                "dut.v",
-            ]),
+            verilator_command("tb", CxxEffort::Long).args(["tb.v", "dut.v"]),
             &dir,
         )
         .unwrap();

@@ -10,7 +10,7 @@ use refocus_hdl::cli::{Cli, Command as Sub};
 use refocus_hdl::gen::core::{core_verilog, CORE_TOP};
 use refocus_hdl::gen::testbench::write_tb_data;
 use refocus_hdl::hdl::core::CoreConfig;
-use refocus_hdl::sim::tools::{require, run, scratch};
+use refocus_hdl::sim::tools::{self, require, run, scratch};
 use refocus_hdl::sim::yosys::{synth_xc6s, XC6SLX45};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -301,18 +301,7 @@ fn default_core_two_720p_frames_in_verilator() {
     write_tb_data(&CoreConfig::paper(), &dir).unwrap();
     let tb = root().join("testbench").join(format!("{CORE_TOP}_tb.v"));
     run(
-        Command::new("verilator")
-            .args([
-                "--binary",
-                "--timing",
-                "-O2",
-                "-Wno-fatal",
-                "-Wno-lint",
-                "-Wno-style",
-                "-j",
-                "2",
-            ])
-            .args(["--top-module", &format!("{CORE_TOP}_tb"), "-Mdir", "obj"])
+        tools::verilator_command(&format!("{CORE_TOP}_tb"), tools::CxxEffort::Long)
             .arg(&tb)
             .arg(core_path()),
         &dir,

@@ -20,7 +20,7 @@ use crate::hdl::video_timing::TIMING_BITS;
 use crate::reference::tmds::{self, Decoded};
 use crate::reference::video_timing::VideoMode;
 use crate::reference::Frame;
-use crate::sim::tools::{run, scratch};
+use crate::sim::tools::{run, scratch, verilator_command, CxxEffort};
 use crate::sim::verilog_sim::Simulator;
 use rust_hdl::prelude::*;
 use std::fmt::Write as _;
@@ -265,22 +265,7 @@ endmodule
     let log = match sim {
         Simulator::Verilator => {
             run(
-                Command::new("verilator").args([
-                    "--binary",
-                    "--timing",
-                    "-O1",
-                    "-Wno-fatal",
-                    "-Wno-lint",
-                    "-Wno-style",
-                    "--top-module",
-                    "hdmi_tb",
-                    "-Mdir",
-                    "obj",
-                    "-j",
-                    "2",
-                    "tb.v",
-                    "hdmi_stage.v",
-                ]),
+                verilator_command("hdmi_tb", CxxEffort::Long).args(["tb.v", "hdmi_stage.v"]),
                 &dir,
             )?;
             run(&mut Command::new("./obj/Vhdmi_tb"), &dir)?

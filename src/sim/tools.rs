@@ -63,3 +63,76 @@ pub fn scratch(dir: impl AsRef<Path>) -> Result<PathBuf> {
     std::fs::create_dir_all(&d).map_err(|e| Error::io(&d, e))?;
     Ok(d)
 }
+
+/// How hard g++ works on a Verilator model. A rust-hdl core is megabytes of
+/// C++, so for a short run the compile dominates: measured on a 7-shift m = 7
+/// core (2.4 MB of C++, 16 k cycles), Verilator's default (per-file objects at
+/// `-Os`) costs 45 CPU-s to build and 0.7 s to run; one translation unit at
+/// `-O0` with the run-time library from ccache, 5 CPU-s and 1.4 s. Per-file
+/// objects at `-O1` build in 34 CPU-s and run 2x faster than `-Os`, so long
+/// runs (whole frames) take that.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CxxEffort {
+    /// Build fast, run slowly: tests of a few hundred thousand cycles.
+    Quick,
+    /// Build slower, run 4x faster: whole frames.
+    Long,
+}
+
+impl CxxEffort {
+    /// Break-even measured at about 0.4 M cycles on the core above.
+    pub fn for_cycles(cycles: usize) -> CxxEffort {
+        if cycles < 300_000 {
+            CxxEffort::Quick
+        } else {
+            CxxEffort::Long
+        }
+    }
+}
+
+/// The `-MAKEFLAGS` arguments for a `verilator --binary` build at `effort`
+/// (ccache for the run-time library when it is installed).
+pub fn verilator_make_args(effort: CxxEffort) -> Vec<String> {
+    let vars: &[&str] = match effort {
+        CxxEffort::Quick => &[
+            "VM_PARALLEL_BUILDS=0",
+            "OPT_FAST=-O0",
+            "OPT_SLOW=-O0",
+            "OPT_GLOBAL=-O0",
+        ],
+        CxxEffort::Long => &["OPT_FAST=-O1", "OPT_SLOW=-O0", "OPT_GLOBAL=-O1"],
+    };
+    let mut args = Vec::new();
+    for v in vars
+        .iter()
+        .copied()
+        .chain(available("ccache").then_some("OBJCACHE=ccache"))
+    {
+        args.push("-MAKEFLAGS".to_string());
+        args.push(v.to_string());
+    }
+    args
+}
+
+/// `verilator --binary --timing` for testbench top `top`, objects in `obj/`,
+/// lint waived (the width lint is its own test); the caller adds the files and
+/// runs it in its directory with [`run`]. The model is `obj/V<top>`.
+pub fn verilator_command(top: &str, effort: CxxEffort) -> Command {
+    let mut c = Command::new("verilator");
+    c.args([
+        "--binary",
+        "--timing",
+        "-O1",
+        "-Wno-fatal",
+        "-Wno-lint",
+        "-Wno-style",
+        "--top-module",
+        top,
+        "-Mdir",
+        "obj",
+        "-j",
+        "2",
+    ])
+    .args(verilator_make_args(effort));
+    c
+}

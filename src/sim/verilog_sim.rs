@@ -2,7 +2,7 @@
 //! the same stimulus as the rust-hdl simulation.
 
 use super::stimulus::{InCycle, OutPixel};
-use super::tools::{run, scratch};
+use super::tools::{run, scratch, verilator_command, verilator_make_args, CxxEffort};
 use crate::error::{Error, Result};
 use askama::Template;
 use std::fmt::Write as _;
@@ -86,22 +86,8 @@ pub fn run_stream(
     let log = match sim {
         Simulator::Verilator => {
             run(
-                Command::new("verilator").args([
-                    "--binary",
-                    "--timing",
-                    "-O1",
-                    "-Wno-fatal",
-                    "-Wno-lint",
-                    "-Wno-style",
-                    "--top-module",
-                    "stream_tb",
-                    "-Mdir",
-                    "obj",
-                    "-j",
-                    "2",
-                    "tb.v",
-                    "core.v",
-                ]),
+                verilator_command("stream_tb", CxxEffort::for_cycles(stim.len() + drain))
+                    .args(["tb.v", "core.v"]),
                 &dir,
             )?;
             run(&mut Command::new("./obj/Vstream_tb"), &dir)?
@@ -196,7 +182,8 @@ pub fn run_selfcheck(sim: Simulator, dir: &Path, tb: &SelfCheck) -> Result<Strin
                 .arg(tb.top)
                 .arg("-Mdir")
                 .arg(&obj)
-                .args(["-j", "2"]);
+                .args(["-j", "2"])
+                .args(verilator_make_args(CxxEffort::Long));
             c.args(tb.files);
             let build = run(&mut c, dir)?;
             let bad = arithmetic_width_warnings(&build, tb.skip_width);
