@@ -37,9 +37,9 @@ pub fn run(frame: &Frame, m: usize, cfg: &StackConfig, dir: &Path) -> Result<()>
         let _ = std::fs::remove_dir_all(&tmp);
     }
     result?;
-    println!("depth index -> shift a' ({}, {}):", cfg.model, cfg.interp);
+    crate::outln!("depth index -> shift a' ({}, {}):", cfg.model, cfg.interp)?;
     for (j, a) in cfg.shifts.iter().enumerate() {
-        println!("{j:4} {a:+}");
+        crate::outln!("{j:4} {a:+}")?;
     }
     eprintln!(
         "focal stack of {} shifts + all_in_focus.png, depth.png, depth_colour.png (window {}x{}) -> {}",
