@@ -1,15 +1,18 @@
 //! The shift range a board top supports per video mode and channel count (the
 //! paper's m = 6 geometry filling the mode's height), with the block RAM its
-//! banks take: `cargo run --release --example board_shift_range`.
+//! banks take and the core's vertical lead against the raster's blank lines
+//! (shifts past the blank work: the core outputs a frame's last rows while the
+//! next is written): `cargo run --release --example board_shift_range`.
 
 use refocus_hdl::boards::{atlys::ATLYS, BoardConfig};
 use refocus_hdl::hdl::core::{bram_estimate, plan, CoreConfig};
 use refocus_hdl::reference::video_timing::video_format;
 
 fn main() -> refocus_hdl::Result<()> {
-    println!("| mode | input | channels | a' range on the board (vblank) | RAMB16 at the ends | a' range of the core alone (BRAM) |");
-    println!("|---|---|---|---|---|---|");
+    println!("| mode | input | channels | blank lines | a' on the board | RAMB16 at the ends | dv (lines) at the ends | a' of the core alone (BRAM) |");
+    println!("|---|---|---|---|---|---|---|---|");
     for (mode, lenses) in [("720p60", (190, 120)), ("1080p30", (320, 180))] {
+        let video = video_format(mode)?;
         for channels in [1, 3] {
             let core = |a: i64| CoreConfig {
                 lenses,
@@ -18,7 +21,7 @@ fn main() -> refocus_hdl::Result<()> {
                 ..CoreConfig::paper()
             };
             let board_ok = |a: i64| {
-                BoardConfig::new(&ATLYS, video_format(mode).unwrap(), core(a))
+                BoardConfig::new(&ATLYS, video, core(a))
                     .and_then(|c| c.validate())
                     .is_ok()
             };
@@ -30,17 +33,17 @@ fn main() -> refocus_hdl::Result<()> {
             };
             let (blo, bhi) = range(&board_ok);
             let (clo, chi) = range(&core_ok);
-            let bram = |a: i64| {
+            let at = |a: i64| {
                 let c = core(a);
-                let (_, vp, _) = plan(&c).unwrap();
-                bram_estimate(&vp, &c)
+                let (_, vp, t) = plan(&c).unwrap();
+                (bram_estimate(&vp, &c), t.dv)
             };
+            let ((rlo, dlo), (rhi, dhi)) = (at(blo), at(bhi));
+            let blank = video.mode.v_total() as usize - 6 * lenses.1;
             println!(
-                "| {mode} | {} x {} | {channels} | {blo} … +{bhi} | {:.1} / {:.1} | {clo} … +{chi} |",
+                "| {mode} | {} x {} | {channels} | {blank} | {blo} … +{bhi} | {rlo:.1} / {rhi:.1} | {dlo} / {dhi} | {clo} … +{chi} |",
                 6 * lenses.0,
                 6 * lenses.1,
-                bram(blo),
-                bram(bhi)
             );
         }
     }

@@ -256,26 +256,37 @@ fn tiny_pipe_rusthdl(cfg: &BoardConfig) {
     check_pipe_words(&cfg, &words, 2, 0, "rust-hdl");
 }
 
-/// Exports the pixel domain for `cfg`, runs it in Verilator for two frames with
-/// the switches at `sw`, and checks display frame 1 (the first whole one).
-fn pipe_full_frame_verilator(cfg: &BoardConfig, sw: usize, name: &str) {
+/// Exports the pixel domain for `cfg`, runs it in Verilator for
+/// `1 + sws.len()` frames, and checks display frame `k` (k ≥ 1; frame 1 is the
+/// first whole one) against the reference for switch setting `sws[k − 1]`: the
+/// switches move half a frame before source frame `k`'s first pixel.
+fn pipe_full_frame_verilator(cfg: &BoardConfig, sws: &[usize], name: &str) {
     if !have("verilator") {
         return;
     }
     let dir = work_dir(name);
-    let v = if cfg.core.channels == 3 {
+    let (v, lead) = if cfg.core.channels == 3 {
         let mut uut = VideoPipe::<24>::new(cfg).unwrap();
         uut.connect_all();
-        export(&uut, "video_pipe", "// board pixel domain")
+        let lead = uut.lead();
+        (export(&uut, "video_pipe", "// board pixel domain"), lead)
     } else {
         let mut uut = VideoPipe::<8>::new(cfg).unwrap();
         uut.connect_all();
-        export(&uut, "video_pipe", "// board pixel domain")
+        let lead = uut.lead();
+        (export(&uut, "video_pipe", "// board pixel domain"), lead)
     };
     let dut = dir.join("video_pipe.v");
     std::fs::write(&dut, v).unwrap();
     let fc = cfg.video.mode.frame_cycles();
-    let n = 2 * fc + 32;
+    let n = (1 + sws.len() as u64) * fc + 32;
+    // source frame k starts `lead` cycles before display frame k
+    let moves: String = (1..sws.len())
+        .map(|k| {
+            let at = (k as u64 + 1) * fc - lead as u64 - fc / 2;
+            format!("      if (i == {at}) sw = 4'd{};\n", sws[k])
+        })
+        .collect();
     let out = dir.join("tmds.hex");
     let tb = format!(
         r#"`timescale 1ns/1ps
@@ -295,7 +306,7 @@ module tb;
     #5 clock = 1'b1; #5 clock = 1'b0;
     reset = 1'b0;
     for (i = 0; i < {n}; i = i + 1) begin
-      if (i >= {fc}) $fwrite(f, "%h %h %h\n", tmds0, tmds1, tmds2);
+{moves}      if (i >= {fc}) $fwrite(f, "%h %h %h\n", tmds0, tmds1, tmds2);
       #5 clock = 1'b1; #5 clock = 1'b0;
     end
     $fclose(f);
@@ -305,6 +316,7 @@ module tb;
   end
 endmodule
 "#,
+        sw = sws[0],
         out = out.display()
     );
     let tbp = dir.join("tb_pipe.v");
@@ -326,14 +338,25 @@ endmodule
             .collect();
         [v[0], v[1], v[2]]
     }));
-    check_pipe_words(cfg, &words, 1, sw, name);
+    for (k, &sw) in sws.iter().enumerate() {
+        check_pipe_words(cfg, &words, 1 + k as u64, sw, name);
+    }
 }
 
+/// The paper's configuration (a' = 4) in display frame 1, then a' = 8 past the
+/// vertical blank in frame 2: its core's vertical lead (40 lines) exceeds
+/// 720p's 30 blank lines, so each frame's last rows leave the core while the
+/// source sends the next frame's first ones.
 #[test]
-fn video_pipe_verilog_verilator_full_720p_frame() {
-    // the paper's configuration, a' = 4 on the switches
-    let cfg = BoardConfig::paper(&[0, 2, 4, 6]).unwrap();
-    pipe_full_frame_verilator(&cfg, 2, "pipe_720p_paper");
+fn video_pipe_verilog_verilator_full_720p_frames_paper_and_past_blank() {
+    let cfg = BoardConfig::paper(&[0, 2, 4, 8]).unwrap();
+    let (_, _, t) = refocus_hdl::hdl::core::plan(&cfg.core).unwrap();
+    assert!(
+        t.dv > 30,
+        "a' = 8 must lead by more than the blank: {}",
+        t.dv
+    );
+    pipe_full_frame_verilator(&cfg, &[2, 3], "pipe_720p_paper");
 }
 
 /// m = 4, mono, exact, 240 × 150 lenses (960 × 600 centred at (160, 60) in
@@ -354,7 +377,7 @@ fn m4_mono_config() -> BoardConfig {
 fn video_pipe_verilog_verilator_full_720p_frame_m4_mono() {
     let cfg = m4_mono_config();
     assert_eq!(cfg.window(), (160, 60));
-    pipe_full_frame_verilator(&cfg, 0, "pipe_720p_m4_mono");
+    pipe_full_frame_verilator(&cfg, &[0], "pipe_720p_m4_mono");
 }
 
 /// 1080p30: m = 6, 320 × 180 lenses (1920 × 1080), RGB, lut F = 4.
@@ -371,7 +394,7 @@ fn config_1080p30() -> BoardConfig {
 fn video_pipe_verilog_verilator_full_1080p30_frame() {
     let cfg = config_1080p30();
     assert_eq!(cfg.video.mode, VideoMode::CEA_1080P30);
-    pipe_full_frame_verilator(&cfg, 3, "pipe_1080p30");
+    pipe_full_frame_verilator(&cfg, &[3], "pipe_1080p30");
 }
 
 // ---------------------------------------------------------------- refusals
@@ -383,31 +406,20 @@ fn refusal(cfg: &refocus_hdl::Result<()>) -> String {
     }
 }
 
+/// Shifts past the vertical blank are taken at either mode: every shift whose
+/// banks fit block RAM (720p RGB: up to +11, whose vertical lead of 55 lines
+/// is almost twice the 30 blank lines).
 #[test]
-fn atlys_refuses_shift_7_on_720p_with_numbers() {
-    // a' = 6 is the largest that fits: its vertical lead needs 30 idle lines.
-    BoardConfig::paper(&[0, 2, 4, 6])
-        .unwrap()
-        .validate()
-        .unwrap();
-    // a' = 7 (m = 6) needs 35 idle lines; 720p has 30
-    let msg = refusal(&BoardConfig::paper(&[0, 2, 4, 7]).unwrap().validate());
-    assert!(msg.contains("35 idle lines") && msg.contains("30"), "{msg}");
-}
-
-#[test]
-fn atlys_vblank_refusal_names_top_blank_lines_need_and_parameter() {
-    let msg = refusal(&BoardConfig::paper(&[0, 4, 8]).unwrap().validate());
-    for part in [
-        "refocus_atlys (720p60)",
-        "40 idle lines",
-        "1650 x 750 raster gives 30",
-        "largest shift of this sign that fits is 6",
-        "--board-shifts",
-    ] {
-        assert!(msg.contains(part), "'{part}' missing: {msg}");
+fn atlys_takes_shifts_past_the_vertical_blank() {
+    for shifts in [vec![0, 2, 4, 7], vec![0, 4, 8], vec![11]] {
+        let cfg = BoardConfig::paper(&shifts).unwrap();
+        cfg.validate().unwrap();
+        let (_, _, t) = refocus_hdl::hdl::core::plan(&cfg.core).unwrap();
+        assert!(
+            t.dv > 30 && t.min_frame_idle_lines == 0,
+            "{shifts:?}: {t:?}"
+        );
     }
-    // at 1080p30 the same input leaves 1125 - 720 = 405 blank lines
     let core = CoreConfig {
         shifts: vec![0, 4, 8],
         ..CoreConfig::paper()
@@ -416,6 +428,22 @@ fn atlys_vblank_refusal_names_top_blank_lines_need_and_parameter() {
         .unwrap()
         .validate()
         .unwrap();
+}
+
+/// Past +11 the 720p RGB top's banks no longer fit: the refusal names the top,
+/// block RAM with its numbers, the largest fitting shift and the parameter.
+#[test]
+fn atlys_refuses_positive_shift_past_block_ram_with_numbers() {
+    let msg = refusal(&BoardConfig::paper(&[0, 4, 12]).unwrap().validate());
+    for part in [
+        "refocus_atlys (720p60)'s multi-shift core",
+        "RAMB16",
+        "the XC6SLX45 has 116",
+        "largest shift of this sign that fits is 11",
+        "--board-shifts",
+    ] {
+        assert!(msg.contains(part), "'{part}' missing: {msg}");
+    }
 }
 
 #[test]

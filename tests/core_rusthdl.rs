@@ -4,9 +4,68 @@
 mod common;
 use common::linear_model::*;
 use common::*;
-use refocus_hdl::hdl::core::CoreConfig;
+use refocus_hdl::hdl::core::{plan, CoreConfig};
 use refocus_hdl::reference::Model;
-use refocus_hdl::sim::engine::Engine;
+use refocus_hdl::sim::engine::{Engine, Job};
+use refocus_hdl::sim::stimulus::StreamTiming;
+
+/// Frames back to back with no idle line between them, lines at the least
+/// period (`W + dh`): every frame's last `dv` output rows come out while the
+/// next frame is written. One frame per shift, then two more, `shift_sel`
+/// switching every frame; expected frames and the latency from the reference.
+pub fn back_to_back_job(cfg: &CoreConfig, seed: u32) -> Job {
+    let (_, _, t) = plan(cfg).unwrap();
+    assert_eq!(t.min_frame_idle_lines, 0, "the core needs no idle lines");
+    let st = StreamTiming {
+        line_period: cfg.width() + t.min_line_idle,
+        frame_lines: cfg.height(),
+        extra_idle: vec![],
+        lead_in: 4,
+    };
+    let n = cfg.shifts.len() + 2;
+    let (w, h, c) = (cfg.width(), cfg.height(), cfg.channels);
+    let frames: Vec<_> = (0..n)
+        .map(|i| test_frame(w, h, c, i + seed as usize, seed * 31 + i as u32))
+        .collect();
+    let sels: Vec<u8> = (0..n).map(|i| (i % cfg.shifts.len()) as u8).collect();
+    Job::new(cfg, &frames, &sels, &st).unwrap()
+}
+
+/// Back-to-back frames (no idle lines), nearest and linear, both shift signs,
+/// m not a power of 2: frame N + 1's rows must not corrupt frame N's tail.
+#[test]
+fn back_to_back_frames() {
+    let near = |m, lenses, channels, shifts: Vec<i64>, model| CoreConfig {
+        m,
+        lenses,
+        channels,
+        shifts,
+        model,
+        interp: Default::default(),
+    };
+    let cases = [
+        ("b2b_m5", near(5, (4, 3), 1, vec![-7, 3, 9], Model::Exact)),
+        (
+            "b2b_m6",
+            near(6, (5, 4), 3, vec![4, -6, 11], Model::Lut { frac_bits: 4 }),
+        ),
+        (
+            "b2b_m2",
+            near(2, (3, 2), 3, vec![0, 3, -2], Model::Lut { frac_bits: 0 }),
+        ),
+        (
+            "b2b_lin_m3",
+            linear(3, (4, 3), 3, vec![2, -4, 5], Model::Lut { frac_bits: 4 }),
+        ),
+        (
+            "b2b_lin_m6",
+            linear(6, (3, 4), 1, vec![-5, 7], Model::Exact),
+        ),
+    ];
+    for (name, cfg) in cases {
+        run(Engine::RustHdl, &cfg, &back_to_back_job(&cfg, 3), name);
+    }
+}
 
 /// m ∈ 2..=8, every shift −2m..=2m (one single-shift core each); the model
 /// cycles with the shift (each m meets every model at several shifts of both

@@ -9,9 +9,10 @@ use common::linear_model::*;
 use common::*;
 use refocus_hdl::gen::core::{core_verilog, regenerate_command, CORE_TOP};
 use refocus_hdl::gen::testbench::{core_testbench, tb_raster, write_tb_data};
-use refocus_hdl::hdl::core::CoreConfig;
+use refocus_hdl::hdl::core::{plan, CoreConfig};
 use refocus_hdl::reference::Model;
-use refocus_hdl::sim::engine::Engine;
+use refocus_hdl::sim::engine::{Engine, Job};
+use refocus_hdl::sim::stimulus::StreamTiming;
 use refocus_hdl::sim::tools;
 use refocus_hdl::sim::yosys::{synth_xc6s, XC6SLX45};
 
@@ -48,9 +49,39 @@ fn sweep(engine: Engine, ms: &[usize]) {
     }
 }
 
+/// Frames back to back with no idle line, lines at the least period `W + dh`
+/// (as in tests/core_rusthdl.rs): each frame's last rows come out while the next
+/// is written; `shift_sel` switches every frame.
+fn back_to_back_job(cfg: &CoreConfig, seed: u32) -> Job {
+    let (_, _, t) = plan(cfg).unwrap();
+    assert_eq!(t.min_frame_idle_lines, 0);
+    let st = StreamTiming {
+        line_period: cfg.width() + t.min_line_idle,
+        frame_lines: cfg.height(),
+        extra_idle: vec![],
+        lead_in: 4,
+    };
+    let n = cfg.shifts.len() + 2;
+    let (w, h, c) = (cfg.width(), cfg.height(), cfg.channels);
+    let frames: Vec<_> = (0..n)
+        .map(|i| test_frame(w, h, c, i + seed as usize, seed * 31 + i as u32))
+        .collect();
+    let sels: Vec<u8> = (0..n).map(|i| (i % cfg.shifts.len()) as u8).collect();
+    Job::new(cfg, &frames, &sels, &st).unwrap()
+}
+
 fn specials(engine: Engine) {
     for (name, cfg) in special_configs() {
         run(engine, &cfg, &frames_job(&cfg, 11), name);
+    }
+    // back to back: the paper's m = 6 (a' = 4, RGB) and m = 5 with both signs
+    for (name, cfg) in special_configs().into_iter().step_by(2).take(2) {
+        run(
+            engine,
+            &cfg,
+            &back_to_back_job(&cfg, 6),
+            &format!("{name}_b2b"),
+        );
     }
     for (name, cfg) in special_configs().into_iter().take(2) {
         run(
@@ -106,6 +137,9 @@ fn verilator_linear_sweep() {
     // rust-hdl; here one odd m that is not a power of 2 and the largest (each
     // is one Verilator build).
     linear_sweep(Engine::Verilator, &[5, 8], "verilator_linear_sweep");
+    let cfg = linear(6, (3, 4), 1, vec![-5, 7], Model::Exact);
+    let job = back_to_back_job(&cfg, 5);
+    run(Engine::Verilator, &cfg, &job, "lin_b2b_m6");
 }
 
 #[test]
@@ -115,6 +149,7 @@ fn icarus_linear_sweep_and_specials() {
     run(Engine::Icarus, &cfg, &checked_linear_job(&cfg, 2), name);
     let cfg = linear(3, (4, 3), 3, vec![2, -4], Model::Lut { frac_bits: 4 });
     run(Engine::Icarus, &cfg, &reset_job(&cfg, 8), "lin_reset");
+    run(Engine::Icarus, &cfg, &back_to_back_job(&cfg, 4), "lin_b2b");
 }
 
 /// The paper's configuration with `--interp linear` (1140 × 720 RGB, a' = 4,

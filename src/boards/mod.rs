@@ -192,18 +192,22 @@ impl BoardConfig {
                 mode.h_total()
             )));
         }
+        // The core needs no idle lines between frames (it outputs a frame's last
+        // rows while the next is written): any blank suffices. Kept as a check
+        // should a core ever need some.
         if t.min_frame_idle_lines > blank {
             let fits = self.largest_shift_within_blank();
             return Err(Error::DoesNotFit(format!(
-                "{d}: its core for --board-shifts {} needs {} idle lines per frame (its vertical lead); \
-                 the {} raster gives {blank} ({} - {h} input lines): shifts past the vertical blank are \
-                 not supported yet. {}",
+                "{d}: its core for --board-shifts {} needs {} idle lines per frame; \
+                 the {} raster gives {blank} ({} - {h} input lines). {}",
                 join(&self.core.shifts),
                 t.min_frame_idle_lines,
                 self.video.raster(),
                 mode.v_total(),
                 match fits {
-                    Some(a) => format!("The largest shift of this sign that fits is {a}: change --board-shifts."),
+                    Some(a) => format!(
+                        "The largest shift of this sign that fits is {a}: change --board-shifts."
+                    ),
                     None => "No shift of this sign fits: change --board-shifts or --lenses.".into(),
                 }
             )));
@@ -211,8 +215,8 @@ impl BoardConfig {
         Ok(())
     }
 
-    /// The largest `|a'|` (of the sign of the extreme board shift) whose vertical
-    /// lead fits the raster's blank lines.
+    /// The largest `|a'|` (of the sign of the extreme board shift) whose core's
+    /// idle-line need fits the raster's blank lines.
     pub fn largest_shift_within_blank(&self) -> Option<i64> {
         let worst = *self.core.shifts.iter().max_by_key(|a| a.abs())?;
         let sign = if worst < 0 { -1 } else { 1 };

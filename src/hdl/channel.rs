@@ -26,12 +26,14 @@ pub struct Channel {
     pub v_step: Signal<In, Bit>,
     pub v_we: Signal<In, Bit>,
     pub v_kcol: Signal<In, Bits<16>>,
+    pub v_wkcol: Signal<In, Bits<16>>,
     pub v_vrow: Signal<In, Bits<5>>,
     pub v_row_done: Signal<In, Bit>,
     pub v_advance: Signal<In, Bit>,
     pub v_nphase: Signal<In, Bits<5>>,
     pub v_nlens: Signal<In, Bits<12>>,
     pub v_frame_start: Signal<In, Bit>,
+    pub v_rinit: Signal<In, Bit>,
     pub v_frame_reset: Signal<In, Bit>,
     pub v_sel: Signal<In, Bits<4>>,
     /// Output bytes of the channels before this one; `cat_out` appends this one's.
@@ -56,12 +58,14 @@ impl Channel {
             v_step: Default::default(),
             v_we: Default::default(),
             v_kcol: Default::default(),
+            v_wkcol: Default::default(),
             v_vrow: Default::default(),
             v_row_done: Default::default(),
             v_advance: Default::default(),
             v_nphase: Default::default(),
             v_nlens: Default::default(),
             v_frame_start: Default::default(),
+            v_rinit: Default::default(),
             v_frame_reset: Default::default(),
             v_sel: Default::default(),
             cat_in: Default::default(),
@@ -88,12 +92,14 @@ impl Logic for Channel {
         self.v.step.next = self.v_step.val();
         self.v.we.next = self.v_we.val();
         self.v.kcol.next = self.v_kcol.val();
+        self.v.wkcol.next = self.v_wkcol.val();
         self.v.vrow.next = self.v_vrow.val();
         self.v.row_done.next = self.v_row_done.val();
         self.v.advance.next = self.v_advance.val();
         self.v.nphase.next = self.v_nphase.val();
         self.v.nlens.next = self.v_nlens.val();
         self.v.frame_start.next = self.v_frame_start.val();
+        self.v.rinit.next = self.v_rinit.val();
         self.v.frame_reset.next = self.v_frame_reset.val();
         self.v.sel.next = self.v_sel.val();
         self.v.sel_in.next = self.h_sel.val();
@@ -116,6 +122,7 @@ pub struct LinChannel {
     pub v_step: Signal<In, Bit>,
     pub v_we: Signal<In, Bit>,
     pub v_kcol: Signal<In, Bits<16>>,
+    pub v_wkcol: Signal<In, Bits<16>>,
     pub v_vrow: Signal<In, Bits<5>>,
     pub v_row_done: Signal<In, Bit>,
     pub v_advance: Signal<In, Bit>,
@@ -123,6 +130,7 @@ pub struct LinChannel {
     pub v_nlens: Signal<In, Bits<12>>,
     pub v_phase: Signal<In, Bits<5>>,
     pub v_frame_start: Signal<In, Bit>,
+    pub v_rinit: Signal<In, Bit>,
     pub v_frame_reset: Signal<In, Bit>,
     pub v_sel: Signal<In, Bits<4>>,
     pub cat_in: Signal<In, Bits<WORD>>,
@@ -146,6 +154,7 @@ impl LinChannel {
             v_step: Default::default(),
             v_we: Default::default(),
             v_kcol: Default::default(),
+            v_wkcol: Default::default(),
             v_vrow: Default::default(),
             v_row_done: Default::default(),
             v_advance: Default::default(),
@@ -153,6 +162,7 @@ impl LinChannel {
             v_nlens: Default::default(),
             v_phase: Default::default(),
             v_frame_start: Default::default(),
+            v_rinit: Default::default(),
             v_frame_reset: Default::default(),
             v_sel: Default::default(),
             cat_in: Default::default(),
@@ -179,6 +189,7 @@ impl Logic for LinChannel {
         self.v.step.next = self.v_step.val();
         self.v.we.next = self.v_we.val();
         self.v.kcol.next = self.v_kcol.val();
+        self.v.wkcol.next = self.v_wkcol.val();
         self.v.vrow.next = self.v_vrow.val();
         self.v.row_done.next = self.v_row_done.val();
         self.v.advance.next = self.v_advance.val();
@@ -186,6 +197,7 @@ impl Logic for LinChannel {
         self.v.nlens.next = self.v_nlens.val();
         self.v.phase.next = self.v_phase.val();
         self.v.frame_start.next = self.v_frame_start.val();
+        self.v.rinit.next = self.v_rinit.val();
         self.v.frame_reset.next = self.v_frame_reset.val();
         self.v.sel.next = self.v_sel.val();
         self.v.sel_in.next = self.h_sel.val();

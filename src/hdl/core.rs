@@ -105,9 +105,11 @@ pub struct CoreTiming {
     pub dv: usize,
     /// Least idle cycles between the last pixel of a line and the next line.
     pub min_line_idle: usize,
-    /// Least idle after a frame's last pixel, in periods of that frame's last
-    /// line (start of the line before it to its own start): the stage flushes
-    /// its last rows at that pace.
+    /// Least idle lines between frames: none. The next frame's first line may
+    /// follow the last line one line period later (like any line); the stage
+    /// outputs the previous frame's last `dv` rows at the next frame's row
+    /// starts while writing it (paced at the last measured line period until
+    /// it arrives), so a regular input gives a regular output.
     pub min_frame_idle_lines: usize,
     /// Cycles from input pixel `(x, y + dv)` to output pixel `(x, y)`: an input
     /// sampled at clock edge `n` shows at the output after edge `n + L`.
@@ -164,7 +166,7 @@ pub fn plan_for(cfg: &CoreConfig, design: &str, param: &str) -> Result<(HPlan, V
         dh: hp.dh,
         dv: vp.dv,
         min_line_idle: hp.dh,
-        min_frame_idle_lines: vp.dv,
+        min_frame_idle_lines: 0,
         pixel_latency: hp.dh + pipes(cfg).0 + pipes(cfg).1,
     };
     Ok((hp, vp, timing))
@@ -337,12 +339,14 @@ impl<const DW: usize> Logic for RefocusCore<DW> {
             self.chan[c].v_step.next = self.vctl.step.val();
             self.chan[c].v_we.next = self.vctl.we.val();
             self.chan[c].v_kcol.next = self.vctl.kcol.val();
+            self.chan[c].v_wkcol.next = self.vctl.wkcol.val();
             self.chan[c].v_vrow.next = self.vctl.vrow.val();
             self.chan[c].v_row_done.next = self.vctl.row_done.val();
             self.chan[c].v_advance.next = self.vctl.advance.val();
             self.chan[c].v_nphase.next = self.vctl.nphase.val();
             self.chan[c].v_nlens.next = self.vctl.nlens.val();
             self.chan[c].v_frame_start.next = self.vctl.frame_start.val();
+            self.chan[c].v_rinit.next = self.vctl.rinit.val();
             self.chan[c].v_frame_reset.next = self.vctl.frame_reset.val();
             self.chan[c].v_sel.next = self.vctl.sel.val();
             if self.c_last[c].val() {
@@ -364,6 +368,7 @@ impl<const DW: usize> Logic for RefocusCore<DW> {
             self.lchan[c].v_step.next = self.vctl.step.val();
             self.lchan[c].v_we.next = self.vctl.we.val();
             self.lchan[c].v_kcol.next = self.vctl.kcol.val();
+            self.lchan[c].v_wkcol.next = self.vctl.wkcol.val();
             self.lchan[c].v_vrow.next = self.vctl.vrow.val();
             self.lchan[c].v_row_done.next = self.vctl.row_done.val();
             self.lchan[c].v_advance.next = self.vctl.advance.val();
@@ -371,6 +376,7 @@ impl<const DW: usize> Logic for RefocusCore<DW> {
             self.lchan[c].v_nlens.next = self.vctl.nlens.val();
             self.lchan[c].v_phase.next = self.vctl.phase.val();
             self.lchan[c].v_frame_start.next = self.vctl.frame_start.val();
+            self.lchan[c].v_rinit.next = self.vctl.rinit.val();
             self.lchan[c].v_frame_reset.next = self.vctl.frame_reset.val();
             self.lchan[c].v_sel.next = self.vctl.sel.val();
             if self.c_last[c].val() {

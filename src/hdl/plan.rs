@@ -509,6 +509,88 @@ mod tests {
         }
     }
 
+    /// Frames back to back as the hardware runs them: write slots run on
+    /// across frames, each frame's read slots start at its first write slot
+    /// plus `slot0`, frame `f + 1` starts `h + gap` row times after frame `f`
+    /// (a late start of its row inside a flush row counts as one gap less, so
+    /// `gap ≥ 0` covers every arrival); every read must find its own frame's row.
+    fn replay_frames(plan: &VPlan, sels: &[usize], gap: usize) -> std::result::Result<(), String> {
+        let (m, n) = (plan.m, plan.lenses);
+        let h = m * n;
+        let mut bank: Vec<Vec<Option<(usize, usize)>>> =
+            plan.slots.iter().map(|&s| vec![None; s]).collect();
+        let mut wslot = vec![0usize; m];
+        let starts: Vec<usize> = (0..sels.len()).map(|f| f * (h + gap)).collect();
+        let mut rslot: Vec<Vec<usize>> = vec![vec![]; sels.len()];
+        let end = starts[sels.len() - 1] + h + plan.dv;
+        for time in 0..end {
+            // writes of the frame whose input rows are at this row time
+            for (f, &t0) in starts.iter().enumerate() {
+                if (t0..t0 + h).contains(&time) {
+                    let rho = time - t0;
+                    if rho == 0 {
+                        let q = sels[f];
+                        rslot[f] = (0..plan.taps[q].len())
+                            .map(|t| (wslot[t % m] + plan.slot0(q, t)) % plan.slots[t % m])
+                            .collect();
+                    }
+                    let g = m - 1 - rho % m;
+                    bank[g][wslot[g]] = Some((f, rho));
+                    wslot[g] = (wslot[g] + 1) % plan.slots[g];
+                }
+            }
+            // reads of the frame whose output rows are at this row time
+            for (f, &t0) in starts.iter().enumerate() {
+                if time < t0 + plan.dv || time >= t0 + plan.dv + h {
+                    continue;
+                }
+                let (r, q) = (time - t0 - plan.dv, sels[f]);
+                let a = plan.shifts[q];
+                for (t, tp) in plan.taps[q].iter().enumerate() {
+                    let (u, s) = (r % m, r / m);
+                    if r > 0 && u == tp.phase && s >= tp.lo && s <= tp.hi {
+                        rslot[f][t] = (rslot[f][t] + 1) % plan.slots[t % m];
+                    }
+                    let want = sub_src(r, t, m, a, n, plan.interp);
+                    let got = bank[t % m][rslot[f][t]];
+                    if got != Some((f, want)) {
+                        return Err(format!(
+                            "frame {f} row {r} tap {t}: read {got:?}, want row {want}"
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn back_to_back_frames_keep_the_previous_frames_rows() {
+        for interp in [Interp::Nearest, Interp::Linear] {
+            for m in 2..=9 {
+                for n in [1usize, 2, 3, 5] {
+                    let shifts: Vec<i64> = (-2 * m as i64..=2 * m as i64).step_by(3).collect();
+                    let shared = VPlan::with_interp(m, n, 4, &shifts, interp).unwrap();
+                    let k = shifts.len();
+                    let sels: Vec<usize> = (0..k + 1).map(|i| (i * 5) % k).collect();
+                    for gap in [0, 1, 2] {
+                        replay_frames(&shared, &sels, gap)
+                            .unwrap_or_else(|e| panic!("{interp:?} m={m} n={n} gap={gap}: {e}"));
+                    }
+                    for &a in &shifts {
+                        let single = VPlan::with_interp(m, n, 4, &[a], interp).unwrap();
+                        assert!(
+                            single.dv < m * n,
+                            "dv < h keeps two frames in flight at most"
+                        );
+                        replay_frames(&single, &[0, 0, 0], 0)
+                            .unwrap_or_else(|e| panic!("{interp:?} m={m} n={n} a={a}: {e}"));
+                    }
+                }
+            }
+        }
+    }
+
     #[test]
     fn paper_default_plan() {
         let h = HPlan::new(6, 190, &[4]).unwrap();

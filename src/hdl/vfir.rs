@@ -31,6 +31,18 @@ use rust_hdl::prelude::*;
 pub const V_PIPE: usize = 8;
 
 /// Row and column control of the vertical stage, shared by every channel.
+///
+/// Two processes share the banks: the **write** side follows the newest input
+/// frame's rows (`we`, `wkcol`, `vrow`, `row_done`); the **read** side produces
+/// the oldest frame's output rows (`step`, `kcol`, `advance`, `phase`, `sel`).
+/// Within a frame they step together (row time `ρ` writes input row `ρ` and
+/// reads for output row `ρ − dv`). After a frame's last input row its last `dv`
+/// output rows are read on their own: paced at the measured line period until
+/// the next frame's first row arrives, then one at each of its row starts, so
+/// the output stays one row per input row period while the next frame is
+/// written (a frame `N` and `N + 1` in flight; `dv < h` makes a third impossible).
+/// Frame `N + 1`'s rows go to the slots after frame `N`'s (the write bases never
+/// restart), which the plan's slot counts already keep free of rows `N` still reads.
 #[derive(LogicBlock)]
 pub struct VCtl {
     pub clock: Signal<In, Clock>,
@@ -39,11 +51,17 @@ pub struct VCtl {
     pub hv: Signal<In, Bit>,
     pub hsof: Signal<In, Bit>,
     pub hsel: Signal<In, Bits<4>>,
+    /// Read side: a step of the output row being produced.
     pub step: Signal<Out, Bit>,
-    /// This step writes its input into the banks (not a flush row).
+    /// Write side: this cycle writes the input word into its view's bank.
     pub we: Signal<Out, Bit>,
+    /// Read column.
     pub kcol: Signal<Out, Bits<16>>,
+    /// Write column.
+    pub wkcol: Signal<Out, Bits<16>>,
+    /// View (`y mod m`) of the row being written.
     pub vrow: Signal<Out, Bits<5>>,
+    /// The write ends an input row.
     pub row_done: Signal<Out, Bit>,
     /// This step ends output row `r`: taps advance for row `r + 1`.
     pub advance: Signal<Out, Bit>,
@@ -51,26 +69,47 @@ pub struct VCtl {
     pub nlens: Signal<Out, Bits<12>>,
     /// Phase (`r mod m`) of the output row being produced.
     pub phase: Signal<Out, Bits<5>>,
+    /// First write of a frame: the taps note where its rows start.
     pub frame_start: Signal<Out, Bit>,
+    /// The taps (re)load their read bases for the read frame's first output row.
+    pub rinit: Signal<Out, Bit>,
     pub frame_reset: Signal<Out, Bit>,
+    /// Shift index of the read frame.
     pub sel: Signal<Out, Bits<4>>,
     pub out_valid: Signal<Out, Bit>,
     pub out_sof: Signal<Out, Bit>,
+    /// The read frame exists (received or being received).
     armed: DFF<Bit>,
-    flushing: DFF<Bit>,
+    /// A second frame is being written while the read frame flushes.
+    pend: DFF<Bit>,
+    /// The newest frame still receives input rows.
+    wlive: DFF<Bit>,
     fl_active: DFF<Bit>,
-    rkcol: DFF<Bits<16>>,
+    wk: DFF<Bits<16>>,
+    rk: DFF<Bits<16>>,
+    wrow: DFF<Bits<12>>,
     rho: DFF<Bits<12>>,
-    rvrow: DFF<Bits<5>>,
+    wvrow: DFF<Bits<5>>,
     rphase: DFF<Bits<5>>,
     rlens: DFF<Bits<12>>,
-    cyc: DFF<Bits<16>>,
+    wcyc: DFF<Bits<16>>,
+    rcyc: DFF<Bits<16>>,
     period: DFF<Bits<16>>,
     rsel: DFF<Bits<4>>,
+    psel: DFF<Bits<4>>,
     vpipe: Vec<DFF<Bit>>,
     spipe: Vec<DFF<Bit>>,
-    in_step: Signal<Local, Bit>,
+    start_a: Signal<Local, Bit>,
+    start_b: Signal<Local, Bit>,
+    b_live: Signal<Local, Bit>,
+    wstep: Signal<Local, Bit>,
+    wdone: Signal<Local, Bit>,
+    coupled: Signal<Local, Bit>,
     flush_go: Signal<Local, Bit>,
+    rdone: Signal<Local, Bit>,
+    a_end: Signal<Local, Bit>,
+    wk_nx: Signal<Local, Bits<16>>,
+    wrow_nx: Signal<Local, Bits<12>>,
     c_w1: Constant<Bits<16>>,
     c_h1: Constant<Bits<12>>,
     c_dv: Constant<Bits<12>>,
@@ -100,6 +139,7 @@ impl VCtl {
             step: Default::default(),
             we: Default::default(),
             kcol: Default::default(),
+            wkcol: Default::default(),
             vrow: Default::default(),
             row_done: Default::default(),
             advance: Default::default(),
@@ -107,25 +147,40 @@ impl VCtl {
             nlens: Default::default(),
             phase: Default::default(),
             frame_start: Default::default(),
+            rinit: Default::default(),
             frame_reset: Default::default(),
             sel: Default::default(),
             out_valid: Default::default(),
             out_sof: Default::default(),
             armed: Default::default(),
-            flushing: Default::default(),
+            pend: Default::default(),
+            wlive: Default::default(),
             fl_active: Default::default(),
-            rkcol: Default::default(),
+            wk: Default::default(),
+            rk: Default::default(),
+            wrow: Default::default(),
             rho: Default::default(),
-            rvrow: Default::default(),
+            wvrow: Default::default(),
             rphase: Default::default(),
             rlens: Default::default(),
-            cyc: Default::default(),
+            wcyc: Default::default(),
+            rcyc: Default::default(),
             period: Default::default(),
             rsel: Default::default(),
+            psel: Default::default(),
             vpipe: pipe(),
             spipe: pipe(),
-            in_step: Default::default(),
+            start_a: Default::default(),
+            start_b: Default::default(),
+            b_live: Default::default(),
+            wstep: Default::default(),
+            wdone: Default::default(),
+            coupled: Default::default(),
             flush_go: Default::default(),
+            rdone: Default::default(),
+            a_end: Default::default(),
+            wk_nx: Default::default(),
+            wrow_nx: Default::default(),
             c_w1: Constant::new(((plan.width - 1) as u64).into()),
             c_h1: Constant::new(((h - 1) as u64).into()),
             c_dv: Constant::new((plan.dv as u64).into()),
@@ -147,8 +202,8 @@ impl Logic for VCtl {
     #[hdl_gen]
     fn update(&mut self) {
         dff_setup!(
-            self, clock, armed, flushing, fl_active, rkcol, rho, rvrow, rphase, rlens, cyc, period,
-            rsel
+            self, clock, armed, pend, wlive, fl_active, wk, rk, wrow, rho, wvrow, rphase, rlens,
+            wcyc, rcyc, period, rsel, psel
         );
         for i in 0..self._pipe {
             self.vpipe[i].clock.next = self.clock.val();
@@ -160,21 +215,86 @@ impl Logic for VCtl {
         }
         self.vpipe[0].d.next = false;
         self.spipe[0].d.next = false;
-        self.frame_start.next = self.hv.val() & self.hsof.val() & !self.armed.q.val();
-        self.in_step.next =
-            self.hv.val() & (self.armed.q.val() | self.frame_start.val()) & !self.flushing.q.val();
-        // Flush rows start one measured line period after the previous row.
-        self.flush_go.next = self.flushing.q.val()
-            & !self.fl_active.q.val()
-            & (self.cyc.q.val() == self.period.q.val());
-        self.step.next = self.in_step.val() | self.fl_active.q.val() | self.flush_go.val();
-        self.we.next = self.in_step.val();
-        self.kcol.next = self.rkcol.q.val();
-        self.vrow.next = self.rvrow.q.val();
+        self.frame_reset.next = false;
+        // --- write side: the newest frame's input rows ---
+        // A frame starts when none is in flight, or (frame N + 1) once the read
+        // frame has all its input rows and no second frame is in flight.
+        self.start_a.next = self.hv.val() & self.hsof.val() & !self.armed.q.val();
+        self.start_b.next = self.hv.val()
+            & self.hsof.val()
+            & self.armed.q.val()
+            & !self.wlive.q.val()
+            & !self.pend.q.val();
+        self.frame_start.next = self.start_a.val() | self.start_b.val();
+        self.b_live.next = self.pend.q.val() | self.start_b.val();
+        self.wstep.next = self.hv.val() & (self.wlive.q.val() | self.frame_start.val());
+        self.wdone.next = self.wstep.val() & (self.wk.q.val() == self.c_w1.val());
+        self.we.next = self.wstep.val();
+        self.row_done.next = self.wdone.val();
+        self.wkcol.next = self.wk.q.val();
+        self.vrow.next = self.wvrow.q.val();
+        self.wk_nx.next = self.wk.q.val();
+        self.wrow_nx.next = self.wrow.q.val();
+        if self.wstep.val() {
+            self.wk_nx.next = self.wk.q.val() + self.c_one16.val();
+        }
+        if self.frame_start.val() {
+            self.wrow_nx.next = self.c_zero12.val();
+            self.wlive.d.next = true;
+            self.wvrow.d.next = self.c_zero5.val();
+        }
+        if self.wdone.val() {
+            self.wk_nx.next = self.c_zero16.val();
+            self.wrow_nx.next = self.wrow.q.val() + self.c_one12.val();
+            if self.wvrow.q.val() == self.c_m1.val() {
+                self.wvrow.d.next = self.c_zero5.val();
+            } else {
+                self.wvrow.d.next = self.wvrow.q.val() + self.c_one5.val();
+            }
+            if self.wrow.q.val() == self.c_h1.val() {
+                self.wlive.d.next = false;
+                self.wrow_nx.next = self.c_zero12.val();
+            }
+        }
+        self.wk.d.next = self.wk_nx.val();
+        self.wrow.d.next = self.wrow_nx.val();
+        // Input line period, measured between the starts of a frame's rows.
+        if self.wcyc.q.val() != self.c_max16.val() {
+            self.wcyc.d.next = self.wcyc.q.val() + self.c_one16.val();
+        }
+        if self.wstep.val() & (self.wk.q.val() == self.c_zero16.val()) {
+            self.wcyc.d.next = self.c_one16.val();
+            if !self.frame_start.val() {
+                self.period.d.next = self.wcyc.q.val();
+            }
+        }
+        // --- read side: the oldest frame's output rows ---
+        // Coupled to the writes while the read frame is the one being written.
+        self.coupled.next = !self.pend.q.val() & (self.wlive.q.val() | !self.armed.q.val());
+        // Otherwise its remaining rows start at the next frame's row starts, or
+        // (no next frame yet) one measured line period after the previous row.
+        self.flush_go.next = false;
+        if self.armed.q.val() & !self.coupled.val() & !self.fl_active.q.val() {
+            if self.b_live.val() {
+                self.flush_go.next = self.wstep.val() & (self.wk.q.val() == self.c_zero16.val());
+            } else {
+                self.flush_go.next = self.rcyc.q.val() >= self.period.q.val();
+            }
+        }
+        self.step.next =
+            (self.wstep.val() & self.coupled.val()) | self.fl_active.q.val() | self.flush_go.val();
+        self.rdone.next = self.step.val() & (self.rk.q.val() == self.c_w1.val());
+        self.advance.next = self.rdone.val() & (self.rho.q.val() >= self.c_dv.val());
+        self.a_end.next = self.rdone.val() & (self.rho.q.val() == self.c_end.val());
+        self.kcol.next = self.rk.q.val();
         self.phase.next = self.rphase.q.val();
         self.sel.next = self.rsel.q.val();
-        self.row_done.next = self.step.val() & (self.rkcol.q.val() == self.c_w1.val());
-        self.advance.next = self.row_done.val() & (self.rho.q.val() >= self.c_dv.val());
+        // Read bases load until the read frame's first output row starts.
+        self.rinit.next = self.armed.q.val()
+            & !self.pend.q.val()
+            & ((self.rho.q.val() < self.c_dv.val())
+                | ((self.rho.q.val() == self.c_dv.val())
+                    & (self.rk.q.val() == self.c_zero16.val())));
         if self.rphase.q.val() == self.c_m1.val() {
             self.nphase.next = self.c_zero5.val();
             self.nlens.next = self.rlens.q.val() + self.c_one12.val();
@@ -182,55 +302,61 @@ impl Logic for VCtl {
             self.nphase.next = self.rphase.q.val() + self.c_one5.val();
             self.nlens.next = self.rlens.q.val();
         }
-        self.frame_reset.next = false;
-        // Line period, measured between the starts of input rows.
-        if self.cyc.q.val() != self.c_max16.val() {
-            self.cyc.d.next = self.cyc.q.val() + self.c_one16.val();
+        if self.rcyc.q.val() != self.c_max16.val() {
+            self.rcyc.d.next = self.rcyc.q.val() + self.c_one16.val();
         }
-        if self.step.val() & (self.rkcol.q.val() == self.c_zero16.val()) {
-            self.cyc.d.next = self.c_one16.val();
-            if self.in_step.val() & (self.rho.q.val() != self.c_zero12.val()) {
-                self.period.d.next = self.cyc.q.val();
-            }
-        }
-        if self.frame_start.val() {
-            self.armed.d.next = true;
-            self.rsel.d.next = self.hsel.val();
+        if self.step.val() & (self.rk.q.val() == self.c_zero16.val()) {
+            self.rcyc.d.next = self.c_one16.val();
         }
         if self.flush_go.val() {
             self.fl_active.d.next = true;
         }
         if self.step.val() {
-            self.rkcol.d.next = self.rkcol.q.val() + self.c_one16.val();
+            self.rk.d.next = self.rk.q.val() + self.c_one16.val();
             if self.rho.q.val() >= self.c_dv.val() {
                 self.vpipe[0].d.next = true;
                 self.spipe[0].d.next = (self.rho.q.val() == self.c_dv.val())
-                    & (self.rkcol.q.val() == self.c_zero16.val());
+                    & (self.rk.q.val() == self.c_zero16.val());
             }
         }
-        if self.row_done.val() {
-            self.rkcol.d.next = self.c_zero16.val();
+        if self.rdone.val() {
+            self.rk.d.next = self.c_zero16.val();
             self.fl_active.d.next = false;
             self.rho.d.next = self.rho.q.val() + self.c_one12.val();
-            if self.rvrow.q.val() == self.c_m1.val() {
-                self.rvrow.d.next = self.c_zero5.val();
-            } else {
-                self.rvrow.d.next = self.rvrow.q.val() + self.c_one5.val();
-            }
             if self.advance.val() {
                 self.rphase.d.next = self.nphase.val();
                 self.rlens.d.next = self.nlens.val();
             }
-            if self.rho.q.val() == self.c_h1.val() {
-                self.flushing.d.next = true;
-            }
-            if self.rho.q.val() == self.c_end.val() {
-                self.frame_reset.next = true;
+        }
+        if self.start_a.val() {
+            self.armed.d.next = true;
+            self.rsel.d.next = self.hsel.val();
+        }
+        if self.start_b.val() {
+            self.pend.d.next = true;
+            self.psel.d.next = self.hsel.val();
+        }
+        // The read frame's last row: the next frame (if any) takes over the read
+        // side where its writes are, coupled from here on.
+        if self.a_end.val() {
+            self.rphase.d.next = self.c_zero5.val();
+            self.rlens.d.next = self.c_zero12.val();
+            if self.b_live.val() {
+                self.pend.d.next = false;
+                self.rho.d.next = self.wrow_nx.val();
+                self.rk.d.next = self.wk_nx.val();
+                self.rsel.d.next = self.psel.q.val();
+                if self.start_b.val() {
+                    self.rsel.d.next = self.hsel.val();
+                }
+            } else {
+                self.armed.d.next = false;
+                self.rho.d.next = self.c_zero12.val();
             }
         }
-        // A new frame while one is still in progress (the previous one was cut
-        // short): drop both and start clean at the next frame.
-        if self.hv.val() & self.hsof.val() & self.armed.q.val() {
+        // A new frame while the read frame still receives rows (it was cut
+        // short), or while two are in flight: drop all and start clean.
+        if self.hv.val() & self.hsof.val() & !self.frame_start.val() {
             self.frame_reset.next = true;
         }
         if self.reset.val() {
@@ -242,11 +368,14 @@ impl Logic for VCtl {
         }
         if self.frame_reset.val() {
             self.armed.d.next = false;
-            self.flushing.d.next = false;
+            self.pend.d.next = false;
+            self.wlive.d.next = false;
             self.fl_active.d.next = false;
-            self.rkcol.d.next = self.c_zero16.val();
+            self.wk.d.next = self.c_zero16.val();
+            self.rk.d.next = self.c_zero16.val();
+            self.wrow.d.next = self.c_zero12.val();
             self.rho.d.next = self.c_zero12.val();
-            self.rvrow.d.next = self.c_zero5.val();
+            self.wvrow.d.next = self.c_zero5.val();
             self.rphase.d.next = self.c_zero5.val();
             self.rlens.d.next = self.c_zero12.val();
         }
@@ -260,6 +389,12 @@ impl Logic for VCtl {
 
 /// One bank's row bases: where its view's next row is written, and which row
 /// slot the tap reads for the current output row.
+///
+/// The write base runs on across frames; at a frame's first write the tap notes
+/// it (`fb`) and, over the next three cycles, the frame's first read base
+/// `(fb + slot0·W) mod (slots·W)`, loaded while `rinit` holds (16-bit sums wrap
+/// as the bank's address does: `fb + b` either stays below `slots·W`, or
+/// `fb > slots·W − b − 1` and `fb + b − slots·W` is taken).
 #[derive(LogicBlock)]
 pub struct VTap {
     pub clock: Signal<In, Clock>,
@@ -271,6 +406,7 @@ pub struct VTap {
     pub nphase: Signal<In, Bits<5>>,
     pub nlens: Signal<In, Bits<12>>,
     pub frame_start: Signal<In, Bit>,
+    pub rinit: Signal<In, Bit>,
     pub frame_reset: Signal<In, Bit>,
     pub sel: Signal<In, Bits<4>>,
     pub sel_in: Signal<In, Bits<4>>,
@@ -279,10 +415,19 @@ pub struct VTap {
     pub rbase: Signal<Out, Bits<16>>,
     rw: DFF<Bits<16>>,
     rr: DFF<Bits<16>>,
+    fb: DFF<Bits<16>>,
+    bq: DFF<Bits<16>>,
+    bt: DFF<Bits<16>>,
+    s1: DFF<Bits<16>>,
+    d1: DFF<Bits<16>>,
+    ge: DFF<Bit>,
+    nb: Signal<Local, Bits<16>>,
     c_view: Constant<Bits<5>>,
     c_w: Constant<Bits<16>>,
     c_wrap: Constant<Bits<16>>,
+    c_sw: Constant<Bits<16>>,
     c_base0: Vec<Constant<Bits<16>>>,
+    c_thr: Vec<Constant<Bits<16>>>,
     c_phase: Vec<Constant<Bits<5>>>,
     c_lo: Vec<Constant<Bits<12>>>,
     c_hi: Vec<Constant<Bits<12>>>,
@@ -291,10 +436,16 @@ pub struct VTap {
     _nshift: usize,
 }
 
+/// `v mod 2^16` as a 16-bit constant (a bank of 65536 words wraps to 0).
+pub(crate) fn k16w(v: usize) -> Constant<Bits<16>> {
+    Constant::new(((v & 0xFFFF) as u64).into())
+}
+
 impl VTap {
     pub fn new(plan: &VPlan, g: usize) -> Self {
         let n = plan.shifts.len();
         let w = plan.width;
+        let sw = plan.slots[g] * w;
         VTap {
             clock: Default::default(),
             step: Default::default(),
@@ -305,6 +456,7 @@ impl VTap {
             nphase: Default::default(),
             nlens: Default::default(),
             frame_start: Default::default(),
+            rinit: Default::default(),
             frame_reset: Default::default(),
             sel: Default::default(),
             sel_in: Default::default(),
@@ -313,11 +465,20 @@ impl VTap {
             rbase: Default::default(),
             rw: Default::default(),
             rr: Default::default(),
+            fb: Default::default(),
+            bq: Default::default(),
+            bt: Default::default(),
+            s1: Default::default(),
+            d1: Default::default(),
+            ge: Default::default(),
+            nb: Default::default(),
             c_view: Constant::new(((plan.m - 1 - g) as u64).into()),
             c_w: Constant::new((w as u64).into()),
             c_wrap: Constant::new((((plan.slots[g] - 1) * w) as u64).into()),
-            c_base0: (0..n)
-                .map(|q| Constant::new(((plan.slot0(q, g) * w) as u64).into()))
+            c_sw: k16w(sw),
+            c_base0: (0..n).map(|q| k16w(plan.slot0(q, g) * w)).collect(),
+            c_thr: (0..n)
+                .map(|q| k16w(sw - plan.slot0(q, g) * w - 1))
                 .collect(),
             c_phase: (0..n)
                 .map(|q| Constant::new((plan.taps[q][g].phase as u64).into()))
@@ -338,7 +499,7 @@ impl VTap {
 impl Logic for VTap {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, rw, rr);
+        dff_setup!(self, clock, rw, rr, fb, bq, bt, s1, d1, ge);
         self.wen.next = self.we.val() & (self.vrow.val() == self.c_view.val());
         self.wbase.next = self.rw.q.val();
         self.rbase.next = self.rr.q.val();
@@ -348,6 +509,23 @@ impl Logic for VTap {
             } else {
                 self.rw.d.next = self.rw.q.val() + self.c_w.val();
             }
+        }
+        // The next read frame's first read base, settled three cycles after its start.
+        for q in 0..self._nshift {
+            if self.frame_start.val() & (self.sel_in.val() == self.c_sidx[q].val()) {
+                self.bq.d.next = self.c_base0[q].val();
+                self.bt.d.next = self.c_thr[q].val();
+            }
+        }
+        if self.frame_start.val() {
+            self.fb.d.next = self.rw.q.val();
+        }
+        self.s1.d.next = self.fb.q.val() + self.bq.q.val();
+        self.d1.d.next = self.s1.q.val() - self.c_sw.val();
+        self.ge.d.next = self.fb.q.val() > self.bt.q.val();
+        self.nb.next = self.s1.q.val();
+        if self.ge.q.val() {
+            self.nb.next = self.d1.q.val();
         }
         for q in 0..self._nshift {
             if (self.sel.val() == self.c_sidx[q].val())
@@ -362,9 +540,9 @@ impl Logic for VTap {
                     self.rr.d.next = self.rr.q.val() + self.c_w.val();
                 }
             }
-            if self.frame_start.val() & (self.sel_in.val() == self.c_sidx[q].val()) {
-                self.rr.d.next = self.c_base0[q].val();
-            }
+        }
+        if self.rinit.val() {
+            self.rr.d.next = self.nb.val();
         }
         if self.frame_reset.val() {
             self.rw.d.next = self.c_zero16.val();
@@ -379,12 +557,14 @@ pub struct VChan {
     pub step: Signal<In, Bit>,
     pub we: Signal<In, Bit>,
     pub kcol: Signal<In, Bits<16>>,
+    pub wkcol: Signal<In, Bits<16>>,
     pub vrow: Signal<In, Bits<5>>,
     pub row_done: Signal<In, Bit>,
     pub advance: Signal<In, Bit>,
     pub nphase: Signal<In, Bits<5>>,
     pub nlens: Signal<In, Bits<12>>,
     pub frame_start: Signal<In, Bit>,
+    pub rinit: Signal<In, Bit>,
     pub frame_reset: Signal<In, Bit>,
     pub sel: Signal<In, Bits<4>>,
     pub sel_in: Signal<In, Bits<4>>,
@@ -423,12 +603,14 @@ impl VChan {
             step: Default::default(),
             we: Default::default(),
             kcol: Default::default(),
+            wkcol: Default::default(),
             vrow: Default::default(),
             row_done: Default::default(),
             advance: Default::default(),
             nphase: Default::default(),
             nlens: Default::default(),
             frame_start: Default::default(),
+            rinit: Default::default(),
             frame_reset: Default::default(),
             sel: Default::default(),
             sel_in: Default::default(),
@@ -476,12 +658,13 @@ impl Logic for VChan {
             self.taps[g].nphase.next = self.nphase.val();
             self.taps[g].nlens.next = self.nlens.val();
             self.taps[g].frame_start.next = self.frame_start.val();
+            self.taps[g].rinit.next = self.rinit.val();
             self.taps[g].frame_reset.next = self.frame_reset.val();
             self.taps[g].sel.next = self.sel.val();
             self.taps[g].sel_in.next = self.sel_in.val();
             self.banks[g].clock.next = self.clock.val();
             self.banks[g].write_enable.next = self.taps[g].wen.val();
-            self.banks[g].write_address.next = self.taps[g].wbase.val() + self.kcol.val();
+            self.banks[g].write_address.next = self.taps[g].wbase.val() + self.wkcol.val();
             self.banks[g].write_data.next = self.data_in.val();
             self.banks[g].read_address.next = self.taps[g].rbase.val() + self.kcol.val();
             // Reading the row being written: take the input word, not the RAM's old one.

@@ -23,6 +23,7 @@ use super::lut_rom::WORD;
 use super::plan::{weight_parity, VPlan};
 use super::resize::{Mul16, Resize};
 use super::row_ram::RowRam;
+use super::vfir::k16w;
 use crate::error::Result;
 use crate::reference::Model;
 use rust_hdl::prelude::*;
@@ -64,6 +65,7 @@ pub struct VLinTap {
     pub step: Signal<In, Bit>,
     pub we: Signal<In, Bit>,
     pub kcol: Signal<In, Bits<16>>,
+    pub wkcol: Signal<In, Bits<16>>,
     pub vrow: Signal<In, Bits<5>>,
     pub row_done: Signal<In, Bit>,
     pub advance: Signal<In, Bit>,
@@ -71,6 +73,7 @@ pub struct VLinTap {
     pub nlens: Signal<In, Bits<12>>,
     pub phase: Signal<In, Bits<5>>,
     pub frame_start: Signal<In, Bit>,
+    pub rinit: Signal<In, Bit>,
     pub frame_reset: Signal<In, Bit>,
     pub sel: Signal<In, Bits<4>>,
     pub sel_in: Signal<In, Bits<4>>,
@@ -85,6 +88,22 @@ pub struct VLinTap {
     rhb0: DFF<Bits<16>>,
     rpar1: DFF<Bit>,
     rhb1: DFF<Bits<16>>,
+    /// The next read frame's first read slots (see `vfir::VTap`).
+    fhb: DFF<Bits<16>>,
+    bq0: DFF<Bits<16>>,
+    bt0: DFF<Bits<16>>,
+    np0: DFF<Bit>,
+    s10: DFF<Bits<16>>,
+    d10: DFF<Bits<16>>,
+    ge0: DFF<Bit>,
+    nb0: Signal<Local, Bits<16>>,
+    bq1: DFF<Bits<16>>,
+    bt1: DFF<Bits<16>>,
+    np1: DFF<Bit>,
+    s11: DFF<Bits<16>>,
+    d11: DFF<Bits<16>>,
+    ge1: DFF<Bit>,
+    nb1: Signal<Local, Bits<16>>,
     ev0: Signal<Local, Bit>,
     ev1: Signal<Local, Bit>,
     rb_e: Signal<Local, Bits<16>>,
@@ -135,12 +154,19 @@ pub struct VLinTap {
     c_lo0: Vec<Constant<Bits<12>>>,
     c_hi0: Vec<Constant<Bits<12>>>,
     c_par0: Vec<Constant<Bit>>,
-    c_hb0: Vec<Constant<Bits<16>>>,
+    c_hbe0: Vec<Constant<Bits<16>>>,
+    c_hbo0: Vec<Constant<Bits<16>>>,
+    c_the0: Vec<Constant<Bits<16>>>,
+    c_tho0: Vec<Constant<Bits<16>>>,
     c_ph1: Vec<Constant<Bits<5>>>,
     c_lo1: Vec<Constant<Bits<12>>>,
     c_hi1: Vec<Constant<Bits<12>>>,
     c_par1: Vec<Constant<Bit>>,
-    c_hb1: Vec<Constant<Bits<16>>>,
+    c_hbe1: Vec<Constant<Bits<16>>>,
+    c_hbo1: Vec<Constant<Bits<16>>>,
+    c_the1: Vec<Constant<Bits<16>>>,
+    c_tho1: Vec<Constant<Bits<16>>>,
+    c_hw: Constant<Bits<16>>,
     _nshift: usize,
 }
 
@@ -157,11 +183,19 @@ impl VLinTap {
         let k16 = |v: usize| Constant::new(Bits::<16>::from(v as u64));
         let tp = |q: usize, b: usize| &plan.taps[q][g + b * m];
         let s0 = |q: usize, b: usize| plan.slot0(q, g + b * m);
+        // Half-bank offset of slot `fb + s0` from the frame base `fb`'s half
+        // row: one more row when `s0` is odd and `fb` is an odd slot.
+        let hw = half * w;
+        let hb = |q: usize, b: usize, odd_fb: bool| {
+            let s = s0(q, b);
+            (s / 2 + usize::from(odd_fb && s % 2 == 1)) % half * w
+        };
         VLinTap {
             clock: Default::default(),
             step: Default::default(),
             we: Default::default(),
             kcol: Default::default(),
+            wkcol: Default::default(),
             vrow: Default::default(),
             row_done: Default::default(),
             advance: Default::default(),
@@ -169,6 +203,7 @@ impl VLinTap {
             nlens: Default::default(),
             phase: Default::default(),
             frame_start: Default::default(),
+            rinit: Default::default(),
             frame_reset: Default::default(),
             sel: Default::default(),
             sel_in: Default::default(),
@@ -181,6 +216,21 @@ impl VLinTap {
             rhb0: Default::default(),
             rpar1: Default::default(),
             rhb1: Default::default(),
+            fhb: Default::default(),
+            bq0: Default::default(),
+            bt0: Default::default(),
+            np0: Default::default(),
+            s10: Default::default(),
+            d10: Default::default(),
+            ge0: Default::default(),
+            nb0: Default::default(),
+            bq1: Default::default(),
+            bt1: Default::default(),
+            np1: Default::default(),
+            s11: Default::default(),
+            d11: Default::default(),
+            ge1: Default::default(),
+            nb1: Default::default(),
             ev0: Default::default(),
             ev1: Default::default(),
             rb_e: Default::default(),
@@ -235,12 +285,19 @@ impl VLinTap {
             c_lo0: (0..n).map(|q| k12(tp(q, 0).lo)).collect(),
             c_hi0: (0..n).map(|q| k12(tp(q, 0).hi)).collect(),
             c_par0: (0..n).map(|q| Constant::new(s0(q, 0) % 2 == 1)).collect(),
-            c_hb0: (0..n).map(|q| k16(s0(q, 0) / 2 * w)).collect(),
+            c_hbe0: (0..n).map(|q| k16w(hb(q, 0, false))).collect(),
+            c_hbo0: (0..n).map(|q| k16w(hb(q, 0, true))).collect(),
+            c_the0: (0..n).map(|q| k16w(hw - hb(q, 0, false) - 1)).collect(),
+            c_tho0: (0..n).map(|q| k16w(hw - hb(q, 0, true) - 1)).collect(),
             c_ph1: (0..n).map(|q| k5(tp(q, 1).phase)).collect(),
             c_lo1: (0..n).map(|q| k12(tp(q, 1).lo)).collect(),
             c_hi1: (0..n).map(|q| k12(tp(q, 1).hi)).collect(),
             c_par1: (0..n).map(|q| Constant::new(s0(q, 1) % 2 == 1)).collect(),
-            c_hb1: (0..n).map(|q| k16(s0(q, 1) / 2 * w)).collect(),
+            c_hbe1: (0..n).map(|q| k16w(hb(q, 1, false))).collect(),
+            c_hbo1: (0..n).map(|q| k16w(hb(q, 1, true))).collect(),
+            c_the1: (0..n).map(|q| k16w(hw - hb(q, 1, false) - 1)).collect(),
+            c_tho1: (0..n).map(|q| k16w(hw - hb(q, 1, true) - 1)).collect(),
+            c_hw: k16w(hw),
             _nshift: n,
         }
     }
@@ -250,8 +307,8 @@ impl Logic for VLinTap {
     #[hdl_gen]
     fn update(&mut self) {
         dff_setup!(
-            self, clock, wpar, whb, rpar0, rhb0, rpar1, rhb1, wreg, byp_e, byp_o, dpar0, dpar1,
-            drho0, drho1, rsum
+            self, clock, wpar, whb, rpar0, rhb0, rpar1, rhb1, fhb, bq0, bt0, np0, s10, d10, ge0,
+            bq1, bt1, np1, s11, d11, ge1, wreg, byp_e, byp_o, dpar0, dpar1, drho0, drho1, rsum
         );
         self.bank_e.clock.next = self.clock.val();
         self.bank_o.clock.next = self.clock.val();
@@ -318,13 +375,50 @@ impl Logic for VLinTap {
                 self.rpar1.d.next = true;
             }
         }
+        // The next read frame's first read slots: frame base (the write slot
+        // at its start) plus each sub-tap's slot0, in halves, mod the half size.
+        if self.frame_start.val() {
+            self.fhb.d.next = self.whb.q.val();
+        }
         for q in 0..self._nshift {
             if self.frame_start.val() & (self.sel_in.val() == self.c_sidx[q].val()) {
-                self.rpar0.d.next = self.c_par0[q].val();
-                self.rhb0.d.next = self.c_hb0[q].val();
-                self.rpar1.d.next = self.c_par1[q].val();
-                self.rhb1.d.next = self.c_hb1[q].val();
+                self.np0.d.next = self.wpar.q.val() ^ self.c_par0[q].val();
+                self.np1.d.next = self.wpar.q.val() ^ self.c_par1[q].val();
+                if self.wpar.q.val() & self.c_par0[q].val() {
+                    self.bq0.d.next = self.c_hbo0[q].val();
+                    self.bt0.d.next = self.c_tho0[q].val();
+                } else {
+                    self.bq0.d.next = self.c_hbe0[q].val();
+                    self.bt0.d.next = self.c_the0[q].val();
+                }
+                if self.wpar.q.val() & self.c_par1[q].val() {
+                    self.bq1.d.next = self.c_hbo1[q].val();
+                    self.bt1.d.next = self.c_tho1[q].val();
+                } else {
+                    self.bq1.d.next = self.c_hbe1[q].val();
+                    self.bt1.d.next = self.c_the1[q].val();
+                }
             }
+        }
+        self.s10.d.next = self.fhb.q.val() + self.bq0.q.val();
+        self.d10.d.next = self.s10.q.val() - self.c_hw.val();
+        self.ge0.d.next = self.fhb.q.val() > self.bt0.q.val();
+        self.s11.d.next = self.fhb.q.val() + self.bq1.q.val();
+        self.d11.d.next = self.s11.q.val() - self.c_hw.val();
+        self.ge1.d.next = self.fhb.q.val() > self.bt1.q.val();
+        self.nb0.next = self.s10.q.val();
+        if self.ge0.q.val() {
+            self.nb0.next = self.d10.q.val();
+        }
+        self.nb1.next = self.s11.q.val();
+        if self.ge1.q.val() {
+            self.nb1.next = self.d11.q.val();
+        }
+        if self.rinit.val() {
+            self.rpar0.d.next = self.np0.q.val();
+            self.rhb0.d.next = self.nb0.val();
+            self.rpar1.d.next = self.np1.q.val();
+            self.rhb1.d.next = self.nb1.val();
         }
         // Each half is read for the sub-tap whose slot it holds.
         self.rb_e.next = self.rhb1.q.val();
@@ -336,8 +430,8 @@ impl Logic for VLinTap {
         }
         self.bank_e.write_enable.next = self.wen.val() & !self.wpar.q.val();
         self.bank_o.write_enable.next = self.wen.val() & self.wpar.q.val();
-        self.bank_e.write_address.next = self.whb.q.val() + self.kcol.val();
-        self.bank_o.write_address.next = self.whb.q.val() + self.kcol.val();
+        self.bank_e.write_address.next = self.whb.q.val() + self.wkcol.val();
+        self.bank_o.write_address.next = self.whb.q.val() + self.wkcol.val();
         self.bank_e.write_data.next = self.data_in.val();
         self.bank_o.write_data.next = self.data_in.val();
         self.bank_e.read_address.next = self.rb_e.val() + self.kcol.val();
@@ -415,6 +509,7 @@ pub struct VLinChan {
     pub step: Signal<In, Bit>,
     pub we: Signal<In, Bit>,
     pub kcol: Signal<In, Bits<16>>,
+    pub wkcol: Signal<In, Bits<16>>,
     pub vrow: Signal<In, Bits<5>>,
     pub row_done: Signal<In, Bit>,
     pub advance: Signal<In, Bit>,
@@ -422,6 +517,7 @@ pub struct VLinChan {
     pub nlens: Signal<In, Bits<12>>,
     pub phase: Signal<In, Bits<5>>,
     pub frame_start: Signal<In, Bit>,
+    pub rinit: Signal<In, Bit>,
     pub frame_reset: Signal<In, Bit>,
     pub sel: Signal<In, Bits<4>>,
     pub sel_in: Signal<In, Bits<4>>,
@@ -451,6 +547,7 @@ impl VLinChan {
             step: Default::default(),
             we: Default::default(),
             kcol: Default::default(),
+            wkcol: Default::default(),
             vrow: Default::default(),
             row_done: Default::default(),
             advance: Default::default(),
@@ -458,6 +555,7 @@ impl VLinChan {
             nlens: Default::default(),
             phase: Default::default(),
             frame_start: Default::default(),
+            rinit: Default::default(),
             frame_reset: Default::default(),
             sel: Default::default(),
             sel_in: Default::default(),
@@ -490,6 +588,7 @@ impl Logic for VLinChan {
             self.taps[g].step.next = self.step.val();
             self.taps[g].we.next = self.we.val();
             self.taps[g].kcol.next = self.kcol.val();
+            self.taps[g].wkcol.next = self.wkcol.val();
             self.taps[g].vrow.next = self.vrow.val();
             self.taps[g].row_done.next = self.row_done.val();
             self.taps[g].advance.next = self.advance.val();
@@ -497,6 +596,7 @@ impl Logic for VLinChan {
             self.taps[g].nlens.next = self.nlens.val();
             self.taps[g].phase.next = self.phase.val();
             self.taps[g].frame_start.next = self.frame_start.val();
+            self.taps[g].rinit.next = self.rinit.val();
             self.taps[g].frame_reset.next = self.frame_reset.val();
             self.taps[g].sel.next = self.sel.val();
             self.taps[g].sel_in.next = self.sel_in.val();
