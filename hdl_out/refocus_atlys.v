@@ -208,22 +208,22 @@ module refocus_atlys__clocking(clk100,reset_n,pclk,pclk2x,ioclk,strobe,locked,rs
         .serdesstrobe(bufpll__serdesstrobe),
         .lock(bufpll__lock)
     );
-    refocus_atlys__byp sync1_x1(
+    refocus_atlys__ge sync1_x1(
         .d(sync1_x1__d),
         .q(sync1_x1__q),
         .clock(sync1_x1__clock)
     );
-    refocus_atlys__byp sync2_x1(
+    refocus_atlys__ge sync2_x1(
         .d(sync2_x1__d),
         .q(sync2_x1__q),
         .clock(sync2_x1__clock)
     );
-    refocus_atlys__byp sync1_x2(
+    refocus_atlys__ge sync1_x2(
         .d(sync1_x2__d),
         .q(sync1_x2__q),
         .clock(sync1_x2__clock)
     );
-    refocus_atlys__byp sync2_x2(
+    refocus_atlys__ge sync2_x2(
         .d(sync2_x2__d),
         .q(sync2_x2__q),
         .clock(sync2_x2__clock)
@@ -329,7 +329,7 @@ module refocus_atlys__pll(clkin,rst,clkout0,clkout1,clkout2,locked);
         .CLKOUT3(), .CLKOUT4(), .CLKOUT5(), .LOCKED(locked));
 endmodule // refocus_atlys__pll
 
-module refocus_atlys__byp(d,q,clock);
+module refocus_atlys__ge(d,q,clock);
 
     // Module arguments
     input wire  d;
@@ -345,7 +345,7 @@ module refocus_atlys__byp(d,q,clock);
        q <= d;
     end
 
-endmodule // refocus_atlys__byp
+endmodule // refocus_atlys__ge
 
 module refocus_atlys__phy(pclk,pclk2x,ioclk,strobe,rst,tmds0,tmds1,tmds2,clk_p,clk_n,d0_p,d0_n,d1_p,d1_n,d2_p,d2_n);
 
@@ -540,12 +540,12 @@ module refocus_atlys__lane0(pclk,pclk2x,ioclk,strobe,rst,word,out_p,out_n,half);
         .q(word_r__q),
         .clock(word_r__clock)
     );
-    refocus_atlys__byp tog(
+    refocus_atlys__ge tog(
         .d(tog__d),
         .q(tog__q),
         .clock(tog__clock)
     );
-    refocus_atlys__byp tog2(
+    refocus_atlys__ge tog2(
         .d(tog2__d),
         .q(tog2__q),
         .clock(tog2__clock)
@@ -835,27 +835,27 @@ module refocus_atlys__video(clock,reset,sw,tmds0,tmds1,tmds2,sync_error,shift_in
         .q(sel__q),
         .clock(sel__clock)
     );
-    refocus_atlys__byp win_d(
+    refocus_atlys__ge win_d(
         .d(win_d__d),
         .q(win_d__q),
         .clock(win_d__clock)
     );
-    refocus_atlys__byp sof_d(
+    refocus_atlys__ge sof_d(
         .d(sof_d__d),
         .q(sof_d__q),
         .clock(sof_d__clock)
     );
-    refocus_atlys__byp err(
+    refocus_atlys__ge err(
         .d(err__d),
         .q(err__q),
         .clock(err__clock)
     );
-    refocus_atlys__byp armed_src(
+    refocus_atlys__ge armed_src(
         .d(armed_src__d),
         .q(armed_src__q),
         .clock(armed_src__clock)
     );
-    refocus_atlys__byp armed(
+    refocus_atlys__ge armed(
         .d(armed__d),
         .q(armed__q),
         .clock(armed__clock)
@@ -984,6 +984,7 @@ module refocus_atlys__core(clock,reset,in_valid,in_sof,in_data,shift_sel,out_val
     wire  vctl__step;
     wire  vctl__we;
     wire  [15:0] vctl__kcol;
+    wire  [15:0] vctl__wkcol;
     wire  [4:0] vctl__vrow;
     wire  vctl__row_done;
     wire  vctl__advance;
@@ -991,6 +992,7 @@ module refocus_atlys__core(clock,reset,in_valid,in_sof,in_data,shift_sel,out_val
     wire  [11:0] vctl__nlens;
     wire  [4:0] vctl__phase;
     wire  vctl__frame_start;
+    wire  vctl__rinit;
     wire  vctl__frame_reset;
     wire  [3:0] vctl__sel;
     wire  vctl__out_valid;
@@ -1005,12 +1007,14 @@ module refocus_atlys__core(clock,reset,in_valid,in_sof,in_data,shift_sel,out_val
     reg  chan__0__v_step;
     reg  chan__0__v_we;
     reg  [15:0] chan__0__v_kcol;
+    reg  [15:0] chan__0__v_wkcol;
     reg  [4:0] chan__0__v_vrow;
     reg  chan__0__v_row_done;
     reg  chan__0__v_advance;
     reg  [4:0] chan__0__v_nphase;
     reg  [11:0] chan__0__v_nlens;
     reg  chan__0__v_frame_start;
+    reg  chan__0__v_rinit;
     reg  chan__0__v_frame_reset;
     reg  [3:0] chan__0__v_sel;
     reg  [23:0] chan__0__cat_in;
@@ -1025,12 +1029,14 @@ module refocus_atlys__core(clock,reset,in_valid,in_sof,in_data,shift_sel,out_val
     reg  chan__1__v_step;
     reg  chan__1__v_we;
     reg  [15:0] chan__1__v_kcol;
+    reg  [15:0] chan__1__v_wkcol;
     reg  [4:0] chan__1__v_vrow;
     reg  chan__1__v_row_done;
     reg  chan__1__v_advance;
     reg  [4:0] chan__1__v_nphase;
     reg  [11:0] chan__1__v_nlens;
     reg  chan__1__v_frame_start;
+    reg  chan__1__v_rinit;
     reg  chan__1__v_frame_reset;
     reg  [3:0] chan__1__v_sel;
     reg  [23:0] chan__1__cat_in;
@@ -1045,12 +1051,14 @@ module refocus_atlys__core(clock,reset,in_valid,in_sof,in_data,shift_sel,out_val
     reg  chan__2__v_step;
     reg  chan__2__v_we;
     reg  [15:0] chan__2__v_kcol;
+    reg  [15:0] chan__2__v_wkcol;
     reg  [4:0] chan__2__v_vrow;
     reg  chan__2__v_row_done;
     reg  chan__2__v_advance;
     reg  [4:0] chan__2__v_nphase;
     reg  [11:0] chan__2__v_nlens;
     reg  chan__2__v_frame_start;
+    reg  chan__2__v_rinit;
     reg  chan__2__v_frame_reset;
     reg  [3:0] chan__2__v_sel;
     reg  [23:0] chan__2__cat_in;
@@ -1060,12 +1068,12 @@ module refocus_atlys__core(clock,reset,in_valid,in_sof,in_data,shift_sel,out_val
     reg  [23:0] cat;
 
     // Sub module instances
-    refocus_atlys__byp iv(
+    refocus_atlys__ge iv(
         .d(iv__d),
         .q(iv__q),
         .clock(iv__clock)
     );
-    refocus_atlys__byp isof(
+    refocus_atlys__ge isof(
         .d(isof__d),
         .q(isof__q),
         .clock(isof__clock)
@@ -1106,6 +1114,7 @@ module refocus_atlys__core(clock,reset,in_valid,in_sof,in_data,shift_sel,out_val
         .step(vctl__step),
         .we(vctl__we),
         .kcol(vctl__kcol),
+        .wkcol(vctl__wkcol),
         .vrow(vctl__vrow),
         .row_done(vctl__row_done),
         .advance(vctl__advance),
@@ -1113,6 +1122,7 @@ module refocus_atlys__core(clock,reset,in_valid,in_sof,in_data,shift_sel,out_val
         .nlens(vctl__nlens),
         .phase(vctl__phase),
         .frame_start(vctl__frame_start),
+        .rinit(vctl__rinit),
         .frame_reset(vctl__frame_reset),
         .sel(vctl__sel),
         .out_valid(vctl__out_valid),
@@ -1129,12 +1139,14 @@ module refocus_atlys__core(clock,reset,in_valid,in_sof,in_data,shift_sel,out_val
         .v_step(chan__0__v_step),
         .v_we(chan__0__v_we),
         .v_kcol(chan__0__v_kcol),
+        .v_wkcol(chan__0__v_wkcol),
         .v_vrow(chan__0__v_vrow),
         .v_row_done(chan__0__v_row_done),
         .v_advance(chan__0__v_advance),
         .v_nphase(chan__0__v_nphase),
         .v_nlens(chan__0__v_nlens),
         .v_frame_start(chan__0__v_frame_start),
+        .v_rinit(chan__0__v_rinit),
         .v_frame_reset(chan__0__v_frame_reset),
         .v_sel(chan__0__v_sel),
         .cat_in(chan__0__cat_in),
@@ -1151,12 +1163,14 @@ module refocus_atlys__core(clock,reset,in_valid,in_sof,in_data,shift_sel,out_val
         .v_step(chan__1__v_step),
         .v_we(chan__1__v_we),
         .v_kcol(chan__1__v_kcol),
+        .v_wkcol(chan__1__v_wkcol),
         .v_vrow(chan__1__v_vrow),
         .v_row_done(chan__1__v_row_done),
         .v_advance(chan__1__v_advance),
         .v_nphase(chan__1__v_nphase),
         .v_nlens(chan__1__v_nlens),
         .v_frame_start(chan__1__v_frame_start),
+        .v_rinit(chan__1__v_rinit),
         .v_frame_reset(chan__1__v_frame_reset),
         .v_sel(chan__1__v_sel),
         .cat_in(chan__1__cat_in),
@@ -1173,12 +1187,14 @@ module refocus_atlys__core(clock,reset,in_valid,in_sof,in_data,shift_sel,out_val
         .v_step(chan__2__v_step),
         .v_we(chan__2__v_we),
         .v_kcol(chan__2__v_kcol),
+        .v_wkcol(chan__2__v_wkcol),
         .v_vrow(chan__2__v_vrow),
         .v_row_done(chan__2__v_row_done),
         .v_advance(chan__2__v_advance),
         .v_nphase(chan__2__v_nphase),
         .v_nlens(chan__2__v_nlens),
         .v_frame_start(chan__2__v_frame_start),
+        .v_rinit(chan__2__v_rinit),
         .v_frame_reset(chan__2__v_frame_reset),
         .v_sel(chan__2__v_sel),
         .cat_in(chan__2__cat_in),
@@ -1218,12 +1234,14 @@ module refocus_atlys__core(clock,reset,in_valid,in_sof,in_data,shift_sel,out_val
         chan__0__v_step = vctl__step;
         chan__0__v_we = vctl__we;
         chan__0__v_kcol = vctl__kcol;
+        chan__0__v_wkcol = vctl__wkcol;
         chan__0__v_vrow = vctl__vrow;
         chan__0__v_row_done = vctl__row_done;
         chan__0__v_advance = vctl__advance;
         chan__0__v_nphase = vctl__nphase;
         chan__0__v_nlens = vctl__nlens;
         chan__0__v_frame_start = vctl__frame_start;
+        chan__0__v_rinit = vctl__rinit;
         chan__0__v_frame_reset = vctl__frame_reset;
         chan__0__v_sel = vctl__sel;
         if (c_last__0) begin
@@ -1239,12 +1257,14 @@ module refocus_atlys__core(clock,reset,in_valid,in_sof,in_data,shift_sel,out_val
         chan__1__v_step = vctl__step;
         chan__1__v_we = vctl__we;
         chan__1__v_kcol = vctl__kcol;
+        chan__1__v_wkcol = vctl__wkcol;
         chan__1__v_vrow = vctl__vrow;
         chan__1__v_row_done = vctl__row_done;
         chan__1__v_advance = vctl__advance;
         chan__1__v_nphase = vctl__nphase;
         chan__1__v_nlens = vctl__nlens;
         chan__1__v_frame_start = vctl__frame_start;
+        chan__1__v_rinit = vctl__rinit;
         chan__1__v_frame_reset = vctl__frame_reset;
         chan__1__v_sel = vctl__sel;
         if (c_last__1) begin
@@ -1260,12 +1280,14 @@ module refocus_atlys__core(clock,reset,in_valid,in_sof,in_data,shift_sel,out_val
         chan__2__v_step = vctl__step;
         chan__2__v_we = vctl__we;
         chan__2__v_kcol = vctl__kcol;
+        chan__2__v_wkcol = vctl__wkcol;
         chan__2__v_vrow = vctl__vrow;
         chan__2__v_row_done = vctl__row_done;
         chan__2__v_advance = vctl__advance;
         chan__2__v_nphase = vctl__nphase;
         chan__2__v_nlens = vctl__nlens;
         chan__2__v_frame_start = vctl__frame_start;
+        chan__2__v_rinit = vctl__rinit;
         chan__2__v_frame_reset = vctl__frame_reset;
         chan__2__v_sel = vctl__sel;
         if (c_last__2) begin
@@ -1282,7 +1304,7 @@ module refocus_atlys__core(clock,reset,in_valid,in_sof,in_data,shift_sel,out_val
 
 endmodule // refocus_atlys__core
 
-module refocus_atlys__chan(clock,data_in,h_step,h_first,h_sel,h_u,h_s,v_step,v_we,v_kcol,v_vrow,v_row_done,v_advance,v_nphase,v_nlens,v_frame_start,v_frame_reset,v_sel,cat_in,cat_out);
+module refocus_atlys__chan(clock,data_in,h_step,h_first,h_sel,h_u,h_s,v_step,v_we,v_kcol,v_wkcol,v_vrow,v_row_done,v_advance,v_nphase,v_nlens,v_frame_start,v_rinit,v_frame_reset,v_sel,cat_in,cat_out);
 
     // Module arguments
     input wire  clock;
@@ -1295,12 +1317,14 @@ module refocus_atlys__chan(clock,data_in,h_step,h_first,h_sel,h_u,h_s,v_step,v_w
     input wire  v_step;
     input wire  v_we;
     input wire  [15:0] v_kcol;
+    input wire  [15:0] v_wkcol;
     input wire  [4:0] v_vrow;
     input wire  v_row_done;
     input wire  v_advance;
     input wire  [4:0] v_nphase;
     input wire  [11:0] v_nlens;
     input wire  v_frame_start;
+    input wire  v_rinit;
     input wire  v_frame_reset;
     input wire  [3:0] v_sel;
     input wire  [23:0] cat_in;
@@ -1323,12 +1347,14 @@ module refocus_atlys__chan(clock,data_in,h_step,h_first,h_sel,h_u,h_s,v_step,v_w
     reg  v__step;
     reg  v__we;
     reg  [15:0] v__kcol;
+    reg  [15:0] v__wkcol;
     reg  [4:0] v__vrow;
     reg  v__row_done;
     reg  v__advance;
     reg  [4:0] v__nphase;
     reg  [11:0] v__nlens;
     reg  v__frame_start;
+    reg  v__rinit;
     reg  v__frame_reset;
     reg  [3:0] v__sel;
     reg  [3:0] v__sel_in;
@@ -1351,12 +1377,14 @@ module refocus_atlys__chan(clock,data_in,h_step,h_first,h_sel,h_u,h_s,v_step,v_w
         .step(v__step),
         .we(v__we),
         .kcol(v__kcol),
+        .wkcol(v__wkcol),
         .vrow(v__vrow),
         .row_done(v__row_done),
         .advance(v__advance),
         .nphase(v__nphase),
         .nlens(v__nlens),
         .frame_start(v__frame_start),
+        .rinit(v__rinit),
         .frame_reset(v__frame_reset),
         .sel(v__sel),
         .sel_in(v__sel_in),
@@ -1377,12 +1405,14 @@ module refocus_atlys__chan(clock,data_in,h_step,h_first,h_sel,h_u,h_s,v_step,v_w
         v__step = v_step;
         v__we = v_we;
         v__kcol = v_kcol;
+        v__wkcol = v_wkcol;
         v__vrow = v_vrow;
         v__row_done = v_row_done;
         v__advance = v_advance;
         v__nphase = v_nphase;
         v__nlens = v_nlens;
         v__frame_start = v_frame_start;
+        v__rinit = v_rinit;
         v__frame_reset = v_frame_reset;
         v__sel = v_sel;
         v__sel_in = h_sel;
@@ -4115,19 +4145,21 @@ module refocus_atlys__tree(clock,x__0,x__1,x__2,x__3,x__4,x__5,x__6,x__7,x__8,x_
 
 endmodule // refocus_atlys__tree
 
-module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,frame_start,frame_reset,sel,sel_in,data_in,data_out);
+module refocus_atlys__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nlens,frame_start,rinit,frame_reset,sel,sel_in,data_in,data_out);
 
     // Module arguments
     input wire  clock;
     input wire  step;
     input wire  we;
     input wire  [15:0] kcol;
+    input wire  [15:0] wkcol;
     input wire  [4:0] vrow;
     input wire  row_done;
     input wire  advance;
     input wire  [4:0] nphase;
     input wire  [11:0] nlens;
     input wire  frame_start;
+    input wire  rinit;
     input wire  frame_reset;
     input wire  [3:0] sel;
     input wire  [3:0] sel_in;
@@ -4151,6 +4183,7 @@ module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fr
     reg  [4:0] taps__0__nphase;
     reg  [11:0] taps__0__nlens;
     reg  taps__0__frame_start;
+    reg  taps__0__rinit;
     reg  taps__0__frame_reset;
     reg  [3:0] taps__0__sel;
     reg  [3:0] taps__0__sel_in;
@@ -4166,6 +4199,7 @@ module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fr
     reg  [4:0] taps__1__nphase;
     reg  [11:0] taps__1__nlens;
     reg  taps__1__frame_start;
+    reg  taps__1__rinit;
     reg  taps__1__frame_reset;
     reg  [3:0] taps__1__sel;
     reg  [3:0] taps__1__sel_in;
@@ -4181,6 +4215,7 @@ module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fr
     reg  [4:0] taps__2__nphase;
     reg  [11:0] taps__2__nlens;
     reg  taps__2__frame_start;
+    reg  taps__2__rinit;
     reg  taps__2__frame_reset;
     reg  [3:0] taps__2__sel;
     reg  [3:0] taps__2__sel_in;
@@ -4196,6 +4231,7 @@ module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fr
     reg  [4:0] taps__3__nphase;
     reg  [11:0] taps__3__nlens;
     reg  taps__3__frame_start;
+    reg  taps__3__rinit;
     reg  taps__3__frame_reset;
     reg  [3:0] taps__3__sel;
     reg  [3:0] taps__3__sel_in;
@@ -4211,6 +4247,7 @@ module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fr
     reg  [4:0] taps__4__nphase;
     reg  [11:0] taps__4__nlens;
     reg  taps__4__frame_start;
+    reg  taps__4__rinit;
     reg  taps__4__frame_reset;
     reg  [3:0] taps__4__sel;
     reg  [3:0] taps__4__sel_in;
@@ -4226,6 +4263,7 @@ module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fr
     reg  [4:0] taps__5__nphase;
     reg  [11:0] taps__5__nlens;
     reg  taps__5__frame_start;
+    reg  taps__5__rinit;
     reg  taps__5__frame_reset;
     reg  [3:0] taps__5__sel;
     reg  [3:0] taps__5__sel_in;
@@ -4397,6 +4435,7 @@ module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fr
         .nphase(taps__0__nphase),
         .nlens(taps__0__nlens),
         .frame_start(taps__0__frame_start),
+        .rinit(taps__0__rinit),
         .frame_reset(taps__0__frame_reset),
         .sel(taps__0__sel),
         .sel_in(taps__0__sel_in),
@@ -4414,6 +4453,7 @@ module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fr
         .nphase(taps__1__nphase),
         .nlens(taps__1__nlens),
         .frame_start(taps__1__frame_start),
+        .rinit(taps__1__rinit),
         .frame_reset(taps__1__frame_reset),
         .sel(taps__1__sel),
         .sel_in(taps__1__sel_in),
@@ -4431,6 +4471,7 @@ module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fr
         .nphase(taps__2__nphase),
         .nlens(taps__2__nlens),
         .frame_start(taps__2__frame_start),
+        .rinit(taps__2__rinit),
         .frame_reset(taps__2__frame_reset),
         .sel(taps__2__sel),
         .sel_in(taps__2__sel_in),
@@ -4448,6 +4489,7 @@ module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fr
         .nphase(taps__3__nphase),
         .nlens(taps__3__nlens),
         .frame_start(taps__3__frame_start),
+        .rinit(taps__3__rinit),
         .frame_reset(taps__3__frame_reset),
         .sel(taps__3__sel),
         .sel_in(taps__3__sel_in),
@@ -4465,6 +4507,7 @@ module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fr
         .nphase(taps__4__nphase),
         .nlens(taps__4__nlens),
         .frame_start(taps__4__frame_start),
+        .rinit(taps__4__rinit),
         .frame_reset(taps__4__frame_reset),
         .sel(taps__4__sel),
         .sel_in(taps__4__sel_in),
@@ -4482,6 +4525,7 @@ module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fr
         .nphase(taps__5__nphase),
         .nlens(taps__5__nlens),
         .frame_start(taps__5__frame_start),
+        .rinit(taps__5__rinit),
         .frame_reset(taps__5__frame_reset),
         .sel(taps__5__sel),
         .sel_in(taps__5__sel_in),
@@ -4566,32 +4610,32 @@ module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fr
         .q(wreg__q),
         .clock(wreg__clock)
     );
-    refocus_atlys__byp byp__0(
+    refocus_atlys__ge byp__0(
         .d(byp__0__d),
         .q(byp__0__q),
         .clock(byp__0__clock)
     );
-    refocus_atlys__byp byp__1(
+    refocus_atlys__ge byp__1(
         .d(byp__1__d),
         .q(byp__1__q),
         .clock(byp__1__clock)
     );
-    refocus_atlys__byp byp__2(
+    refocus_atlys__ge byp__2(
         .d(byp__2__d),
         .q(byp__2__q),
         .clock(byp__2__clock)
     );
-    refocus_atlys__byp byp__3(
+    refocus_atlys__ge byp__3(
         .d(byp__3__d),
         .q(byp__3__q),
         .clock(byp__3__clock)
     );
-    refocus_atlys__byp byp__4(
+    refocus_atlys__ge byp__4(
         .d(byp__4__d),
         .q(byp__4__q),
         .clock(byp__4__clock)
     );
-    refocus_atlys__byp byp__5(
+    refocus_atlys__ge byp__5(
         .d(byp__5__d),
         .q(byp__5__q),
         .clock(byp__5__clock)
@@ -4731,12 +4775,13 @@ module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fr
         taps__0__nphase = nphase;
         taps__0__nlens = nlens;
         taps__0__frame_start = frame_start;
+        taps__0__rinit = rinit;
         taps__0__frame_reset = frame_reset;
         taps__0__sel = sel;
         taps__0__sel_in = sel_in;
         banks__0__clock = clock;
         banks__0__write_enable = taps__0__wen;
-        banks__0__write_address = taps__0__wbase + kcol;
+        banks__0__write_address = taps__0__wbase + wkcol;
         banks__0__write_data = data_in;
         banks__0__read_address = taps__0__rbase + kcol;
         byp__0__clock = clock;
@@ -4755,12 +4800,13 @@ module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fr
         taps__1__nphase = nphase;
         taps__1__nlens = nlens;
         taps__1__frame_start = frame_start;
+        taps__1__rinit = rinit;
         taps__1__frame_reset = frame_reset;
         taps__1__sel = sel;
         taps__1__sel_in = sel_in;
         banks__1__clock = clock;
         banks__1__write_enable = taps__1__wen;
-        banks__1__write_address = taps__1__wbase + kcol;
+        banks__1__write_address = taps__1__wbase + wkcol;
         banks__1__write_data = data_in;
         banks__1__read_address = taps__1__rbase + kcol;
         byp__1__clock = clock;
@@ -4779,12 +4825,13 @@ module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fr
         taps__2__nphase = nphase;
         taps__2__nlens = nlens;
         taps__2__frame_start = frame_start;
+        taps__2__rinit = rinit;
         taps__2__frame_reset = frame_reset;
         taps__2__sel = sel;
         taps__2__sel_in = sel_in;
         banks__2__clock = clock;
         banks__2__write_enable = taps__2__wen;
-        banks__2__write_address = taps__2__wbase + kcol;
+        banks__2__write_address = taps__2__wbase + wkcol;
         banks__2__write_data = data_in;
         banks__2__read_address = taps__2__rbase + kcol;
         byp__2__clock = clock;
@@ -4803,12 +4850,13 @@ module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fr
         taps__3__nphase = nphase;
         taps__3__nlens = nlens;
         taps__3__frame_start = frame_start;
+        taps__3__rinit = rinit;
         taps__3__frame_reset = frame_reset;
         taps__3__sel = sel;
         taps__3__sel_in = sel_in;
         banks__3__clock = clock;
         banks__3__write_enable = taps__3__wen;
-        banks__3__write_address = taps__3__wbase + kcol;
+        banks__3__write_address = taps__3__wbase + wkcol;
         banks__3__write_data = data_in;
         banks__3__read_address = taps__3__rbase + kcol;
         byp__3__clock = clock;
@@ -4827,12 +4875,13 @@ module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fr
         taps__4__nphase = nphase;
         taps__4__nlens = nlens;
         taps__4__frame_start = frame_start;
+        taps__4__rinit = rinit;
         taps__4__frame_reset = frame_reset;
         taps__4__sel = sel;
         taps__4__sel_in = sel_in;
         banks__4__clock = clock;
         banks__4__write_enable = taps__4__wen;
-        banks__4__write_address = taps__4__wbase + kcol;
+        banks__4__write_address = taps__4__wbase + wkcol;
         banks__4__write_data = data_in;
         banks__4__read_address = taps__4__rbase + kcol;
         byp__4__clock = clock;
@@ -4851,12 +4900,13 @@ module refocus_atlys__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fr
         taps__5__nphase = nphase;
         taps__5__nlens = nlens;
         taps__5__frame_start = frame_start;
+        taps__5__rinit = rinit;
         taps__5__frame_reset = frame_reset;
         taps__5__sel = sel;
         taps__5__sel_in = sel_in;
         banks__5__clock = clock;
         banks__5__write_enable = taps__5__wen;
-        banks__5__write_address = taps__5__wbase + kcol;
+        banks__5__write_address = taps__5__wbase + wkcol;
         banks__5__write_data = data_in;
         banks__5__read_address = taps__5__rbase + kcol;
         byp__5__clock = clock;
@@ -5102,7 +5152,7 @@ module refocus_atlys__prod(d,q,clock);
 
 endmodule // refocus_atlys__prod
 
-module refocus_atlys__taps_7(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,frame_reset,sel,sel_in,wen,wbase,rbase);
+module refocus_atlys__taps_7(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,rinit,frame_reset,sel,sel_in,wen,wbase,rbase);
 
     // Module arguments
     input wire  clock;
@@ -5114,6 +5164,7 @@ module refocus_atlys__taps_7(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
     input wire  [4:0] nphase;
     input wire  [11:0] nlens;
     input wire  frame_start;
+    input wire  rinit;
     input wire  frame_reset;
     input wire  [3:0] sel;
     input wire  [3:0] sel_in;
@@ -5125,10 +5176,15 @@ module refocus_atlys__taps_7(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
     localparam  c_view = 5'b101;
     localparam  c_w = 16'h474;
     localparam  c_wrap = 16'h1644;
+    localparam  c_sw = 16'h1ab8;
     localparam  c_base0__0 = 16'h0;
     localparam  c_base0__1 = 16'h0;
     localparam  c_base0__2 = 16'h0;
     localparam  c_base0__3 = 16'h0;
+    localparam  c_thr__0 = 16'h1ab7;
+    localparam  c_thr__1 = 16'h1ab7;
+    localparam  c_thr__2 = 16'h1ab7;
+    localparam  c_thr__3 = 16'h1ab7;
     localparam  c_phase__0 = 5'b0;
     localparam  c_phase__1 = 5'b0;
     localparam  c_phase__2 = 5'b0;
@@ -5154,25 +5210,88 @@ module refocus_atlys__taps_7(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
     reg  [15:0] rr__d;
     wire  [15:0] rr__q;
     reg  rr__clock;
+    reg  [15:0] fb__d;
+    wire  [15:0] fb__q;
+    reg  fb__clock;
+    reg  [15:0] bq__d;
+    wire  [15:0] bq__q;
+    reg  bq__clock;
+    reg  [15:0] bt__d;
+    wire  [15:0] bt__q;
+    reg  bt__clock;
+    reg  [15:0] s1__d;
+    wire  [15:0] s1__q;
+    reg  s1__clock;
+    reg  [15:0] d1__d;
+    wire  [15:0] d1__q;
+    reg  d1__clock;
+    reg  ge__d;
+    wire  ge__q;
+    reg  ge__clock;
+
+    // Local signals
+    reg  [15:0] nb;
 
     // Sub module instances
-    refocus_atlys__rr rw(
+    refocus_atlys__bq rw(
         .d(rw__d),
         .q(rw__q),
         .clock(rw__clock)
     );
-    refocus_atlys__rr rr(
+    refocus_atlys__bq rr(
         .d(rr__d),
         .q(rr__q),
         .clock(rr__clock)
+    );
+    refocus_atlys__bq fb(
+        .d(fb__d),
+        .q(fb__q),
+        .clock(fb__clock)
+    );
+    refocus_atlys__bq bq(
+        .d(bq__d),
+        .q(bq__q),
+        .clock(bq__clock)
+    );
+    refocus_atlys__bq bt(
+        .d(bt__d),
+        .q(bt__q),
+        .clock(bt__clock)
+    );
+    refocus_atlys__bq s1(
+        .d(s1__d),
+        .q(s1__q),
+        .clock(s1__clock)
+    );
+    refocus_atlys__bq d1(
+        .d(d1__d),
+        .q(d1__q),
+        .clock(d1__clock)
+    );
+    refocus_atlys__ge ge(
+        .d(ge__d),
+        .q(ge__q),
+        .clock(ge__clock)
     );
 
     // Update code
     always @(*) begin
         rw__clock = clock;
         rr__clock = clock;
+        fb__clock = clock;
+        bq__clock = clock;
+        bt__clock = clock;
+        s1__clock = clock;
+        d1__clock = clock;
+        ge__clock = clock;
         rw__d = rw__q;
         rr__d = rr__q;
+        fb__d = fb__q;
+        bq__d = bq__q;
+        bt__d = bt__q;
+        s1__d = s1__q;
+        d1__d = d1__q;
+        ge__d = ge__q;
         wen = we & (vrow == c_view);
         wbase = rw__q;
         rbase = rr__q;
@@ -5184,6 +5303,32 @@ module refocus_atlys__taps_7(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
                 rw__d = rw__q + c_w;
             end
         end
+        if (frame_start & (sel_in == c_sidx__0)) begin
+            bq__d = c_base0__0;
+            bt__d = c_thr__0;
+        end
+        if (frame_start & (sel_in == c_sidx__1)) begin
+            bq__d = c_base0__1;
+            bt__d = c_thr__1;
+        end
+        if (frame_start & (sel_in == c_sidx__2)) begin
+            bq__d = c_base0__2;
+            bt__d = c_thr__2;
+        end
+        if (frame_start & (sel_in == c_sidx__3)) begin
+            bq__d = c_base0__3;
+            bt__d = c_thr__3;
+        end
+        if (frame_start) begin
+            fb__d = rw__q;
+        end
+        s1__d = fb__q + bq__q;
+        d1__d = s1__q - c_sw;
+        ge__d = fb__q > bt__q;
+        nb = s1__q;
+        if (ge__q) begin
+            nb = d1__q;
+        end
         if ((sel == c_sidx__0) & advance & (nphase == c_phase__0) & (nlens >= c_lo__0) & (nlens <= c_hi__0)) begin
             if (rr__q == c_wrap) begin
                 rr__d = c_zero16;
@@ -5191,9 +5336,6 @@ module refocus_atlys__taps_7(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
             else begin
                 rr__d = rr__q + c_w;
             end
-        end
-        if (frame_start & (sel_in == c_sidx__0)) begin
-            rr__d = c_base0__0;
         end
         if ((sel == c_sidx__1) & advance & (nphase == c_phase__1) & (nlens >= c_lo__1) & (nlens <= c_hi__1)) begin
             if (rr__q == c_wrap) begin
@@ -5203,9 +5345,6 @@ module refocus_atlys__taps_7(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
                 rr__d = rr__q + c_w;
             end
         end
-        if (frame_start & (sel_in == c_sidx__1)) begin
-            rr__d = c_base0__1;
-        end
         if ((sel == c_sidx__2) & advance & (nphase == c_phase__2) & (nlens >= c_lo__2) & (nlens <= c_hi__2)) begin
             if (rr__q == c_wrap) begin
                 rr__d = c_zero16;
@@ -5213,9 +5352,6 @@ module refocus_atlys__taps_7(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
             else begin
                 rr__d = rr__q + c_w;
             end
-        end
-        if (frame_start & (sel_in == c_sidx__2)) begin
-            rr__d = c_base0__2;
         end
         if ((sel == c_sidx__3) & advance & (nphase == c_phase__3) & (nlens >= c_lo__3) & (nlens <= c_hi__3)) begin
             if (rr__q == c_wrap) begin
@@ -5225,8 +5361,8 @@ module refocus_atlys__taps_7(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
                 rr__d = rr__q + c_w;
             end
         end
-        if (frame_start & (sel_in == c_sidx__3)) begin
-            rr__d = c_base0__3;
+        if (rinit) begin
+            rr__d = nb;
         end
         if (frame_reset) begin
             rw__d = c_zero16;
@@ -5235,7 +5371,7 @@ module refocus_atlys__taps_7(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
 
 endmodule // refocus_atlys__taps_7
 
-module refocus_atlys__rr(d,q,clock);
+module refocus_atlys__bq(d,q,clock);
 
     // Module arguments
     input wire  [15:0] d;
@@ -5251,9 +5387,9 @@ module refocus_atlys__rr(d,q,clock);
        q <= d;
     end
 
-endmodule // refocus_atlys__rr
+endmodule // refocus_atlys__bq
 
-module refocus_atlys__taps_8(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,frame_reset,sel,sel_in,wen,wbase,rbase);
+module refocus_atlys__taps_8(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,rinit,frame_reset,sel,sel_in,wen,wbase,rbase);
 
     // Module arguments
     input wire  clock;
@@ -5265,6 +5401,7 @@ module refocus_atlys__taps_8(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
     input wire  [4:0] nphase;
     input wire  [11:0] nlens;
     input wire  frame_start;
+    input wire  rinit;
     input wire  frame_reset;
     input wire  [3:0] sel;
     input wire  [3:0] sel_in;
@@ -5276,10 +5413,15 @@ module refocus_atlys__taps_8(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
     localparam  c_view = 5'b100;
     localparam  c_w = 16'h474;
     localparam  c_wrap = 16'h1644;
+    localparam  c_sw = 16'h1ab8;
     localparam  c_base0__0 = 16'h0;
     localparam  c_base0__1 = 16'h0;
     localparam  c_base0__2 = 16'h0;
     localparam  c_base0__3 = 16'h474;
+    localparam  c_thr__0 = 16'h1ab7;
+    localparam  c_thr__1 = 16'h1ab7;
+    localparam  c_thr__2 = 16'h1ab7;
+    localparam  c_thr__3 = 16'h1643;
     localparam  c_phase__0 = 5'b0;
     localparam  c_phase__1 = 5'b100;
     localparam  c_phase__2 = 5'b10;
@@ -5305,25 +5447,88 @@ module refocus_atlys__taps_8(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
     reg  [15:0] rr__d;
     wire  [15:0] rr__q;
     reg  rr__clock;
+    reg  [15:0] fb__d;
+    wire  [15:0] fb__q;
+    reg  fb__clock;
+    reg  [15:0] bq__d;
+    wire  [15:0] bq__q;
+    reg  bq__clock;
+    reg  [15:0] bt__d;
+    wire  [15:0] bt__q;
+    reg  bt__clock;
+    reg  [15:0] s1__d;
+    wire  [15:0] s1__q;
+    reg  s1__clock;
+    reg  [15:0] d1__d;
+    wire  [15:0] d1__q;
+    reg  d1__clock;
+    reg  ge__d;
+    wire  ge__q;
+    reg  ge__clock;
+
+    // Local signals
+    reg  [15:0] nb;
 
     // Sub module instances
-    refocus_atlys__rr rw(
+    refocus_atlys__bq rw(
         .d(rw__d),
         .q(rw__q),
         .clock(rw__clock)
     );
-    refocus_atlys__rr rr(
+    refocus_atlys__bq rr(
         .d(rr__d),
         .q(rr__q),
         .clock(rr__clock)
+    );
+    refocus_atlys__bq fb(
+        .d(fb__d),
+        .q(fb__q),
+        .clock(fb__clock)
+    );
+    refocus_atlys__bq bq(
+        .d(bq__d),
+        .q(bq__q),
+        .clock(bq__clock)
+    );
+    refocus_atlys__bq bt(
+        .d(bt__d),
+        .q(bt__q),
+        .clock(bt__clock)
+    );
+    refocus_atlys__bq s1(
+        .d(s1__d),
+        .q(s1__q),
+        .clock(s1__clock)
+    );
+    refocus_atlys__bq d1(
+        .d(d1__d),
+        .q(d1__q),
+        .clock(d1__clock)
+    );
+    refocus_atlys__ge ge(
+        .d(ge__d),
+        .q(ge__q),
+        .clock(ge__clock)
     );
 
     // Update code
     always @(*) begin
         rw__clock = clock;
         rr__clock = clock;
+        fb__clock = clock;
+        bq__clock = clock;
+        bt__clock = clock;
+        s1__clock = clock;
+        d1__clock = clock;
+        ge__clock = clock;
         rw__d = rw__q;
         rr__d = rr__q;
+        fb__d = fb__q;
+        bq__d = bq__q;
+        bt__d = bt__q;
+        s1__d = s1__q;
+        d1__d = d1__q;
+        ge__d = ge__q;
         wen = we & (vrow == c_view);
         wbase = rw__q;
         rbase = rr__q;
@@ -5335,6 +5540,32 @@ module refocus_atlys__taps_8(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
                 rw__d = rw__q + c_w;
             end
         end
+        if (frame_start & (sel_in == c_sidx__0)) begin
+            bq__d = c_base0__0;
+            bt__d = c_thr__0;
+        end
+        if (frame_start & (sel_in == c_sidx__1)) begin
+            bq__d = c_base0__1;
+            bt__d = c_thr__1;
+        end
+        if (frame_start & (sel_in == c_sidx__2)) begin
+            bq__d = c_base0__2;
+            bt__d = c_thr__2;
+        end
+        if (frame_start & (sel_in == c_sidx__3)) begin
+            bq__d = c_base0__3;
+            bt__d = c_thr__3;
+        end
+        if (frame_start) begin
+            fb__d = rw__q;
+        end
+        s1__d = fb__q + bq__q;
+        d1__d = s1__q - c_sw;
+        ge__d = fb__q > bt__q;
+        nb = s1__q;
+        if (ge__q) begin
+            nb = d1__q;
+        end
         if ((sel == c_sidx__0) & advance & (nphase == c_phase__0) & (nlens >= c_lo__0) & (nlens <= c_hi__0)) begin
             if (rr__q == c_wrap) begin
                 rr__d = c_zero16;
@@ -5342,9 +5573,6 @@ module refocus_atlys__taps_8(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
             else begin
                 rr__d = rr__q + c_w;
             end
-        end
-        if (frame_start & (sel_in == c_sidx__0)) begin
-            rr__d = c_base0__0;
         end
         if ((sel == c_sidx__1) & advance & (nphase == c_phase__1) & (nlens >= c_lo__1) & (nlens <= c_hi__1)) begin
             if (rr__q == c_wrap) begin
@@ -5354,9 +5582,6 @@ module refocus_atlys__taps_8(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
                 rr__d = rr__q + c_w;
             end
         end
-        if (frame_start & (sel_in == c_sidx__1)) begin
-            rr__d = c_base0__1;
-        end
         if ((sel == c_sidx__2) & advance & (nphase == c_phase__2) & (nlens >= c_lo__2) & (nlens <= c_hi__2)) begin
             if (rr__q == c_wrap) begin
                 rr__d = c_zero16;
@@ -5364,9 +5589,6 @@ module refocus_atlys__taps_8(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
             else begin
                 rr__d = rr__q + c_w;
             end
-        end
-        if (frame_start & (sel_in == c_sidx__2)) begin
-            rr__d = c_base0__2;
         end
         if ((sel == c_sidx__3) & advance & (nphase == c_phase__3) & (nlens >= c_lo__3) & (nlens <= c_hi__3)) begin
             if (rr__q == c_wrap) begin
@@ -5376,8 +5598,8 @@ module refocus_atlys__taps_8(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
                 rr__d = rr__q + c_w;
             end
         end
-        if (frame_start & (sel_in == c_sidx__3)) begin
-            rr__d = c_base0__3;
+        if (rinit) begin
+            rr__d = nb;
         end
         if (frame_reset) begin
             rw__d = c_zero16;
@@ -5386,7 +5608,7 @@ module refocus_atlys__taps_8(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
 
 endmodule // refocus_atlys__taps_8
 
-module refocus_atlys__taps_9(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,frame_reset,sel,sel_in,wen,wbase,rbase);
+module refocus_atlys__taps_9(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,rinit,frame_reset,sel,sel_in,wen,wbase,rbase);
 
     // Module arguments
     input wire  clock;
@@ -5398,6 +5620,7 @@ module refocus_atlys__taps_9(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
     input wire  [4:0] nphase;
     input wire  [11:0] nlens;
     input wire  frame_start;
+    input wire  rinit;
     input wire  frame_reset;
     input wire  [3:0] sel;
     input wire  [3:0] sel_in;
@@ -5409,10 +5632,15 @@ module refocus_atlys__taps_9(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
     localparam  c_view = 5'b11;
     localparam  c_w = 16'h474;
     localparam  c_wrap = 16'h1644;
+    localparam  c_sw = 16'h1ab8;
     localparam  c_base0__0 = 16'h0;
     localparam  c_base0__1 = 16'h0;
     localparam  c_base0__2 = 16'h474;
     localparam  c_base0__3 = 16'h8e8;
+    localparam  c_thr__0 = 16'h1ab7;
+    localparam  c_thr__1 = 16'h1ab7;
+    localparam  c_thr__2 = 16'h1643;
+    localparam  c_thr__3 = 16'h11cf;
     localparam  c_phase__0 = 5'b0;
     localparam  c_phase__1 = 5'b10;
     localparam  c_phase__2 = 5'b100;
@@ -5438,25 +5666,88 @@ module refocus_atlys__taps_9(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
     reg  [15:0] rr__d;
     wire  [15:0] rr__q;
     reg  rr__clock;
+    reg  [15:0] fb__d;
+    wire  [15:0] fb__q;
+    reg  fb__clock;
+    reg  [15:0] bq__d;
+    wire  [15:0] bq__q;
+    reg  bq__clock;
+    reg  [15:0] bt__d;
+    wire  [15:0] bt__q;
+    reg  bt__clock;
+    reg  [15:0] s1__d;
+    wire  [15:0] s1__q;
+    reg  s1__clock;
+    reg  [15:0] d1__d;
+    wire  [15:0] d1__q;
+    reg  d1__clock;
+    reg  ge__d;
+    wire  ge__q;
+    reg  ge__clock;
+
+    // Local signals
+    reg  [15:0] nb;
 
     // Sub module instances
-    refocus_atlys__rr rw(
+    refocus_atlys__bq rw(
         .d(rw__d),
         .q(rw__q),
         .clock(rw__clock)
     );
-    refocus_atlys__rr rr(
+    refocus_atlys__bq rr(
         .d(rr__d),
         .q(rr__q),
         .clock(rr__clock)
+    );
+    refocus_atlys__bq fb(
+        .d(fb__d),
+        .q(fb__q),
+        .clock(fb__clock)
+    );
+    refocus_atlys__bq bq(
+        .d(bq__d),
+        .q(bq__q),
+        .clock(bq__clock)
+    );
+    refocus_atlys__bq bt(
+        .d(bt__d),
+        .q(bt__q),
+        .clock(bt__clock)
+    );
+    refocus_atlys__bq s1(
+        .d(s1__d),
+        .q(s1__q),
+        .clock(s1__clock)
+    );
+    refocus_atlys__bq d1(
+        .d(d1__d),
+        .q(d1__q),
+        .clock(d1__clock)
+    );
+    refocus_atlys__ge ge(
+        .d(ge__d),
+        .q(ge__q),
+        .clock(ge__clock)
     );
 
     // Update code
     always @(*) begin
         rw__clock = clock;
         rr__clock = clock;
+        fb__clock = clock;
+        bq__clock = clock;
+        bt__clock = clock;
+        s1__clock = clock;
+        d1__clock = clock;
+        ge__clock = clock;
         rw__d = rw__q;
         rr__d = rr__q;
+        fb__d = fb__q;
+        bq__d = bq__q;
+        bt__d = bt__q;
+        s1__d = s1__q;
+        d1__d = d1__q;
+        ge__d = ge__q;
         wen = we & (vrow == c_view);
         wbase = rw__q;
         rbase = rr__q;
@@ -5468,6 +5759,32 @@ module refocus_atlys__taps_9(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
                 rw__d = rw__q + c_w;
             end
         end
+        if (frame_start & (sel_in == c_sidx__0)) begin
+            bq__d = c_base0__0;
+            bt__d = c_thr__0;
+        end
+        if (frame_start & (sel_in == c_sidx__1)) begin
+            bq__d = c_base0__1;
+            bt__d = c_thr__1;
+        end
+        if (frame_start & (sel_in == c_sidx__2)) begin
+            bq__d = c_base0__2;
+            bt__d = c_thr__2;
+        end
+        if (frame_start & (sel_in == c_sidx__3)) begin
+            bq__d = c_base0__3;
+            bt__d = c_thr__3;
+        end
+        if (frame_start) begin
+            fb__d = rw__q;
+        end
+        s1__d = fb__q + bq__q;
+        d1__d = s1__q - c_sw;
+        ge__d = fb__q > bt__q;
+        nb = s1__q;
+        if (ge__q) begin
+            nb = d1__q;
+        end
         if ((sel == c_sidx__0) & advance & (nphase == c_phase__0) & (nlens >= c_lo__0) & (nlens <= c_hi__0)) begin
             if (rr__q == c_wrap) begin
                 rr__d = c_zero16;
@@ -5475,9 +5792,6 @@ module refocus_atlys__taps_9(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
             else begin
                 rr__d = rr__q + c_w;
             end
-        end
-        if (frame_start & (sel_in == c_sidx__0)) begin
-            rr__d = c_base0__0;
         end
         if ((sel == c_sidx__1) & advance & (nphase == c_phase__1) & (nlens >= c_lo__1) & (nlens <= c_hi__1)) begin
             if (rr__q == c_wrap) begin
@@ -5487,9 +5801,6 @@ module refocus_atlys__taps_9(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
                 rr__d = rr__q + c_w;
             end
         end
-        if (frame_start & (sel_in == c_sidx__1)) begin
-            rr__d = c_base0__1;
-        end
         if ((sel == c_sidx__2) & advance & (nphase == c_phase__2) & (nlens >= c_lo__2) & (nlens <= c_hi__2)) begin
             if (rr__q == c_wrap) begin
                 rr__d = c_zero16;
@@ -5497,9 +5808,6 @@ module refocus_atlys__taps_9(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
             else begin
                 rr__d = rr__q + c_w;
             end
-        end
-        if (frame_start & (sel_in == c_sidx__2)) begin
-            rr__d = c_base0__2;
         end
         if ((sel == c_sidx__3) & advance & (nphase == c_phase__3) & (nlens >= c_lo__3) & (nlens <= c_hi__3)) begin
             if (rr__q == c_wrap) begin
@@ -5509,8 +5817,8 @@ module refocus_atlys__taps_9(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
                 rr__d = rr__q + c_w;
             end
         end
-        if (frame_start & (sel_in == c_sidx__3)) begin
-            rr__d = c_base0__3;
+        if (rinit) begin
+            rr__d = nb;
         end
         if (frame_reset) begin
             rw__d = c_zero16;
@@ -5519,7 +5827,7 @@ module refocus_atlys__taps_9(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
 
 endmodule // refocus_atlys__taps_9
 
-module refocus_atlys__taps_10(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,frame_reset,sel,sel_in,wen,wbase,rbase);
+module refocus_atlys__taps_10(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,rinit,frame_reset,sel,sel_in,wen,wbase,rbase);
 
     // Module arguments
     input wire  clock;
@@ -5531,6 +5839,7 @@ module refocus_atlys__taps_10(clock,step,we,vrow,row_done,advance,nphase,nlens,f
     input wire  [4:0] nphase;
     input wire  [11:0] nlens;
     input wire  frame_start;
+    input wire  rinit;
     input wire  frame_reset;
     input wire  [3:0] sel;
     input wire  [3:0] sel_in;
@@ -5542,10 +5851,15 @@ module refocus_atlys__taps_10(clock,step,we,vrow,row_done,advance,nphase,nlens,f
     localparam  c_view = 5'b10;
     localparam  c_w = 16'h474;
     localparam  c_wrap = 16'h1644;
+    localparam  c_sw = 16'h1ab8;
     localparam  c_base0__0 = 16'h0;
     localparam  c_base0__1 = 16'h474;
     localparam  c_base0__2 = 16'h8e8;
     localparam  c_base0__3 = 16'hd5c;
+    localparam  c_thr__0 = 16'h1ab7;
+    localparam  c_thr__1 = 16'h1643;
+    localparam  c_thr__2 = 16'h11cf;
+    localparam  c_thr__3 = 16'hd5b;
     localparam  c_phase__0 = 5'b0;
     localparam  c_phase__1 = 5'b0;
     localparam  c_phase__2 = 5'b0;
@@ -5571,25 +5885,88 @@ module refocus_atlys__taps_10(clock,step,we,vrow,row_done,advance,nphase,nlens,f
     reg  [15:0] rr__d;
     wire  [15:0] rr__q;
     reg  rr__clock;
+    reg  [15:0] fb__d;
+    wire  [15:0] fb__q;
+    reg  fb__clock;
+    reg  [15:0] bq__d;
+    wire  [15:0] bq__q;
+    reg  bq__clock;
+    reg  [15:0] bt__d;
+    wire  [15:0] bt__q;
+    reg  bt__clock;
+    reg  [15:0] s1__d;
+    wire  [15:0] s1__q;
+    reg  s1__clock;
+    reg  [15:0] d1__d;
+    wire  [15:0] d1__q;
+    reg  d1__clock;
+    reg  ge__d;
+    wire  ge__q;
+    reg  ge__clock;
+
+    // Local signals
+    reg  [15:0] nb;
 
     // Sub module instances
-    refocus_atlys__rr rw(
+    refocus_atlys__bq rw(
         .d(rw__d),
         .q(rw__q),
         .clock(rw__clock)
     );
-    refocus_atlys__rr rr(
+    refocus_atlys__bq rr(
         .d(rr__d),
         .q(rr__q),
         .clock(rr__clock)
+    );
+    refocus_atlys__bq fb(
+        .d(fb__d),
+        .q(fb__q),
+        .clock(fb__clock)
+    );
+    refocus_atlys__bq bq(
+        .d(bq__d),
+        .q(bq__q),
+        .clock(bq__clock)
+    );
+    refocus_atlys__bq bt(
+        .d(bt__d),
+        .q(bt__q),
+        .clock(bt__clock)
+    );
+    refocus_atlys__bq s1(
+        .d(s1__d),
+        .q(s1__q),
+        .clock(s1__clock)
+    );
+    refocus_atlys__bq d1(
+        .d(d1__d),
+        .q(d1__q),
+        .clock(d1__clock)
+    );
+    refocus_atlys__ge ge(
+        .d(ge__d),
+        .q(ge__q),
+        .clock(ge__clock)
     );
 
     // Update code
     always @(*) begin
         rw__clock = clock;
         rr__clock = clock;
+        fb__clock = clock;
+        bq__clock = clock;
+        bt__clock = clock;
+        s1__clock = clock;
+        d1__clock = clock;
+        ge__clock = clock;
         rw__d = rw__q;
         rr__d = rr__q;
+        fb__d = fb__q;
+        bq__d = bq__q;
+        bt__d = bt__q;
+        s1__d = s1__q;
+        d1__d = d1__q;
+        ge__d = ge__q;
         wen = we & (vrow == c_view);
         wbase = rw__q;
         rbase = rr__q;
@@ -5601,6 +5978,32 @@ module refocus_atlys__taps_10(clock,step,we,vrow,row_done,advance,nphase,nlens,f
                 rw__d = rw__q + c_w;
             end
         end
+        if (frame_start & (sel_in == c_sidx__0)) begin
+            bq__d = c_base0__0;
+            bt__d = c_thr__0;
+        end
+        if (frame_start & (sel_in == c_sidx__1)) begin
+            bq__d = c_base0__1;
+            bt__d = c_thr__1;
+        end
+        if (frame_start & (sel_in == c_sidx__2)) begin
+            bq__d = c_base0__2;
+            bt__d = c_thr__2;
+        end
+        if (frame_start & (sel_in == c_sidx__3)) begin
+            bq__d = c_base0__3;
+            bt__d = c_thr__3;
+        end
+        if (frame_start) begin
+            fb__d = rw__q;
+        end
+        s1__d = fb__q + bq__q;
+        d1__d = s1__q - c_sw;
+        ge__d = fb__q > bt__q;
+        nb = s1__q;
+        if (ge__q) begin
+            nb = d1__q;
+        end
         if ((sel == c_sidx__0) & advance & (nphase == c_phase__0) & (nlens >= c_lo__0) & (nlens <= c_hi__0)) begin
             if (rr__q == c_wrap) begin
                 rr__d = c_zero16;
@@ -5608,9 +6011,6 @@ module refocus_atlys__taps_10(clock,step,we,vrow,row_done,advance,nphase,nlens,f
             else begin
                 rr__d = rr__q + c_w;
             end
-        end
-        if (frame_start & (sel_in == c_sidx__0)) begin
-            rr__d = c_base0__0;
         end
         if ((sel == c_sidx__1) & advance & (nphase == c_phase__1) & (nlens >= c_lo__1) & (nlens <= c_hi__1)) begin
             if (rr__q == c_wrap) begin
@@ -5620,9 +6020,6 @@ module refocus_atlys__taps_10(clock,step,we,vrow,row_done,advance,nphase,nlens,f
                 rr__d = rr__q + c_w;
             end
         end
-        if (frame_start & (sel_in == c_sidx__1)) begin
-            rr__d = c_base0__1;
-        end
         if ((sel == c_sidx__2) & advance & (nphase == c_phase__2) & (nlens >= c_lo__2) & (nlens <= c_hi__2)) begin
             if (rr__q == c_wrap) begin
                 rr__d = c_zero16;
@@ -5630,9 +6027,6 @@ module refocus_atlys__taps_10(clock,step,we,vrow,row_done,advance,nphase,nlens,f
             else begin
                 rr__d = rr__q + c_w;
             end
-        end
-        if (frame_start & (sel_in == c_sidx__2)) begin
-            rr__d = c_base0__2;
         end
         if ((sel == c_sidx__3) & advance & (nphase == c_phase__3) & (nlens >= c_lo__3) & (nlens <= c_hi__3)) begin
             if (rr__q == c_wrap) begin
@@ -5642,8 +6036,8 @@ module refocus_atlys__taps_10(clock,step,we,vrow,row_done,advance,nphase,nlens,f
                 rr__d = rr__q + c_w;
             end
         end
-        if (frame_start & (sel_in == c_sidx__3)) begin
-            rr__d = c_base0__3;
+        if (rinit) begin
+            rr__d = nb;
         end
         if (frame_reset) begin
             rw__d = c_zero16;
@@ -5652,7 +6046,7 @@ module refocus_atlys__taps_10(clock,step,we,vrow,row_done,advance,nphase,nlens,f
 
 endmodule // refocus_atlys__taps_10
 
-module refocus_atlys__taps_11(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,frame_reset,sel,sel_in,wen,wbase,rbase);
+module refocus_atlys__taps_11(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,rinit,frame_reset,sel,sel_in,wen,wbase,rbase);
 
     // Module arguments
     input wire  clock;
@@ -5664,6 +6058,7 @@ module refocus_atlys__taps_11(clock,step,we,vrow,row_done,advance,nphase,nlens,f
     input wire  [4:0] nphase;
     input wire  [11:0] nlens;
     input wire  frame_start;
+    input wire  rinit;
     input wire  frame_reset;
     input wire  [3:0] sel;
     input wire  [3:0] sel_in;
@@ -5675,10 +6070,15 @@ module refocus_atlys__taps_11(clock,step,we,vrow,row_done,advance,nphase,nlens,f
     localparam  c_view = 5'b1;
     localparam  c_w = 16'h474;
     localparam  c_wrap = 16'h1644;
+    localparam  c_sw = 16'h1ab8;
     localparam  c_base0__0 = 16'h0;
     localparam  c_base0__1 = 16'h474;
     localparam  c_base0__2 = 16'h8e8;
     localparam  c_base0__3 = 16'h11d0;
+    localparam  c_thr__0 = 16'h1ab7;
+    localparam  c_thr__1 = 16'h1643;
+    localparam  c_thr__2 = 16'h11cf;
+    localparam  c_thr__3 = 16'h8e7;
     localparam  c_phase__0 = 5'b0;
     localparam  c_phase__1 = 5'b100;
     localparam  c_phase__2 = 5'b10;
@@ -5704,25 +6104,88 @@ module refocus_atlys__taps_11(clock,step,we,vrow,row_done,advance,nphase,nlens,f
     reg  [15:0] rr__d;
     wire  [15:0] rr__q;
     reg  rr__clock;
+    reg  [15:0] fb__d;
+    wire  [15:0] fb__q;
+    reg  fb__clock;
+    reg  [15:0] bq__d;
+    wire  [15:0] bq__q;
+    reg  bq__clock;
+    reg  [15:0] bt__d;
+    wire  [15:0] bt__q;
+    reg  bt__clock;
+    reg  [15:0] s1__d;
+    wire  [15:0] s1__q;
+    reg  s1__clock;
+    reg  [15:0] d1__d;
+    wire  [15:0] d1__q;
+    reg  d1__clock;
+    reg  ge__d;
+    wire  ge__q;
+    reg  ge__clock;
+
+    // Local signals
+    reg  [15:0] nb;
 
     // Sub module instances
-    refocus_atlys__rr rw(
+    refocus_atlys__bq rw(
         .d(rw__d),
         .q(rw__q),
         .clock(rw__clock)
     );
-    refocus_atlys__rr rr(
+    refocus_atlys__bq rr(
         .d(rr__d),
         .q(rr__q),
         .clock(rr__clock)
+    );
+    refocus_atlys__bq fb(
+        .d(fb__d),
+        .q(fb__q),
+        .clock(fb__clock)
+    );
+    refocus_atlys__bq bq(
+        .d(bq__d),
+        .q(bq__q),
+        .clock(bq__clock)
+    );
+    refocus_atlys__bq bt(
+        .d(bt__d),
+        .q(bt__q),
+        .clock(bt__clock)
+    );
+    refocus_atlys__bq s1(
+        .d(s1__d),
+        .q(s1__q),
+        .clock(s1__clock)
+    );
+    refocus_atlys__bq d1(
+        .d(d1__d),
+        .q(d1__q),
+        .clock(d1__clock)
+    );
+    refocus_atlys__ge ge(
+        .d(ge__d),
+        .q(ge__q),
+        .clock(ge__clock)
     );
 
     // Update code
     always @(*) begin
         rw__clock = clock;
         rr__clock = clock;
+        fb__clock = clock;
+        bq__clock = clock;
+        bt__clock = clock;
+        s1__clock = clock;
+        d1__clock = clock;
+        ge__clock = clock;
         rw__d = rw__q;
         rr__d = rr__q;
+        fb__d = fb__q;
+        bq__d = bq__q;
+        bt__d = bt__q;
+        s1__d = s1__q;
+        d1__d = d1__q;
+        ge__d = ge__q;
         wen = we & (vrow == c_view);
         wbase = rw__q;
         rbase = rr__q;
@@ -5734,6 +6197,32 @@ module refocus_atlys__taps_11(clock,step,we,vrow,row_done,advance,nphase,nlens,f
                 rw__d = rw__q + c_w;
             end
         end
+        if (frame_start & (sel_in == c_sidx__0)) begin
+            bq__d = c_base0__0;
+            bt__d = c_thr__0;
+        end
+        if (frame_start & (sel_in == c_sidx__1)) begin
+            bq__d = c_base0__1;
+            bt__d = c_thr__1;
+        end
+        if (frame_start & (sel_in == c_sidx__2)) begin
+            bq__d = c_base0__2;
+            bt__d = c_thr__2;
+        end
+        if (frame_start & (sel_in == c_sidx__3)) begin
+            bq__d = c_base0__3;
+            bt__d = c_thr__3;
+        end
+        if (frame_start) begin
+            fb__d = rw__q;
+        end
+        s1__d = fb__q + bq__q;
+        d1__d = s1__q - c_sw;
+        ge__d = fb__q > bt__q;
+        nb = s1__q;
+        if (ge__q) begin
+            nb = d1__q;
+        end
         if ((sel == c_sidx__0) & advance & (nphase == c_phase__0) & (nlens >= c_lo__0) & (nlens <= c_hi__0)) begin
             if (rr__q == c_wrap) begin
                 rr__d = c_zero16;
@@ -5741,9 +6230,6 @@ module refocus_atlys__taps_11(clock,step,we,vrow,row_done,advance,nphase,nlens,f
             else begin
                 rr__d = rr__q + c_w;
             end
-        end
-        if (frame_start & (sel_in == c_sidx__0)) begin
-            rr__d = c_base0__0;
         end
         if ((sel == c_sidx__1) & advance & (nphase == c_phase__1) & (nlens >= c_lo__1) & (nlens <= c_hi__1)) begin
             if (rr__q == c_wrap) begin
@@ -5753,9 +6239,6 @@ module refocus_atlys__taps_11(clock,step,we,vrow,row_done,advance,nphase,nlens,f
                 rr__d = rr__q + c_w;
             end
         end
-        if (frame_start & (sel_in == c_sidx__1)) begin
-            rr__d = c_base0__1;
-        end
         if ((sel == c_sidx__2) & advance & (nphase == c_phase__2) & (nlens >= c_lo__2) & (nlens <= c_hi__2)) begin
             if (rr__q == c_wrap) begin
                 rr__d = c_zero16;
@@ -5763,9 +6246,6 @@ module refocus_atlys__taps_11(clock,step,we,vrow,row_done,advance,nphase,nlens,f
             else begin
                 rr__d = rr__q + c_w;
             end
-        end
-        if (frame_start & (sel_in == c_sidx__2)) begin
-            rr__d = c_base0__2;
         end
         if ((sel == c_sidx__3) & advance & (nphase == c_phase__3) & (nlens >= c_lo__3) & (nlens <= c_hi__3)) begin
             if (rr__q == c_wrap) begin
@@ -5775,8 +6255,8 @@ module refocus_atlys__taps_11(clock,step,we,vrow,row_done,advance,nphase,nlens,f
                 rr__d = rr__q + c_w;
             end
         end
-        if (frame_start & (sel_in == c_sidx__3)) begin
-            rr__d = c_base0__3;
+        if (rinit) begin
+            rr__d = nb;
         end
         if (frame_reset) begin
             rw__d = c_zero16;
@@ -5785,7 +6265,7 @@ module refocus_atlys__taps_11(clock,step,we,vrow,row_done,advance,nphase,nlens,f
 
 endmodule // refocus_atlys__taps_11
 
-module refocus_atlys__taps_12(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,frame_reset,sel,sel_in,wen,wbase,rbase);
+module refocus_atlys__taps_12(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,rinit,frame_reset,sel,sel_in,wen,wbase,rbase);
 
     // Module arguments
     input wire  clock;
@@ -5797,6 +6277,7 @@ module refocus_atlys__taps_12(clock,step,we,vrow,row_done,advance,nphase,nlens,f
     input wire  [4:0] nphase;
     input wire  [11:0] nlens;
     input wire  frame_start;
+    input wire  rinit;
     input wire  frame_reset;
     input wire  [3:0] sel;
     input wire  [3:0] sel_in;
@@ -5808,10 +6289,15 @@ module refocus_atlys__taps_12(clock,step,we,vrow,row_done,advance,nphase,nlens,f
     localparam  c_view = 5'b0;
     localparam  c_w = 16'h474;
     localparam  c_wrap = 16'h1644;
+    localparam  c_sw = 16'h1ab8;
     localparam  c_base0__0 = 16'h0;
     localparam  c_base0__1 = 16'h474;
     localparam  c_base0__2 = 16'hd5c;
     localparam  c_base0__3 = 16'h1644;
+    localparam  c_thr__0 = 16'h1ab7;
+    localparam  c_thr__1 = 16'h1643;
+    localparam  c_thr__2 = 16'hd5b;
+    localparam  c_thr__3 = 16'h473;
     localparam  c_phase__0 = 5'b0;
     localparam  c_phase__1 = 5'b10;
     localparam  c_phase__2 = 5'b100;
@@ -5837,25 +6323,88 @@ module refocus_atlys__taps_12(clock,step,we,vrow,row_done,advance,nphase,nlens,f
     reg  [15:0] rr__d;
     wire  [15:0] rr__q;
     reg  rr__clock;
+    reg  [15:0] fb__d;
+    wire  [15:0] fb__q;
+    reg  fb__clock;
+    reg  [15:0] bq__d;
+    wire  [15:0] bq__q;
+    reg  bq__clock;
+    reg  [15:0] bt__d;
+    wire  [15:0] bt__q;
+    reg  bt__clock;
+    reg  [15:0] s1__d;
+    wire  [15:0] s1__q;
+    reg  s1__clock;
+    reg  [15:0] d1__d;
+    wire  [15:0] d1__q;
+    reg  d1__clock;
+    reg  ge__d;
+    wire  ge__q;
+    reg  ge__clock;
+
+    // Local signals
+    reg  [15:0] nb;
 
     // Sub module instances
-    refocus_atlys__rr rw(
+    refocus_atlys__bq rw(
         .d(rw__d),
         .q(rw__q),
         .clock(rw__clock)
     );
-    refocus_atlys__rr rr(
+    refocus_atlys__bq rr(
         .d(rr__d),
         .q(rr__q),
         .clock(rr__clock)
+    );
+    refocus_atlys__bq fb(
+        .d(fb__d),
+        .q(fb__q),
+        .clock(fb__clock)
+    );
+    refocus_atlys__bq bq(
+        .d(bq__d),
+        .q(bq__q),
+        .clock(bq__clock)
+    );
+    refocus_atlys__bq bt(
+        .d(bt__d),
+        .q(bt__q),
+        .clock(bt__clock)
+    );
+    refocus_atlys__bq s1(
+        .d(s1__d),
+        .q(s1__q),
+        .clock(s1__clock)
+    );
+    refocus_atlys__bq d1(
+        .d(d1__d),
+        .q(d1__q),
+        .clock(d1__clock)
+    );
+    refocus_atlys__ge ge(
+        .d(ge__d),
+        .q(ge__q),
+        .clock(ge__clock)
     );
 
     // Update code
     always @(*) begin
         rw__clock = clock;
         rr__clock = clock;
+        fb__clock = clock;
+        bq__clock = clock;
+        bt__clock = clock;
+        s1__clock = clock;
+        d1__clock = clock;
+        ge__clock = clock;
         rw__d = rw__q;
         rr__d = rr__q;
+        fb__d = fb__q;
+        bq__d = bq__q;
+        bt__d = bt__q;
+        s1__d = s1__q;
+        d1__d = d1__q;
+        ge__d = ge__q;
         wen = we & (vrow == c_view);
         wbase = rw__q;
         rbase = rr__q;
@@ -5867,6 +6416,32 @@ module refocus_atlys__taps_12(clock,step,we,vrow,row_done,advance,nphase,nlens,f
                 rw__d = rw__q + c_w;
             end
         end
+        if (frame_start & (sel_in == c_sidx__0)) begin
+            bq__d = c_base0__0;
+            bt__d = c_thr__0;
+        end
+        if (frame_start & (sel_in == c_sidx__1)) begin
+            bq__d = c_base0__1;
+            bt__d = c_thr__1;
+        end
+        if (frame_start & (sel_in == c_sidx__2)) begin
+            bq__d = c_base0__2;
+            bt__d = c_thr__2;
+        end
+        if (frame_start & (sel_in == c_sidx__3)) begin
+            bq__d = c_base0__3;
+            bt__d = c_thr__3;
+        end
+        if (frame_start) begin
+            fb__d = rw__q;
+        end
+        s1__d = fb__q + bq__q;
+        d1__d = s1__q - c_sw;
+        ge__d = fb__q > bt__q;
+        nb = s1__q;
+        if (ge__q) begin
+            nb = d1__q;
+        end
         if ((sel == c_sidx__0) & advance & (nphase == c_phase__0) & (nlens >= c_lo__0) & (nlens <= c_hi__0)) begin
             if (rr__q == c_wrap) begin
                 rr__d = c_zero16;
@@ -5874,9 +6449,6 @@ module refocus_atlys__taps_12(clock,step,we,vrow,row_done,advance,nphase,nlens,f
             else begin
                 rr__d = rr__q + c_w;
             end
-        end
-        if (frame_start & (sel_in == c_sidx__0)) begin
-            rr__d = c_base0__0;
         end
         if ((sel == c_sidx__1) & advance & (nphase == c_phase__1) & (nlens >= c_lo__1) & (nlens <= c_hi__1)) begin
             if (rr__q == c_wrap) begin
@@ -5886,9 +6458,6 @@ module refocus_atlys__taps_12(clock,step,we,vrow,row_done,advance,nphase,nlens,f
                 rr__d = rr__q + c_w;
             end
         end
-        if (frame_start & (sel_in == c_sidx__1)) begin
-            rr__d = c_base0__1;
-        end
         if ((sel == c_sidx__2) & advance & (nphase == c_phase__2) & (nlens >= c_lo__2) & (nlens <= c_hi__2)) begin
             if (rr__q == c_wrap) begin
                 rr__d = c_zero16;
@@ -5896,9 +6465,6 @@ module refocus_atlys__taps_12(clock,step,we,vrow,row_done,advance,nphase,nlens,f
             else begin
                 rr__d = rr__q + c_w;
             end
-        end
-        if (frame_start & (sel_in == c_sidx__2)) begin
-            rr__d = c_base0__2;
         end
         if ((sel == c_sidx__3) & advance & (nphase == c_phase__3) & (nlens >= c_lo__3) & (nlens <= c_hi__3)) begin
             if (rr__q == c_wrap) begin
@@ -5908,8 +6474,8 @@ module refocus_atlys__taps_12(clock,step,we,vrow,row_done,advance,nphase,nlens,f
                 rr__d = rr__q + c_w;
             end
         end
-        if (frame_start & (sel_in == c_sidx__3)) begin
-            rr__d = c_base0__3;
+        if (rinit) begin
+            rr__d = nb;
         end
         if (frame_reset) begin
             rw__d = c_zero16;
@@ -6007,17 +6573,17 @@ module refocus_atlys__hctl(clock,reset,in_valid,in_sof,shift_sel,step,first,u,s,
     reg  in_step;
 
     // Sub module instances
-    refocus_atlys__byp armed(
+    refocus_atlys__ge armed(
         .d(armed__d),
         .q(armed__q),
         .clock(armed__clock)
     );
-    refocus_atlys__byp active(
+    refocus_atlys__ge active(
         .d(active__d),
         .q(active__q),
         .clock(active__clock)
     );
-    refocus_atlys__byp first_line(
+    refocus_atlys__ge first_line(
         .d(first_line__d),
         .q(first_line__q),
         .clock(first_line__clock)
@@ -6042,62 +6608,62 @@ module refocus_atlys__hctl(clock,reset,in_valid,in_sof,shift_sel,step,first,u,s,
         .q(rsel__q),
         .clock(rsel__clock)
     );
-    refocus_atlys__byp vpipe__0(
+    refocus_atlys__ge vpipe__0(
         .d(vpipe__0__d),
         .q(vpipe__0__q),
         .clock(vpipe__0__clock)
     );
-    refocus_atlys__byp vpipe__1(
+    refocus_atlys__ge vpipe__1(
         .d(vpipe__1__d),
         .q(vpipe__1__q),
         .clock(vpipe__1__clock)
     );
-    refocus_atlys__byp vpipe__2(
+    refocus_atlys__ge vpipe__2(
         .d(vpipe__2__d),
         .q(vpipe__2__q),
         .clock(vpipe__2__clock)
     );
-    refocus_atlys__byp vpipe__3(
+    refocus_atlys__ge vpipe__3(
         .d(vpipe__3__d),
         .q(vpipe__3__q),
         .clock(vpipe__3__clock)
     );
-    refocus_atlys__byp vpipe__4(
+    refocus_atlys__ge vpipe__4(
         .d(vpipe__4__d),
         .q(vpipe__4__q),
         .clock(vpipe__4__clock)
     );
-    refocus_atlys__byp vpipe__5(
+    refocus_atlys__ge vpipe__5(
         .d(vpipe__5__d),
         .q(vpipe__5__q),
         .clock(vpipe__5__clock)
     );
-    refocus_atlys__byp spipe__0(
+    refocus_atlys__ge spipe__0(
         .d(spipe__0__d),
         .q(spipe__0__q),
         .clock(spipe__0__clock)
     );
-    refocus_atlys__byp spipe__1(
+    refocus_atlys__ge spipe__1(
         .d(spipe__1__d),
         .q(spipe__1__q),
         .clock(spipe__1__clock)
     );
-    refocus_atlys__byp spipe__2(
+    refocus_atlys__ge spipe__2(
         .d(spipe__2__d),
         .q(spipe__2__q),
         .clock(spipe__2__clock)
     );
-    refocus_atlys__byp spipe__3(
+    refocus_atlys__ge spipe__3(
         .d(spipe__3__d),
         .q(spipe__3__q),
         .clock(spipe__3__clock)
     );
-    refocus_atlys__byp spipe__4(
+    refocus_atlys__ge spipe__4(
         .d(spipe__4__d),
         .q(spipe__4__q),
         .clock(spipe__4__clock)
     );
-    refocus_atlys__byp spipe__5(
+    refocus_atlys__ge spipe__5(
         .d(spipe__5__d),
         .q(spipe__5__q),
         .clock(spipe__5__clock)
@@ -6268,7 +6834,7 @@ module refocus_atlys__inw(din,dout);
     always @(*) dout = din;
 endmodule // refocus_atlys__inw
 
-module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,advance,nphase,nlens,phase,frame_start,frame_reset,sel,out_valid,out_sof);
+module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nlens,phase,frame_start,rinit,frame_reset,sel,out_valid,out_sof);
 
     // Module arguments
     input wire  clock;
@@ -6279,6 +6845,7 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,a
     output reg  step;
     output reg  we;
     output reg  [15:0] kcol;
+    output reg  [15:0] wkcol;
     output reg  [4:0] vrow;
     output reg  row_done;
     output reg  advance;
@@ -6286,6 +6853,7 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,a
     output reg  [11:0] nlens;
     output reg  [4:0] phase;
     output reg  frame_start;
+    output reg  rinit;
     output reg  frame_reset;
     output reg  [3:0] sel;
     output reg  out_valid;
@@ -6309,36 +6877,51 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,a
     reg  armed__d;
     wire  armed__q;
     reg  armed__clock;
-    reg  flushing__d;
-    wire  flushing__q;
-    reg  flushing__clock;
+    reg  pend__d;
+    wire  pend__q;
+    reg  pend__clock;
+    reg  wlive__d;
+    wire  wlive__q;
+    reg  wlive__clock;
     reg  fl_active__d;
     wire  fl_active__q;
     reg  fl_active__clock;
-    reg  [15:0] rkcol__d;
-    wire  [15:0] rkcol__q;
-    reg  rkcol__clock;
+    reg  [15:0] wk__d;
+    wire  [15:0] wk__q;
+    reg  wk__clock;
+    reg  [15:0] rk__d;
+    wire  [15:0] rk__q;
+    reg  rk__clock;
+    reg  [11:0] wrow__d;
+    wire  [11:0] wrow__q;
+    reg  wrow__clock;
     reg  [11:0] rho__d;
     wire  [11:0] rho__q;
     reg  rho__clock;
-    reg  [4:0] rvrow__d;
-    wire  [4:0] rvrow__q;
-    reg  rvrow__clock;
+    reg  [4:0] wvrow__d;
+    wire  [4:0] wvrow__q;
+    reg  wvrow__clock;
     reg  [4:0] rphase__d;
     wire  [4:0] rphase__q;
     reg  rphase__clock;
     reg  [11:0] rlens__d;
     wire  [11:0] rlens__q;
     reg  rlens__clock;
-    reg  [15:0] cyc__d;
-    wire  [15:0] cyc__q;
-    reg  cyc__clock;
+    reg  [15:0] wcyc__d;
+    wire  [15:0] wcyc__q;
+    reg  wcyc__clock;
+    reg  [15:0] rcyc__d;
+    wire  [15:0] rcyc__q;
+    reg  rcyc__clock;
     reg  [15:0] period__d;
     wire  [15:0] period__q;
     reg  period__clock;
     reg  [3:0] rsel__d;
     wire  [3:0] rsel__q;
     reg  rsel__clock;
+    reg  [3:0] psel__d;
+    wire  [3:0] psel__q;
+    reg  psel__clock;
     reg  vpipe__0__d;
     wire  vpipe__0__q;
     reg  vpipe__0__clock;
@@ -6389,39 +6972,63 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,a
     reg  spipe__7__clock;
 
     // Local signals
-    reg  in_step;
+    reg  start_a;
+    reg  start_b;
+    reg  b_live;
+    reg  wstep;
+    reg  wdone;
+    reg  coupled;
     reg  flush_go;
+    reg  rdone;
+    reg  a_end;
+    reg  [15:0] wk_nx;
+    reg  [11:0] wrow_nx;
 
     // Sub module instances
-    refocus_atlys__byp armed(
+    refocus_atlys__ge armed(
         .d(armed__d),
         .q(armed__q),
         .clock(armed__clock)
     );
-    refocus_atlys__byp flushing(
-        .d(flushing__d),
-        .q(flushing__q),
-        .clock(flushing__clock)
+    refocus_atlys__ge pend(
+        .d(pend__d),
+        .q(pend__q),
+        .clock(pend__clock)
     );
-    refocus_atlys__byp fl_active(
+    refocus_atlys__ge wlive(
+        .d(wlive__d),
+        .q(wlive__q),
+        .clock(wlive__clock)
+    );
+    refocus_atlys__ge fl_active(
         .d(fl_active__d),
         .q(fl_active__q),
         .clock(fl_active__clock)
     );
-    refocus_atlys__rr rkcol(
-        .d(rkcol__d),
-        .q(rkcol__q),
-        .clock(rkcol__clock)
+    refocus_atlys__bq wk(
+        .d(wk__d),
+        .q(wk__q),
+        .clock(wk__clock)
+    );
+    refocus_atlys__bq rk(
+        .d(rk__d),
+        .q(rk__q),
+        .clock(rk__clock)
+    );
+    refocus_atlys__rs wrow(
+        .d(wrow__d),
+        .q(wrow__q),
+        .clock(wrow__clock)
     );
     refocus_atlys__rs rho(
         .d(rho__d),
         .q(rho__q),
         .clock(rho__clock)
     );
-    refocus_atlys__ru rvrow(
-        .d(rvrow__d),
-        .q(rvrow__q),
-        .clock(rvrow__clock)
+    refocus_atlys__ru wvrow(
+        .d(wvrow__d),
+        .q(wvrow__q),
+        .clock(wvrow__clock)
     );
     refocus_atlys__ru rphase(
         .d(rphase__d),
@@ -6433,12 +7040,17 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,a
         .q(rlens__q),
         .clock(rlens__clock)
     );
-    refocus_atlys__rr cyc(
-        .d(cyc__d),
-        .q(cyc__q),
-        .clock(cyc__clock)
+    refocus_atlys__bq wcyc(
+        .d(wcyc__d),
+        .q(wcyc__q),
+        .clock(wcyc__clock)
     );
-    refocus_atlys__rr period(
+    refocus_atlys__bq rcyc(
+        .d(rcyc__d),
+        .q(rcyc__q),
+        .clock(rcyc__clock)
+    );
+    refocus_atlys__bq period(
         .d(period__d),
         .q(period__q),
         .clock(period__clock)
@@ -6448,82 +7060,87 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,a
         .q(rsel__q),
         .clock(rsel__clock)
     );
-    refocus_atlys__byp vpipe__0(
+    refocus_atlys__rsel psel(
+        .d(psel__d),
+        .q(psel__q),
+        .clock(psel__clock)
+    );
+    refocus_atlys__ge vpipe__0(
         .d(vpipe__0__d),
         .q(vpipe__0__q),
         .clock(vpipe__0__clock)
     );
-    refocus_atlys__byp vpipe__1(
+    refocus_atlys__ge vpipe__1(
         .d(vpipe__1__d),
         .q(vpipe__1__q),
         .clock(vpipe__1__clock)
     );
-    refocus_atlys__byp vpipe__2(
+    refocus_atlys__ge vpipe__2(
         .d(vpipe__2__d),
         .q(vpipe__2__q),
         .clock(vpipe__2__clock)
     );
-    refocus_atlys__byp vpipe__3(
+    refocus_atlys__ge vpipe__3(
         .d(vpipe__3__d),
         .q(vpipe__3__q),
         .clock(vpipe__3__clock)
     );
-    refocus_atlys__byp vpipe__4(
+    refocus_atlys__ge vpipe__4(
         .d(vpipe__4__d),
         .q(vpipe__4__q),
         .clock(vpipe__4__clock)
     );
-    refocus_atlys__byp vpipe__5(
+    refocus_atlys__ge vpipe__5(
         .d(vpipe__5__d),
         .q(vpipe__5__q),
         .clock(vpipe__5__clock)
     );
-    refocus_atlys__byp vpipe__6(
+    refocus_atlys__ge vpipe__6(
         .d(vpipe__6__d),
         .q(vpipe__6__q),
         .clock(vpipe__6__clock)
     );
-    refocus_atlys__byp vpipe__7(
+    refocus_atlys__ge vpipe__7(
         .d(vpipe__7__d),
         .q(vpipe__7__q),
         .clock(vpipe__7__clock)
     );
-    refocus_atlys__byp spipe__0(
+    refocus_atlys__ge spipe__0(
         .d(spipe__0__d),
         .q(spipe__0__q),
         .clock(spipe__0__clock)
     );
-    refocus_atlys__byp spipe__1(
+    refocus_atlys__ge spipe__1(
         .d(spipe__1__d),
         .q(spipe__1__q),
         .clock(spipe__1__clock)
     );
-    refocus_atlys__byp spipe__2(
+    refocus_atlys__ge spipe__2(
         .d(spipe__2__d),
         .q(spipe__2__q),
         .clock(spipe__2__clock)
     );
-    refocus_atlys__byp spipe__3(
+    refocus_atlys__ge spipe__3(
         .d(spipe__3__d),
         .q(spipe__3__q),
         .clock(spipe__3__clock)
     );
-    refocus_atlys__byp spipe__4(
+    refocus_atlys__ge spipe__4(
         .d(spipe__4__d),
         .q(spipe__4__q),
         .clock(spipe__4__clock)
     );
-    refocus_atlys__byp spipe__5(
+    refocus_atlys__ge spipe__5(
         .d(spipe__5__d),
         .q(spipe__5__q),
         .clock(spipe__5__clock)
     );
-    refocus_atlys__byp spipe__6(
+    refocus_atlys__ge spipe__6(
         .d(spipe__6__d),
         .q(spipe__6__q),
         .clock(spipe__6__clock)
     );
-    refocus_atlys__byp spipe__7(
+    refocus_atlys__ge spipe__7(
         .d(spipe__7__d),
         .q(spipe__7__q),
         .clock(spipe__7__clock)
@@ -6532,27 +7149,37 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,a
     // Update code
     always @(*) begin
         armed__clock = clock;
-        flushing__clock = clock;
+        pend__clock = clock;
+        wlive__clock = clock;
         fl_active__clock = clock;
-        rkcol__clock = clock;
+        wk__clock = clock;
+        rk__clock = clock;
+        wrow__clock = clock;
         rho__clock = clock;
-        rvrow__clock = clock;
+        wvrow__clock = clock;
         rphase__clock = clock;
         rlens__clock = clock;
-        cyc__clock = clock;
+        wcyc__clock = clock;
+        rcyc__clock = clock;
         period__clock = clock;
         rsel__clock = clock;
+        psel__clock = clock;
         armed__d = armed__q;
-        flushing__d = flushing__q;
+        pend__d = pend__q;
+        wlive__d = wlive__q;
         fl_active__d = fl_active__q;
-        rkcol__d = rkcol__q;
+        wk__d = wk__q;
+        rk__d = rk__q;
+        wrow__d = wrow__q;
         rho__d = rho__q;
-        rvrow__d = rvrow__q;
+        wvrow__d = wvrow__q;
         rphase__d = rphase__q;
         rlens__d = rlens__q;
-        cyc__d = cyc__q;
+        wcyc__d = wcyc__q;
+        rcyc__d = rcyc__q;
         period__d = period__q;
         rsel__d = rsel__q;
+        psel__d = psel__q;
         vpipe__0__clock = clock;
         spipe__0__clock = clock;
         vpipe__1__clock = clock;
@@ -6585,17 +7212,70 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,a
         spipe__7__d = spipe__6__q;
         vpipe__0__d = 1'b0;
         spipe__0__d = 1'b0;
-        frame_start = hv & hsof & ~armed__q;
-        in_step = hv & (armed__q | frame_start) & ~flushing__q;
-        flush_go = flushing__q & ~fl_active__q & (cyc__q == period__q);
-        step = in_step | fl_active__q | flush_go;
-        we = in_step;
-        kcol = rkcol__q;
-        vrow = rvrow__q;
+        frame_reset = 1'b0;
+        start_a = hv & hsof & ~armed__q;
+        start_b = hv & hsof & armed__q & ~wlive__q & ~pend__q;
+        frame_start = start_a | start_b;
+        b_live = pend__q | start_b;
+        wstep = hv & (wlive__q | frame_start);
+        wdone = wstep & (wk__q == c_w1);
+        we = wstep;
+        row_done = wdone;
+        wkcol = wk__q;
+        vrow = wvrow__q;
+        wk_nx = wk__q;
+        wrow_nx = wrow__q;
+        if (wstep) begin
+            wk_nx = wk__q + c_one16;
+        end
+        if (frame_start) begin
+            wrow_nx = c_zero12;
+            wlive__d = 1'b1;
+            wvrow__d = c_zero5;
+        end
+        if (wdone) begin
+            wk_nx = c_zero16;
+            wrow_nx = wrow__q + c_one12;
+            if (wvrow__q == c_m1) begin
+                wvrow__d = c_zero5;
+            end
+            else begin
+                wvrow__d = wvrow__q + c_one5;
+            end
+            if (wrow__q == c_h1) begin
+                wlive__d = 1'b0;
+                wrow_nx = c_zero12;
+            end
+        end
+        wk__d = wk_nx;
+        wrow__d = wrow_nx;
+        if (wcyc__q != c_max16) begin
+            wcyc__d = wcyc__q + c_one16;
+        end
+        if (wstep & (wk__q == c_zero16)) begin
+            wcyc__d = c_one16;
+            if (~frame_start) begin
+                period__d = wcyc__q;
+            end
+        end
+        coupled = ~pend__q & (wlive__q | ~armed__q);
+        flush_go = 1'b0;
+        if (armed__q & ~coupled & ~fl_active__q) begin
+            if (b_live) begin
+                flush_go = wstep & (wk__q == c_zero16);
+            end
+            else begin
+                flush_go = rcyc__q >= period__q;
+            end
+        end
+        step = (wstep & coupled) | fl_active__q | flush_go;
+        rdone = step & (rk__q == c_w1);
+        advance = rdone & (rho__q >= c_dv);
+        a_end = rdone & (rho__q == c_end);
+        kcol = rk__q;
         phase = rphase__q;
         sel = rsel__q;
-        row_done = step & (rkcol__q == c_w1);
-        advance = row_done & (rho__q >= c_dv);
+        rinit = armed__q & ~pend__q & ((rho__q < c_dv) | ((rho__q == c_dv) & (rk__q == c_zero16)));
         if (rphase__q == c_m1) begin
             nphase = c_zero5;
             nlens = rlens__q + c_one12;
@@ -6604,52 +7284,57 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,a
             nphase = rphase__q + c_one5;
             nlens = rlens__q;
         end
-        frame_reset = 1'b0;
-        if (cyc__q != c_max16) begin
-            cyc__d = cyc__q + c_one16;
+        if (rcyc__q != c_max16) begin
+            rcyc__d = rcyc__q + c_one16;
         end
-        if (step & (rkcol__q == c_zero16)) begin
-            cyc__d = c_one16;
-            if (in_step & (rho__q != c_zero12)) begin
-                period__d = cyc__q;
-            end
-        end
-        if (frame_start) begin
-            armed__d = 1'b1;
-            rsel__d = hsel;
+        if (step & (rk__q == c_zero16)) begin
+            rcyc__d = c_one16;
         end
         if (flush_go) begin
             fl_active__d = 1'b1;
         end
         if (step) begin
-            rkcol__d = rkcol__q + c_one16;
+            rk__d = rk__q + c_one16;
             if (rho__q >= c_dv) begin
                 vpipe__0__d = 1'b1;
-                spipe__0__d = (rho__q == c_dv) & (rkcol__q == c_zero16);
+                spipe__0__d = (rho__q == c_dv) & (rk__q == c_zero16);
             end
         end
-        if (row_done) begin
-            rkcol__d = c_zero16;
+        if (rdone) begin
+            rk__d = c_zero16;
             fl_active__d = 1'b0;
             rho__d = rho__q + c_one12;
-            if (rvrow__q == c_m1) begin
-                rvrow__d = c_zero5;
-            end
-            else begin
-                rvrow__d = rvrow__q + c_one5;
-            end
             if (advance) begin
                 rphase__d = nphase;
                 rlens__d = nlens;
             end
-            if (rho__q == c_h1) begin
-                flushing__d = 1'b1;
+        end
+        if (start_a) begin
+            armed__d = 1'b1;
+            rsel__d = hsel;
+        end
+        if (start_b) begin
+            pend__d = 1'b1;
+            psel__d = hsel;
+        end
+        if (a_end) begin
+            rphase__d = c_zero5;
+            rlens__d = c_zero12;
+            if (b_live) begin
+                pend__d = 1'b0;
+                rho__d = wrow_nx;
+                rk__d = wk_nx;
+                rsel__d = psel__q;
+                if (start_b) begin
+                    rsel__d = hsel;
+                end
             end
-            if (rho__q == c_end) begin
-                frame_reset = 1'b1;
+            else begin
+                armed__d = 1'b0;
+                rho__d = c_zero12;
             end
         end
-        if (hv & hsof & armed__q) begin
+        if (hv & hsof & ~frame_start) begin
             frame_reset = 1'b1;
         end
         if (reset) begin
@@ -6673,11 +7358,14 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,a
         end
         if (frame_reset) begin
             armed__d = 1'b0;
-            flushing__d = 1'b0;
+            pend__d = 1'b0;
+            wlive__d = 1'b0;
             fl_active__d = 1'b0;
-            rkcol__d = c_zero16;
+            wk__d = c_zero16;
+            rk__d = c_zero16;
+            wrow__d = c_zero12;
             rho__d = c_zero12;
-            rvrow__d = c_zero5;
+            wvrow__d = c_zero5;
             rphase__d = c_zero5;
             rlens__d = c_zero12;
         end
@@ -6771,7 +7459,7 @@ module refocus_atlys__sink(clock,reset,raster__de,raster__hsync,raster__vsync,ra
         .x(timing__x),
         .y(timing__y)
     );
-    refocus_atlys__byp de_d(
+    refocus_atlys__ge de_d(
         .d(de_d__d),
         .q(de_d__q),
         .clock(de_d__clock)
@@ -6781,7 +7469,7 @@ module refocus_atlys__sink(clock,reset,raster__de,raster__hsync,raster__vsync,ra
         .q(ctrl_d__q),
         .clock(ctrl_d__clock)
     );
-    refocus_atlys__byp de_m(
+    refocus_atlys__ge de_m(
         .d(de_m__d),
         .q(de_m__q),
         .clock(de_m__clock)
@@ -6959,7 +7647,7 @@ module refocus_atlys__enc0(clock,de,ctrl,data,tmds);
         .q(n1r__q),
         .clock(n1r__clock)
     );
-    refocus_atlys__byp de0(
+    refocus_atlys__ge de0(
         .d(de0__d),
         .q(de0__q),
         .clock(de0__clock)
@@ -6979,7 +7667,7 @@ module refocus_atlys__enc0(clock,de,ctrl,data,tmds);
         .q(n1q__q),
         .clock(n1q__clock)
     );
-    refocus_atlys__byp de1(
+    refocus_atlys__ge de1(
         .d(de1__d),
         .q(de1__q),
         .clock(de1__clock)
@@ -7886,12 +8574,12 @@ module refocus_atlys__source(clock,reset,frame_reset,valid,out__valid,out__sof,o
         .q(yf__q),
         .clock(yf__clock)
     );
-    refocus_atlys__byp ov(
+    refocus_atlys__ge ov(
         .d(ov__d),
         .q(ov__q),
         .clock(ov__clock)
     );
-    refocus_atlys__byp osof(
+    refocus_atlys__ge osof(
         .d(osof__d),
         .q(osof__q),
         .clock(osof__clock)

@@ -5,7 +5,7 @@
 // m = 6, lenses = 190 x 120, input = output = 1140 x 720 pixels, channels = 3, model = lut(F=4), interp = nearest
 // shifts a' = [4]
 // latency: 20 line periods + 35 cycles from input pixel (x, y) to output pixel (x, y)
-// least idle: 21 cycles after each line; 20 x (the last line's period) after each frame's last pixel
+// least idle: 21 cycles after each line; 0 x (the last line's period) after each frame's last pixel
 // ports: clock, reset (sync, active high), in_valid, in_sof, in_data[8C-1:0] (R in the top byte),
 //        out_valid, out_sof, out_data[8C-1:0]
 `timescale 1ns / 1ps
@@ -67,6 +67,7 @@ module refocus_core(clock,reset,in_valid,in_sof,in_data,out_valid,out_sof,out_da
     wire  vctl__step;
     wire  vctl__we;
     wire  [15:0] vctl__kcol;
+    wire  [15:0] vctl__wkcol;
     wire  [4:0] vctl__vrow;
     wire  vctl__row_done;
     wire  vctl__advance;
@@ -74,6 +75,7 @@ module refocus_core(clock,reset,in_valid,in_sof,in_data,out_valid,out_sof,out_da
     wire  [11:0] vctl__nlens;
     wire  [4:0] vctl__phase;
     wire  vctl__frame_start;
+    wire  vctl__rinit;
     wire  vctl__frame_reset;
     wire  [3:0] vctl__sel;
     wire  vctl__out_valid;
@@ -88,12 +90,14 @@ module refocus_core(clock,reset,in_valid,in_sof,in_data,out_valid,out_sof,out_da
     reg  chan__0__v_step;
     reg  chan__0__v_we;
     reg  [15:0] chan__0__v_kcol;
+    reg  [15:0] chan__0__v_wkcol;
     reg  [4:0] chan__0__v_vrow;
     reg  chan__0__v_row_done;
     reg  chan__0__v_advance;
     reg  [4:0] chan__0__v_nphase;
     reg  [11:0] chan__0__v_nlens;
     reg  chan__0__v_frame_start;
+    reg  chan__0__v_rinit;
     reg  chan__0__v_frame_reset;
     reg  [3:0] chan__0__v_sel;
     reg  [23:0] chan__0__cat_in;
@@ -108,12 +112,14 @@ module refocus_core(clock,reset,in_valid,in_sof,in_data,out_valid,out_sof,out_da
     reg  chan__1__v_step;
     reg  chan__1__v_we;
     reg  [15:0] chan__1__v_kcol;
+    reg  [15:0] chan__1__v_wkcol;
     reg  [4:0] chan__1__v_vrow;
     reg  chan__1__v_row_done;
     reg  chan__1__v_advance;
     reg  [4:0] chan__1__v_nphase;
     reg  [11:0] chan__1__v_nlens;
     reg  chan__1__v_frame_start;
+    reg  chan__1__v_rinit;
     reg  chan__1__v_frame_reset;
     reg  [3:0] chan__1__v_sel;
     reg  [23:0] chan__1__cat_in;
@@ -128,12 +134,14 @@ module refocus_core(clock,reset,in_valid,in_sof,in_data,out_valid,out_sof,out_da
     reg  chan__2__v_step;
     reg  chan__2__v_we;
     reg  [15:0] chan__2__v_kcol;
+    reg  [15:0] chan__2__v_wkcol;
     reg  [4:0] chan__2__v_vrow;
     reg  chan__2__v_row_done;
     reg  chan__2__v_advance;
     reg  [4:0] chan__2__v_nphase;
     reg  [11:0] chan__2__v_nlens;
     reg  chan__2__v_frame_start;
+    reg  chan__2__v_rinit;
     reg  chan__2__v_frame_reset;
     reg  [3:0] chan__2__v_sel;
     reg  [23:0] chan__2__cat_in;
@@ -143,12 +151,12 @@ module refocus_core(clock,reset,in_valid,in_sof,in_data,out_valid,out_sof,out_da
     reg  [23:0] cat;
 
     // Sub module instances
-    refocus_core__byp iv(
+    refocus_core__ge iv(
         .d(iv__d),
         .q(iv__q),
         .clock(iv__clock)
     );
-    refocus_core__byp isof(
+    refocus_core__ge isof(
         .d(isof__d),
         .q(isof__q),
         .clock(isof__clock)
@@ -189,6 +197,7 @@ module refocus_core(clock,reset,in_valid,in_sof,in_data,out_valid,out_sof,out_da
         .step(vctl__step),
         .we(vctl__we),
         .kcol(vctl__kcol),
+        .wkcol(vctl__wkcol),
         .vrow(vctl__vrow),
         .row_done(vctl__row_done),
         .advance(vctl__advance),
@@ -196,6 +205,7 @@ module refocus_core(clock,reset,in_valid,in_sof,in_data,out_valid,out_sof,out_da
         .nlens(vctl__nlens),
         .phase(vctl__phase),
         .frame_start(vctl__frame_start),
+        .rinit(vctl__rinit),
         .frame_reset(vctl__frame_reset),
         .sel(vctl__sel),
         .out_valid(vctl__out_valid),
@@ -212,12 +222,14 @@ module refocus_core(clock,reset,in_valid,in_sof,in_data,out_valid,out_sof,out_da
         .v_step(chan__0__v_step),
         .v_we(chan__0__v_we),
         .v_kcol(chan__0__v_kcol),
+        .v_wkcol(chan__0__v_wkcol),
         .v_vrow(chan__0__v_vrow),
         .v_row_done(chan__0__v_row_done),
         .v_advance(chan__0__v_advance),
         .v_nphase(chan__0__v_nphase),
         .v_nlens(chan__0__v_nlens),
         .v_frame_start(chan__0__v_frame_start),
+        .v_rinit(chan__0__v_rinit),
         .v_frame_reset(chan__0__v_frame_reset),
         .v_sel(chan__0__v_sel),
         .cat_in(chan__0__cat_in),
@@ -234,12 +246,14 @@ module refocus_core(clock,reset,in_valid,in_sof,in_data,out_valid,out_sof,out_da
         .v_step(chan__1__v_step),
         .v_we(chan__1__v_we),
         .v_kcol(chan__1__v_kcol),
+        .v_wkcol(chan__1__v_wkcol),
         .v_vrow(chan__1__v_vrow),
         .v_row_done(chan__1__v_row_done),
         .v_advance(chan__1__v_advance),
         .v_nphase(chan__1__v_nphase),
         .v_nlens(chan__1__v_nlens),
         .v_frame_start(chan__1__v_frame_start),
+        .v_rinit(chan__1__v_rinit),
         .v_frame_reset(chan__1__v_frame_reset),
         .v_sel(chan__1__v_sel),
         .cat_in(chan__1__cat_in),
@@ -256,12 +270,14 @@ module refocus_core(clock,reset,in_valid,in_sof,in_data,out_valid,out_sof,out_da
         .v_step(chan__2__v_step),
         .v_we(chan__2__v_we),
         .v_kcol(chan__2__v_kcol),
+        .v_wkcol(chan__2__v_wkcol),
         .v_vrow(chan__2__v_vrow),
         .v_row_done(chan__2__v_row_done),
         .v_advance(chan__2__v_advance),
         .v_nphase(chan__2__v_nphase),
         .v_nlens(chan__2__v_nlens),
         .v_frame_start(chan__2__v_frame_start),
+        .v_rinit(chan__2__v_rinit),
         .v_frame_reset(chan__2__v_frame_reset),
         .v_sel(chan__2__v_sel),
         .cat_in(chan__2__cat_in),
@@ -301,12 +317,14 @@ module refocus_core(clock,reset,in_valid,in_sof,in_data,out_valid,out_sof,out_da
         chan__0__v_step = vctl__step;
         chan__0__v_we = vctl__we;
         chan__0__v_kcol = vctl__kcol;
+        chan__0__v_wkcol = vctl__wkcol;
         chan__0__v_vrow = vctl__vrow;
         chan__0__v_row_done = vctl__row_done;
         chan__0__v_advance = vctl__advance;
         chan__0__v_nphase = vctl__nphase;
         chan__0__v_nlens = vctl__nlens;
         chan__0__v_frame_start = vctl__frame_start;
+        chan__0__v_rinit = vctl__rinit;
         chan__0__v_frame_reset = vctl__frame_reset;
         chan__0__v_sel = vctl__sel;
         if (c_last__0) begin
@@ -322,12 +340,14 @@ module refocus_core(clock,reset,in_valid,in_sof,in_data,out_valid,out_sof,out_da
         chan__1__v_step = vctl__step;
         chan__1__v_we = vctl__we;
         chan__1__v_kcol = vctl__kcol;
+        chan__1__v_wkcol = vctl__wkcol;
         chan__1__v_vrow = vctl__vrow;
         chan__1__v_row_done = vctl__row_done;
         chan__1__v_advance = vctl__advance;
         chan__1__v_nphase = vctl__nphase;
         chan__1__v_nlens = vctl__nlens;
         chan__1__v_frame_start = vctl__frame_start;
+        chan__1__v_rinit = vctl__rinit;
         chan__1__v_frame_reset = vctl__frame_reset;
         chan__1__v_sel = vctl__sel;
         if (c_last__1) begin
@@ -343,12 +363,14 @@ module refocus_core(clock,reset,in_valid,in_sof,in_data,out_valid,out_sof,out_da
         chan__2__v_step = vctl__step;
         chan__2__v_we = vctl__we;
         chan__2__v_kcol = vctl__kcol;
+        chan__2__v_wkcol = vctl__wkcol;
         chan__2__v_vrow = vctl__vrow;
         chan__2__v_row_done = vctl__row_done;
         chan__2__v_advance = vctl__advance;
         chan__2__v_nphase = vctl__nphase;
         chan__2__v_nlens = vctl__nlens;
         chan__2__v_frame_start = vctl__frame_start;
+        chan__2__v_rinit = vctl__rinit;
         chan__2__v_frame_reset = vctl__frame_reset;
         chan__2__v_sel = vctl__sel;
         if (c_last__2) begin
@@ -365,7 +387,7 @@ module refocus_core(clock,reset,in_valid,in_sof,in_data,out_valid,out_sof,out_da
 
 endmodule // refocus_core
 
-module refocus_core__chan(clock,data_in,h_step,h_first,h_sel,h_u,h_s,v_step,v_we,v_kcol,v_vrow,v_row_done,v_advance,v_nphase,v_nlens,v_frame_start,v_frame_reset,v_sel,cat_in,cat_out);
+module refocus_core__chan(clock,data_in,h_step,h_first,h_sel,h_u,h_s,v_step,v_we,v_kcol,v_wkcol,v_vrow,v_row_done,v_advance,v_nphase,v_nlens,v_frame_start,v_rinit,v_frame_reset,v_sel,cat_in,cat_out);
 
     // Module arguments
     input wire  clock;
@@ -378,12 +400,14 @@ module refocus_core__chan(clock,data_in,h_step,h_first,h_sel,h_u,h_s,v_step,v_we
     input wire  v_step;
     input wire  v_we;
     input wire  [15:0] v_kcol;
+    input wire  [15:0] v_wkcol;
     input wire  [4:0] v_vrow;
     input wire  v_row_done;
     input wire  v_advance;
     input wire  [4:0] v_nphase;
     input wire  [11:0] v_nlens;
     input wire  v_frame_start;
+    input wire  v_rinit;
     input wire  v_frame_reset;
     input wire  [3:0] v_sel;
     input wire  [23:0] cat_in;
@@ -406,12 +430,14 @@ module refocus_core__chan(clock,data_in,h_step,h_first,h_sel,h_u,h_s,v_step,v_we
     reg  v__step;
     reg  v__we;
     reg  [15:0] v__kcol;
+    reg  [15:0] v__wkcol;
     reg  [4:0] v__vrow;
     reg  v__row_done;
     reg  v__advance;
     reg  [4:0] v__nphase;
     reg  [11:0] v__nlens;
     reg  v__frame_start;
+    reg  v__rinit;
     reg  v__frame_reset;
     reg  [3:0] v__sel;
     reg  [3:0] v__sel_in;
@@ -434,12 +460,14 @@ module refocus_core__chan(clock,data_in,h_step,h_first,h_sel,h_u,h_s,v_step,v_we
         .step(v__step),
         .we(v__we),
         .kcol(v__kcol),
+        .wkcol(v__wkcol),
         .vrow(v__vrow),
         .row_done(v__row_done),
         .advance(v__advance),
         .nphase(v__nphase),
         .nlens(v__nlens),
         .frame_start(v__frame_start),
+        .rinit(v__rinit),
         .frame_reset(v__frame_reset),
         .sel(v__sel),
         .sel_in(v__sel_in),
@@ -460,12 +488,14 @@ module refocus_core__chan(clock,data_in,h_step,h_first,h_sel,h_u,h_s,v_step,v_we
         v__step = v_step;
         v__we = v_we;
         v__kcol = v_kcol;
+        v__wkcol = v_wkcol;
         v__vrow = v_vrow;
         v__row_done = v_row_done;
         v__advance = v_advance;
         v__nphase = v_nphase;
         v__nlens = v_nlens;
         v__frame_start = v_frame_start;
+        v__rinit = v_rinit;
         v__frame_reset = v_frame_reset;
         v__sel = v_sel;
         v__sel_in = h_sel;
@@ -2328,19 +2358,21 @@ module refocus_core__tree(clock,x__0,x__1,x__2,x__3,x__4,x__5,x__6,x__7,x__8,x__
 
 endmodule // refocus_core__tree
 
-module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,frame_start,frame_reset,sel,sel_in,data_in,data_out);
+module refocus_core__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nlens,frame_start,rinit,frame_reset,sel,sel_in,data_in,data_out);
 
     // Module arguments
     input wire  clock;
     input wire  step;
     input wire  we;
     input wire  [15:0] kcol;
+    input wire  [15:0] wkcol;
     input wire  [4:0] vrow;
     input wire  row_done;
     input wire  advance;
     input wire  [4:0] nphase;
     input wire  [11:0] nlens;
     input wire  frame_start;
+    input wire  rinit;
     input wire  frame_reset;
     input wire  [3:0] sel;
     input wire  [3:0] sel_in;
@@ -2364,6 +2396,7 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
     reg  [4:0] taps__0__nphase;
     reg  [11:0] taps__0__nlens;
     reg  taps__0__frame_start;
+    reg  taps__0__rinit;
     reg  taps__0__frame_reset;
     reg  [3:0] taps__0__sel;
     reg  [3:0] taps__0__sel_in;
@@ -2379,6 +2412,7 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
     reg  [4:0] taps__1__nphase;
     reg  [11:0] taps__1__nlens;
     reg  taps__1__frame_start;
+    reg  taps__1__rinit;
     reg  taps__1__frame_reset;
     reg  [3:0] taps__1__sel;
     reg  [3:0] taps__1__sel_in;
@@ -2394,6 +2428,7 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
     reg  [4:0] taps__2__nphase;
     reg  [11:0] taps__2__nlens;
     reg  taps__2__frame_start;
+    reg  taps__2__rinit;
     reg  taps__2__frame_reset;
     reg  [3:0] taps__2__sel;
     reg  [3:0] taps__2__sel_in;
@@ -2409,6 +2444,7 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
     reg  [4:0] taps__3__nphase;
     reg  [11:0] taps__3__nlens;
     reg  taps__3__frame_start;
+    reg  taps__3__rinit;
     reg  taps__3__frame_reset;
     reg  [3:0] taps__3__sel;
     reg  [3:0] taps__3__sel_in;
@@ -2424,6 +2460,7 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
     reg  [4:0] taps__4__nphase;
     reg  [11:0] taps__4__nlens;
     reg  taps__4__frame_start;
+    reg  taps__4__rinit;
     reg  taps__4__frame_reset;
     reg  [3:0] taps__4__sel;
     reg  [3:0] taps__4__sel_in;
@@ -2439,6 +2476,7 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
     reg  [4:0] taps__5__nphase;
     reg  [11:0] taps__5__nlens;
     reg  taps__5__frame_start;
+    reg  taps__5__rinit;
     reg  taps__5__frame_reset;
     reg  [3:0] taps__5__sel;
     reg  [3:0] taps__5__sel_in;
@@ -2610,6 +2648,7 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
         .nphase(taps__0__nphase),
         .nlens(taps__0__nlens),
         .frame_start(taps__0__frame_start),
+        .rinit(taps__0__rinit),
         .frame_reset(taps__0__frame_reset),
         .sel(taps__0__sel),
         .sel_in(taps__0__sel_in),
@@ -2627,6 +2666,7 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
         .nphase(taps__1__nphase),
         .nlens(taps__1__nlens),
         .frame_start(taps__1__frame_start),
+        .rinit(taps__1__rinit),
         .frame_reset(taps__1__frame_reset),
         .sel(taps__1__sel),
         .sel_in(taps__1__sel_in),
@@ -2644,6 +2684,7 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
         .nphase(taps__2__nphase),
         .nlens(taps__2__nlens),
         .frame_start(taps__2__frame_start),
+        .rinit(taps__2__rinit),
         .frame_reset(taps__2__frame_reset),
         .sel(taps__2__sel),
         .sel_in(taps__2__sel_in),
@@ -2661,6 +2702,7 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
         .nphase(taps__3__nphase),
         .nlens(taps__3__nlens),
         .frame_start(taps__3__frame_start),
+        .rinit(taps__3__rinit),
         .frame_reset(taps__3__frame_reset),
         .sel(taps__3__sel),
         .sel_in(taps__3__sel_in),
@@ -2678,6 +2720,7 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
         .nphase(taps__4__nphase),
         .nlens(taps__4__nlens),
         .frame_start(taps__4__frame_start),
+        .rinit(taps__4__rinit),
         .frame_reset(taps__4__frame_reset),
         .sel(taps__4__sel),
         .sel_in(taps__4__sel_in),
@@ -2695,6 +2738,7 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
         .nphase(taps__5__nphase),
         .nlens(taps__5__nlens),
         .frame_start(taps__5__frame_start),
+        .rinit(taps__5__rinit),
         .frame_reset(taps__5__frame_reset),
         .sel(taps__5__sel),
         .sel_in(taps__5__sel_in),
@@ -2779,32 +2823,32 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
         .q(wreg__q),
         .clock(wreg__clock)
     );
-    refocus_core__byp byp__0(
+    refocus_core__ge byp__0(
         .d(byp__0__d),
         .q(byp__0__q),
         .clock(byp__0__clock)
     );
-    refocus_core__byp byp__1(
+    refocus_core__ge byp__1(
         .d(byp__1__d),
         .q(byp__1__q),
         .clock(byp__1__clock)
     );
-    refocus_core__byp byp__2(
+    refocus_core__ge byp__2(
         .d(byp__2__d),
         .q(byp__2__q),
         .clock(byp__2__clock)
     );
-    refocus_core__byp byp__3(
+    refocus_core__ge byp__3(
         .d(byp__3__d),
         .q(byp__3__q),
         .clock(byp__3__clock)
     );
-    refocus_core__byp byp__4(
+    refocus_core__ge byp__4(
         .d(byp__4__d),
         .q(byp__4__q),
         .clock(byp__4__clock)
     );
-    refocus_core__byp byp__5(
+    refocus_core__ge byp__5(
         .d(byp__5__d),
         .q(byp__5__q),
         .clock(byp__5__clock)
@@ -2944,12 +2988,13 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
         taps__0__nphase = nphase;
         taps__0__nlens = nlens;
         taps__0__frame_start = frame_start;
+        taps__0__rinit = rinit;
         taps__0__frame_reset = frame_reset;
         taps__0__sel = sel;
         taps__0__sel_in = sel_in;
         banks__0__clock = clock;
         banks__0__write_enable = taps__0__wen;
-        banks__0__write_address = taps__0__wbase + kcol;
+        banks__0__write_address = taps__0__wbase + wkcol;
         banks__0__write_data = data_in;
         banks__0__read_address = taps__0__rbase + kcol;
         byp__0__clock = clock;
@@ -2968,12 +3013,13 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
         taps__1__nphase = nphase;
         taps__1__nlens = nlens;
         taps__1__frame_start = frame_start;
+        taps__1__rinit = rinit;
         taps__1__frame_reset = frame_reset;
         taps__1__sel = sel;
         taps__1__sel_in = sel_in;
         banks__1__clock = clock;
         banks__1__write_enable = taps__1__wen;
-        banks__1__write_address = taps__1__wbase + kcol;
+        banks__1__write_address = taps__1__wbase + wkcol;
         banks__1__write_data = data_in;
         banks__1__read_address = taps__1__rbase + kcol;
         byp__1__clock = clock;
@@ -2992,12 +3038,13 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
         taps__2__nphase = nphase;
         taps__2__nlens = nlens;
         taps__2__frame_start = frame_start;
+        taps__2__rinit = rinit;
         taps__2__frame_reset = frame_reset;
         taps__2__sel = sel;
         taps__2__sel_in = sel_in;
         banks__2__clock = clock;
         banks__2__write_enable = taps__2__wen;
-        banks__2__write_address = taps__2__wbase + kcol;
+        banks__2__write_address = taps__2__wbase + wkcol;
         banks__2__write_data = data_in;
         banks__2__read_address = taps__2__rbase + kcol;
         byp__2__clock = clock;
@@ -3016,12 +3063,13 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
         taps__3__nphase = nphase;
         taps__3__nlens = nlens;
         taps__3__frame_start = frame_start;
+        taps__3__rinit = rinit;
         taps__3__frame_reset = frame_reset;
         taps__3__sel = sel;
         taps__3__sel_in = sel_in;
         banks__3__clock = clock;
         banks__3__write_enable = taps__3__wen;
-        banks__3__write_address = taps__3__wbase + kcol;
+        banks__3__write_address = taps__3__wbase + wkcol;
         banks__3__write_data = data_in;
         banks__3__read_address = taps__3__rbase + kcol;
         byp__3__clock = clock;
@@ -3040,12 +3088,13 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
         taps__4__nphase = nphase;
         taps__4__nlens = nlens;
         taps__4__frame_start = frame_start;
+        taps__4__rinit = rinit;
         taps__4__frame_reset = frame_reset;
         taps__4__sel = sel;
         taps__4__sel_in = sel_in;
         banks__4__clock = clock;
         banks__4__write_enable = taps__4__wen;
-        banks__4__write_address = taps__4__wbase + kcol;
+        banks__4__write_address = taps__4__wbase + wkcol;
         banks__4__write_data = data_in;
         banks__4__read_address = taps__4__rbase + kcol;
         byp__4__clock = clock;
@@ -3064,12 +3113,13 @@ module refocus_core__v(clock,step,we,kcol,vrow,row_done,advance,nphase,nlens,fra
         taps__5__nphase = nphase;
         taps__5__nlens = nlens;
         taps__5__frame_start = frame_start;
+        taps__5__rinit = rinit;
         taps__5__frame_reset = frame_reset;
         taps__5__sel = sel;
         taps__5__sel_in = sel_in;
         banks__5__clock = clock;
         banks__5__write_enable = taps__5__wen;
-        banks__5__write_address = taps__5__wbase + kcol;
+        banks__5__write_address = taps__5__wbase + wkcol;
         banks__5__write_data = data_in;
         banks__5__read_address = taps__5__rbase + kcol;
         byp__5__clock = clock;
@@ -3223,7 +3273,7 @@ module refocus_core__banks_2(clock,read_address,read_data,write_address,write_da
     end
 endmodule // refocus_core__banks_2
 
-module refocus_core__byp(d,q,clock);
+module refocus_core__ge(d,q,clock);
 
     // Module arguments
     input wire  d;
@@ -3239,7 +3289,7 @@ module refocus_core__byp(d,q,clock);
        q <= d;
     end
 
-endmodule // refocus_core__byp
+endmodule // refocus_core__ge
 
 module refocus_core__div(clock,sum,quotient);
 
@@ -3354,7 +3404,7 @@ module refocus_core__prod(d,q,clock);
 
 endmodule // refocus_core__prod
 
-module refocus_core__taps_7(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,frame_reset,sel,sel_in,wen,wbase,rbase);
+module refocus_core__taps_7(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,rinit,frame_reset,sel,sel_in,wen,wbase,rbase);
 
     // Module arguments
     input wire  clock;
@@ -3366,6 +3416,7 @@ module refocus_core__taps_7(clock,step,we,vrow,row_done,advance,nphase,nlens,fra
     input wire  [4:0] nphase;
     input wire  [11:0] nlens;
     input wire  frame_start;
+    input wire  rinit;
     input wire  frame_reset;
     input wire  [3:0] sel;
     input wire  [3:0] sel_in;
@@ -3377,7 +3428,9 @@ module refocus_core__taps_7(clock,step,we,vrow,row_done,advance,nphase,nlens,fra
     localparam  c_view = 5'b101;
     localparam  c_w = 16'h474;
     localparam  c_wrap = 16'hd5c;
+    localparam  c_sw = 16'h11d0;
     localparam  c_base0__0 = 16'h0;
+    localparam  c_thr__0 = 16'h11cf;
     localparam  c_phase__0 = 5'b0;
     localparam  c_lo__0 = 12'h1;
     localparam  c_hi__0 = 12'h77;
@@ -3391,25 +3444,88 @@ module refocus_core__taps_7(clock,step,we,vrow,row_done,advance,nphase,nlens,fra
     reg  [15:0] rr__d;
     wire  [15:0] rr__q;
     reg  rr__clock;
+    reg  [15:0] fb__d;
+    wire  [15:0] fb__q;
+    reg  fb__clock;
+    reg  [15:0] bq__d;
+    wire  [15:0] bq__q;
+    reg  bq__clock;
+    reg  [15:0] bt__d;
+    wire  [15:0] bt__q;
+    reg  bt__clock;
+    reg  [15:0] s1__d;
+    wire  [15:0] s1__q;
+    reg  s1__clock;
+    reg  [15:0] d1__d;
+    wire  [15:0] d1__q;
+    reg  d1__clock;
+    reg  ge__d;
+    wire  ge__q;
+    reg  ge__clock;
+
+    // Local signals
+    reg  [15:0] nb;
 
     // Sub module instances
-    refocus_core__rr rw(
+    refocus_core__bq rw(
         .d(rw__d),
         .q(rw__q),
         .clock(rw__clock)
     );
-    refocus_core__rr rr(
+    refocus_core__bq rr(
         .d(rr__d),
         .q(rr__q),
         .clock(rr__clock)
+    );
+    refocus_core__bq fb(
+        .d(fb__d),
+        .q(fb__q),
+        .clock(fb__clock)
+    );
+    refocus_core__bq bq(
+        .d(bq__d),
+        .q(bq__q),
+        .clock(bq__clock)
+    );
+    refocus_core__bq bt(
+        .d(bt__d),
+        .q(bt__q),
+        .clock(bt__clock)
+    );
+    refocus_core__bq s1(
+        .d(s1__d),
+        .q(s1__q),
+        .clock(s1__clock)
+    );
+    refocus_core__bq d1(
+        .d(d1__d),
+        .q(d1__q),
+        .clock(d1__clock)
+    );
+    refocus_core__ge ge(
+        .d(ge__d),
+        .q(ge__q),
+        .clock(ge__clock)
     );
 
     // Update code
     always @(*) begin
         rw__clock = clock;
         rr__clock = clock;
+        fb__clock = clock;
+        bq__clock = clock;
+        bt__clock = clock;
+        s1__clock = clock;
+        d1__clock = clock;
+        ge__clock = clock;
         rw__d = rw__q;
         rr__d = rr__q;
+        fb__d = fb__q;
+        bq__d = bq__q;
+        bt__d = bt__q;
+        s1__d = s1__q;
+        d1__d = d1__q;
+        ge__d = ge__q;
         wen = we & (vrow == c_view);
         wbase = rw__q;
         rbase = rr__q;
@@ -3421,6 +3537,20 @@ module refocus_core__taps_7(clock,step,we,vrow,row_done,advance,nphase,nlens,fra
                 rw__d = rw__q + c_w;
             end
         end
+        if (frame_start & (sel_in == c_sidx__0)) begin
+            bq__d = c_base0__0;
+            bt__d = c_thr__0;
+        end
+        if (frame_start) begin
+            fb__d = rw__q;
+        end
+        s1__d = fb__q + bq__q;
+        d1__d = s1__q - c_sw;
+        ge__d = fb__q > bt__q;
+        nb = s1__q;
+        if (ge__q) begin
+            nb = d1__q;
+        end
         if ((sel == c_sidx__0) & advance & (nphase == c_phase__0) & (nlens >= c_lo__0) & (nlens <= c_hi__0)) begin
             if (rr__q == c_wrap) begin
                 rr__d = c_zero16;
@@ -3429,8 +3559,8 @@ module refocus_core__taps_7(clock,step,we,vrow,row_done,advance,nphase,nlens,fra
                 rr__d = rr__q + c_w;
             end
         end
-        if (frame_start & (sel_in == c_sidx__0)) begin
-            rr__d = c_base0__0;
+        if (rinit) begin
+            rr__d = nb;
         end
         if (frame_reset) begin
             rw__d = c_zero16;
@@ -3439,7 +3569,7 @@ module refocus_core__taps_7(clock,step,we,vrow,row_done,advance,nphase,nlens,fra
 
 endmodule // refocus_core__taps_7
 
-module refocus_core__rr(d,q,clock);
+module refocus_core__bq(d,q,clock);
 
     // Module arguments
     input wire  [15:0] d;
@@ -3455,9 +3585,9 @@ module refocus_core__rr(d,q,clock);
        q <= d;
     end
 
-endmodule // refocus_core__rr
+endmodule // refocus_core__bq
 
-module refocus_core__taps_8(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,frame_reset,sel,sel_in,wen,wbase,rbase);
+module refocus_core__taps_8(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,rinit,frame_reset,sel,sel_in,wen,wbase,rbase);
 
     // Module arguments
     input wire  clock;
@@ -3469,6 +3599,7 @@ module refocus_core__taps_8(clock,step,we,vrow,row_done,advance,nphase,nlens,fra
     input wire  [4:0] nphase;
     input wire  [11:0] nlens;
     input wire  frame_start;
+    input wire  rinit;
     input wire  frame_reset;
     input wire  [3:0] sel;
     input wire  [3:0] sel_in;
@@ -3480,7 +3611,9 @@ module refocus_core__taps_8(clock,step,we,vrow,row_done,advance,nphase,nlens,fra
     localparam  c_view = 5'b100;
     localparam  c_w = 16'h474;
     localparam  c_wrap = 16'hd5c;
+    localparam  c_sw = 16'h11d0;
     localparam  c_base0__0 = 16'h0;
+    localparam  c_thr__0 = 16'h11cf;
     localparam  c_phase__0 = 5'b10;
     localparam  c_lo__0 = 12'h0;
     localparam  c_hi__0 = 12'h76;
@@ -3494,25 +3627,88 @@ module refocus_core__taps_8(clock,step,we,vrow,row_done,advance,nphase,nlens,fra
     reg  [15:0] rr__d;
     wire  [15:0] rr__q;
     reg  rr__clock;
+    reg  [15:0] fb__d;
+    wire  [15:0] fb__q;
+    reg  fb__clock;
+    reg  [15:0] bq__d;
+    wire  [15:0] bq__q;
+    reg  bq__clock;
+    reg  [15:0] bt__d;
+    wire  [15:0] bt__q;
+    reg  bt__clock;
+    reg  [15:0] s1__d;
+    wire  [15:0] s1__q;
+    reg  s1__clock;
+    reg  [15:0] d1__d;
+    wire  [15:0] d1__q;
+    reg  d1__clock;
+    reg  ge__d;
+    wire  ge__q;
+    reg  ge__clock;
+
+    // Local signals
+    reg  [15:0] nb;
 
     // Sub module instances
-    refocus_core__rr rw(
+    refocus_core__bq rw(
         .d(rw__d),
         .q(rw__q),
         .clock(rw__clock)
     );
-    refocus_core__rr rr(
+    refocus_core__bq rr(
         .d(rr__d),
         .q(rr__q),
         .clock(rr__clock)
+    );
+    refocus_core__bq fb(
+        .d(fb__d),
+        .q(fb__q),
+        .clock(fb__clock)
+    );
+    refocus_core__bq bq(
+        .d(bq__d),
+        .q(bq__q),
+        .clock(bq__clock)
+    );
+    refocus_core__bq bt(
+        .d(bt__d),
+        .q(bt__q),
+        .clock(bt__clock)
+    );
+    refocus_core__bq s1(
+        .d(s1__d),
+        .q(s1__q),
+        .clock(s1__clock)
+    );
+    refocus_core__bq d1(
+        .d(d1__d),
+        .q(d1__q),
+        .clock(d1__clock)
+    );
+    refocus_core__ge ge(
+        .d(ge__d),
+        .q(ge__q),
+        .clock(ge__clock)
     );
 
     // Update code
     always @(*) begin
         rw__clock = clock;
         rr__clock = clock;
+        fb__clock = clock;
+        bq__clock = clock;
+        bt__clock = clock;
+        s1__clock = clock;
+        d1__clock = clock;
+        ge__clock = clock;
         rw__d = rw__q;
         rr__d = rr__q;
+        fb__d = fb__q;
+        bq__d = bq__q;
+        bt__d = bt__q;
+        s1__d = s1__q;
+        d1__d = d1__q;
+        ge__d = ge__q;
         wen = we & (vrow == c_view);
         wbase = rw__q;
         rbase = rr__q;
@@ -3524,6 +3720,20 @@ module refocus_core__taps_8(clock,step,we,vrow,row_done,advance,nphase,nlens,fra
                 rw__d = rw__q + c_w;
             end
         end
+        if (frame_start & (sel_in == c_sidx__0)) begin
+            bq__d = c_base0__0;
+            bt__d = c_thr__0;
+        end
+        if (frame_start) begin
+            fb__d = rw__q;
+        end
+        s1__d = fb__q + bq__q;
+        d1__d = s1__q - c_sw;
+        ge__d = fb__q > bt__q;
+        nb = s1__q;
+        if (ge__q) begin
+            nb = d1__q;
+        end
         if ((sel == c_sidx__0) & advance & (nphase == c_phase__0) & (nlens >= c_lo__0) & (nlens <= c_hi__0)) begin
             if (rr__q == c_wrap) begin
                 rr__d = c_zero16;
@@ -3532,8 +3742,8 @@ module refocus_core__taps_8(clock,step,we,vrow,row_done,advance,nphase,nlens,fra
                 rr__d = rr__q + c_w;
             end
         end
-        if (frame_start & (sel_in == c_sidx__0)) begin
-            rr__d = c_base0__0;
+        if (rinit) begin
+            rr__d = nb;
         end
         if (frame_reset) begin
             rw__d = c_zero16;
@@ -3542,7 +3752,7 @@ module refocus_core__taps_8(clock,step,we,vrow,row_done,advance,nphase,nlens,fra
 
 endmodule // refocus_core__taps_8
 
-module refocus_core__taps_9(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,frame_reset,sel,sel_in,wen,wbase,rbase);
+module refocus_core__taps_9(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,rinit,frame_reset,sel,sel_in,wen,wbase,rbase);
 
     // Module arguments
     input wire  clock;
@@ -3554,6 +3764,7 @@ module refocus_core__taps_9(clock,step,we,vrow,row_done,advance,nphase,nlens,fra
     input wire  [4:0] nphase;
     input wire  [11:0] nlens;
     input wire  frame_start;
+    input wire  rinit;
     input wire  frame_reset;
     input wire  [3:0] sel;
     input wire  [3:0] sel_in;
@@ -3565,7 +3776,9 @@ module refocus_core__taps_9(clock,step,we,vrow,row_done,advance,nphase,nlens,fra
     localparam  c_view = 5'b11;
     localparam  c_w = 16'h474;
     localparam  c_wrap = 16'hd5c;
+    localparam  c_sw = 16'h11d0;
     localparam  c_base0__0 = 16'h474;
+    localparam  c_thr__0 = 16'hd5b;
     localparam  c_phase__0 = 5'b100;
     localparam  c_lo__0 = 12'h0;
     localparam  c_hi__0 = 12'h75;
@@ -3579,25 +3792,88 @@ module refocus_core__taps_9(clock,step,we,vrow,row_done,advance,nphase,nlens,fra
     reg  [15:0] rr__d;
     wire  [15:0] rr__q;
     reg  rr__clock;
+    reg  [15:0] fb__d;
+    wire  [15:0] fb__q;
+    reg  fb__clock;
+    reg  [15:0] bq__d;
+    wire  [15:0] bq__q;
+    reg  bq__clock;
+    reg  [15:0] bt__d;
+    wire  [15:0] bt__q;
+    reg  bt__clock;
+    reg  [15:0] s1__d;
+    wire  [15:0] s1__q;
+    reg  s1__clock;
+    reg  [15:0] d1__d;
+    wire  [15:0] d1__q;
+    reg  d1__clock;
+    reg  ge__d;
+    wire  ge__q;
+    reg  ge__clock;
+
+    // Local signals
+    reg  [15:0] nb;
 
     // Sub module instances
-    refocus_core__rr rw(
+    refocus_core__bq rw(
         .d(rw__d),
         .q(rw__q),
         .clock(rw__clock)
     );
-    refocus_core__rr rr(
+    refocus_core__bq rr(
         .d(rr__d),
         .q(rr__q),
         .clock(rr__clock)
+    );
+    refocus_core__bq fb(
+        .d(fb__d),
+        .q(fb__q),
+        .clock(fb__clock)
+    );
+    refocus_core__bq bq(
+        .d(bq__d),
+        .q(bq__q),
+        .clock(bq__clock)
+    );
+    refocus_core__bq bt(
+        .d(bt__d),
+        .q(bt__q),
+        .clock(bt__clock)
+    );
+    refocus_core__bq s1(
+        .d(s1__d),
+        .q(s1__q),
+        .clock(s1__clock)
+    );
+    refocus_core__bq d1(
+        .d(d1__d),
+        .q(d1__q),
+        .clock(d1__clock)
+    );
+    refocus_core__ge ge(
+        .d(ge__d),
+        .q(ge__q),
+        .clock(ge__clock)
     );
 
     // Update code
     always @(*) begin
         rw__clock = clock;
         rr__clock = clock;
+        fb__clock = clock;
+        bq__clock = clock;
+        bt__clock = clock;
+        s1__clock = clock;
+        d1__clock = clock;
+        ge__clock = clock;
         rw__d = rw__q;
         rr__d = rr__q;
+        fb__d = fb__q;
+        bq__d = bq__q;
+        bt__d = bt__q;
+        s1__d = s1__q;
+        d1__d = d1__q;
+        ge__d = ge__q;
         wen = we & (vrow == c_view);
         wbase = rw__q;
         rbase = rr__q;
@@ -3609,6 +3885,20 @@ module refocus_core__taps_9(clock,step,we,vrow,row_done,advance,nphase,nlens,fra
                 rw__d = rw__q + c_w;
             end
         end
+        if (frame_start & (sel_in == c_sidx__0)) begin
+            bq__d = c_base0__0;
+            bt__d = c_thr__0;
+        end
+        if (frame_start) begin
+            fb__d = rw__q;
+        end
+        s1__d = fb__q + bq__q;
+        d1__d = s1__q - c_sw;
+        ge__d = fb__q > bt__q;
+        nb = s1__q;
+        if (ge__q) begin
+            nb = d1__q;
+        end
         if ((sel == c_sidx__0) & advance & (nphase == c_phase__0) & (nlens >= c_lo__0) & (nlens <= c_hi__0)) begin
             if (rr__q == c_wrap) begin
                 rr__d = c_zero16;
@@ -3617,8 +3907,8 @@ module refocus_core__taps_9(clock,step,we,vrow,row_done,advance,nphase,nlens,fra
                 rr__d = rr__q + c_w;
             end
         end
-        if (frame_start & (sel_in == c_sidx__0)) begin
-            rr__d = c_base0__0;
+        if (rinit) begin
+            rr__d = nb;
         end
         if (frame_reset) begin
             rw__d = c_zero16;
@@ -3627,7 +3917,7 @@ module refocus_core__taps_9(clock,step,we,vrow,row_done,advance,nphase,nlens,fra
 
 endmodule // refocus_core__taps_9
 
-module refocus_core__taps_10(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,frame_reset,sel,sel_in,wen,wbase,rbase);
+module refocus_core__taps_10(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,rinit,frame_reset,sel,sel_in,wen,wbase,rbase);
 
     // Module arguments
     input wire  clock;
@@ -3639,6 +3929,7 @@ module refocus_core__taps_10(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
     input wire  [4:0] nphase;
     input wire  [11:0] nlens;
     input wire  frame_start;
+    input wire  rinit;
     input wire  frame_reset;
     input wire  [3:0] sel;
     input wire  [3:0] sel_in;
@@ -3650,7 +3941,9 @@ module refocus_core__taps_10(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
     localparam  c_view = 5'b10;
     localparam  c_w = 16'h474;
     localparam  c_wrap = 16'hd5c;
+    localparam  c_sw = 16'h11d0;
     localparam  c_base0__0 = 16'h8e8;
+    localparam  c_thr__0 = 16'h8e7;
     localparam  c_phase__0 = 5'b0;
     localparam  c_lo__0 = 12'h0;
     localparam  c_hi__0 = 12'h75;
@@ -3664,25 +3957,88 @@ module refocus_core__taps_10(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
     reg  [15:0] rr__d;
     wire  [15:0] rr__q;
     reg  rr__clock;
+    reg  [15:0] fb__d;
+    wire  [15:0] fb__q;
+    reg  fb__clock;
+    reg  [15:0] bq__d;
+    wire  [15:0] bq__q;
+    reg  bq__clock;
+    reg  [15:0] bt__d;
+    wire  [15:0] bt__q;
+    reg  bt__clock;
+    reg  [15:0] s1__d;
+    wire  [15:0] s1__q;
+    reg  s1__clock;
+    reg  [15:0] d1__d;
+    wire  [15:0] d1__q;
+    reg  d1__clock;
+    reg  ge__d;
+    wire  ge__q;
+    reg  ge__clock;
+
+    // Local signals
+    reg  [15:0] nb;
 
     // Sub module instances
-    refocus_core__rr rw(
+    refocus_core__bq rw(
         .d(rw__d),
         .q(rw__q),
         .clock(rw__clock)
     );
-    refocus_core__rr rr(
+    refocus_core__bq rr(
         .d(rr__d),
         .q(rr__q),
         .clock(rr__clock)
+    );
+    refocus_core__bq fb(
+        .d(fb__d),
+        .q(fb__q),
+        .clock(fb__clock)
+    );
+    refocus_core__bq bq(
+        .d(bq__d),
+        .q(bq__q),
+        .clock(bq__clock)
+    );
+    refocus_core__bq bt(
+        .d(bt__d),
+        .q(bt__q),
+        .clock(bt__clock)
+    );
+    refocus_core__bq s1(
+        .d(s1__d),
+        .q(s1__q),
+        .clock(s1__clock)
+    );
+    refocus_core__bq d1(
+        .d(d1__d),
+        .q(d1__q),
+        .clock(d1__clock)
+    );
+    refocus_core__ge ge(
+        .d(ge__d),
+        .q(ge__q),
+        .clock(ge__clock)
     );
 
     // Update code
     always @(*) begin
         rw__clock = clock;
         rr__clock = clock;
+        fb__clock = clock;
+        bq__clock = clock;
+        bt__clock = clock;
+        s1__clock = clock;
+        d1__clock = clock;
+        ge__clock = clock;
         rw__d = rw__q;
         rr__d = rr__q;
+        fb__d = fb__q;
+        bq__d = bq__q;
+        bt__d = bt__q;
+        s1__d = s1__q;
+        d1__d = d1__q;
+        ge__d = ge__q;
         wen = we & (vrow == c_view);
         wbase = rw__q;
         rbase = rr__q;
@@ -3694,6 +4050,20 @@ module refocus_core__taps_10(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
                 rw__d = rw__q + c_w;
             end
         end
+        if (frame_start & (sel_in == c_sidx__0)) begin
+            bq__d = c_base0__0;
+            bt__d = c_thr__0;
+        end
+        if (frame_start) begin
+            fb__d = rw__q;
+        end
+        s1__d = fb__q + bq__q;
+        d1__d = s1__q - c_sw;
+        ge__d = fb__q > bt__q;
+        nb = s1__q;
+        if (ge__q) begin
+            nb = d1__q;
+        end
         if ((sel == c_sidx__0) & advance & (nphase == c_phase__0) & (nlens >= c_lo__0) & (nlens <= c_hi__0)) begin
             if (rr__q == c_wrap) begin
                 rr__d = c_zero16;
@@ -3702,8 +4072,8 @@ module refocus_core__taps_10(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
                 rr__d = rr__q + c_w;
             end
         end
-        if (frame_start & (sel_in == c_sidx__0)) begin
-            rr__d = c_base0__0;
+        if (rinit) begin
+            rr__d = nb;
         end
         if (frame_reset) begin
             rw__d = c_zero16;
@@ -3712,7 +4082,7 @@ module refocus_core__taps_10(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
 
 endmodule // refocus_core__taps_10
 
-module refocus_core__taps_11(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,frame_reset,sel,sel_in,wen,wbase,rbase);
+module refocus_core__taps_11(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,rinit,frame_reset,sel,sel_in,wen,wbase,rbase);
 
     // Module arguments
     input wire  clock;
@@ -3724,6 +4094,7 @@ module refocus_core__taps_11(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
     input wire  [4:0] nphase;
     input wire  [11:0] nlens;
     input wire  frame_start;
+    input wire  rinit;
     input wire  frame_reset;
     input wire  [3:0] sel;
     input wire  [3:0] sel_in;
@@ -3735,7 +4106,9 @@ module refocus_core__taps_11(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
     localparam  c_view = 5'b1;
     localparam  c_w = 16'h474;
     localparam  c_wrap = 16'h11d0;
+    localparam  c_sw = 16'h1644;
     localparam  c_base0__0 = 16'h8e8;
+    localparam  c_thr__0 = 16'hd5b;
     localparam  c_phase__0 = 5'b10;
     localparam  c_lo__0 = 12'h0;
     localparam  c_hi__0 = 12'h74;
@@ -3749,25 +4122,88 @@ module refocus_core__taps_11(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
     reg  [15:0] rr__d;
     wire  [15:0] rr__q;
     reg  rr__clock;
+    reg  [15:0] fb__d;
+    wire  [15:0] fb__q;
+    reg  fb__clock;
+    reg  [15:0] bq__d;
+    wire  [15:0] bq__q;
+    reg  bq__clock;
+    reg  [15:0] bt__d;
+    wire  [15:0] bt__q;
+    reg  bt__clock;
+    reg  [15:0] s1__d;
+    wire  [15:0] s1__q;
+    reg  s1__clock;
+    reg  [15:0] d1__d;
+    wire  [15:0] d1__q;
+    reg  d1__clock;
+    reg  ge__d;
+    wire  ge__q;
+    reg  ge__clock;
+
+    // Local signals
+    reg  [15:0] nb;
 
     // Sub module instances
-    refocus_core__rr rw(
+    refocus_core__bq rw(
         .d(rw__d),
         .q(rw__q),
         .clock(rw__clock)
     );
-    refocus_core__rr rr(
+    refocus_core__bq rr(
         .d(rr__d),
         .q(rr__q),
         .clock(rr__clock)
+    );
+    refocus_core__bq fb(
+        .d(fb__d),
+        .q(fb__q),
+        .clock(fb__clock)
+    );
+    refocus_core__bq bq(
+        .d(bq__d),
+        .q(bq__q),
+        .clock(bq__clock)
+    );
+    refocus_core__bq bt(
+        .d(bt__d),
+        .q(bt__q),
+        .clock(bt__clock)
+    );
+    refocus_core__bq s1(
+        .d(s1__d),
+        .q(s1__q),
+        .clock(s1__clock)
+    );
+    refocus_core__bq d1(
+        .d(d1__d),
+        .q(d1__q),
+        .clock(d1__clock)
+    );
+    refocus_core__ge ge(
+        .d(ge__d),
+        .q(ge__q),
+        .clock(ge__clock)
     );
 
     // Update code
     always @(*) begin
         rw__clock = clock;
         rr__clock = clock;
+        fb__clock = clock;
+        bq__clock = clock;
+        bt__clock = clock;
+        s1__clock = clock;
+        d1__clock = clock;
+        ge__clock = clock;
         rw__d = rw__q;
         rr__d = rr__q;
+        fb__d = fb__q;
+        bq__d = bq__q;
+        bt__d = bt__q;
+        s1__d = s1__q;
+        d1__d = d1__q;
+        ge__d = ge__q;
         wen = we & (vrow == c_view);
         wbase = rw__q;
         rbase = rr__q;
@@ -3779,6 +4215,20 @@ module refocus_core__taps_11(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
                 rw__d = rw__q + c_w;
             end
         end
+        if (frame_start & (sel_in == c_sidx__0)) begin
+            bq__d = c_base0__0;
+            bt__d = c_thr__0;
+        end
+        if (frame_start) begin
+            fb__d = rw__q;
+        end
+        s1__d = fb__q + bq__q;
+        d1__d = s1__q - c_sw;
+        ge__d = fb__q > bt__q;
+        nb = s1__q;
+        if (ge__q) begin
+            nb = d1__q;
+        end
         if ((sel == c_sidx__0) & advance & (nphase == c_phase__0) & (nlens >= c_lo__0) & (nlens <= c_hi__0)) begin
             if (rr__q == c_wrap) begin
                 rr__d = c_zero16;
@@ -3787,8 +4237,8 @@ module refocus_core__taps_11(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
                 rr__d = rr__q + c_w;
             end
         end
-        if (frame_start & (sel_in == c_sidx__0)) begin
-            rr__d = c_base0__0;
+        if (rinit) begin
+            rr__d = nb;
         end
         if (frame_reset) begin
             rw__d = c_zero16;
@@ -3797,7 +4247,7 @@ module refocus_core__taps_11(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
 
 endmodule // refocus_core__taps_11
 
-module refocus_core__taps_12(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,frame_reset,sel,sel_in,wen,wbase,rbase);
+module refocus_core__taps_12(clock,step,we,vrow,row_done,advance,nphase,nlens,frame_start,rinit,frame_reset,sel,sel_in,wen,wbase,rbase);
 
     // Module arguments
     input wire  clock;
@@ -3809,6 +4259,7 @@ module refocus_core__taps_12(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
     input wire  [4:0] nphase;
     input wire  [11:0] nlens;
     input wire  frame_start;
+    input wire  rinit;
     input wire  frame_reset;
     input wire  [3:0] sel;
     input wire  [3:0] sel_in;
@@ -3820,7 +4271,9 @@ module refocus_core__taps_12(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
     localparam  c_view = 5'b0;
     localparam  c_w = 16'h474;
     localparam  c_wrap = 16'h11d0;
+    localparam  c_sw = 16'h1644;
     localparam  c_base0__0 = 16'hd5c;
+    localparam  c_thr__0 = 16'h8e7;
     localparam  c_phase__0 = 5'b100;
     localparam  c_lo__0 = 12'h0;
     localparam  c_hi__0 = 12'h73;
@@ -3834,25 +4287,88 @@ module refocus_core__taps_12(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
     reg  [15:0] rr__d;
     wire  [15:0] rr__q;
     reg  rr__clock;
+    reg  [15:0] fb__d;
+    wire  [15:0] fb__q;
+    reg  fb__clock;
+    reg  [15:0] bq__d;
+    wire  [15:0] bq__q;
+    reg  bq__clock;
+    reg  [15:0] bt__d;
+    wire  [15:0] bt__q;
+    reg  bt__clock;
+    reg  [15:0] s1__d;
+    wire  [15:0] s1__q;
+    reg  s1__clock;
+    reg  [15:0] d1__d;
+    wire  [15:0] d1__q;
+    reg  d1__clock;
+    reg  ge__d;
+    wire  ge__q;
+    reg  ge__clock;
+
+    // Local signals
+    reg  [15:0] nb;
 
     // Sub module instances
-    refocus_core__rr rw(
+    refocus_core__bq rw(
         .d(rw__d),
         .q(rw__q),
         .clock(rw__clock)
     );
-    refocus_core__rr rr(
+    refocus_core__bq rr(
         .d(rr__d),
         .q(rr__q),
         .clock(rr__clock)
+    );
+    refocus_core__bq fb(
+        .d(fb__d),
+        .q(fb__q),
+        .clock(fb__clock)
+    );
+    refocus_core__bq bq(
+        .d(bq__d),
+        .q(bq__q),
+        .clock(bq__clock)
+    );
+    refocus_core__bq bt(
+        .d(bt__d),
+        .q(bt__q),
+        .clock(bt__clock)
+    );
+    refocus_core__bq s1(
+        .d(s1__d),
+        .q(s1__q),
+        .clock(s1__clock)
+    );
+    refocus_core__bq d1(
+        .d(d1__d),
+        .q(d1__q),
+        .clock(d1__clock)
+    );
+    refocus_core__ge ge(
+        .d(ge__d),
+        .q(ge__q),
+        .clock(ge__clock)
     );
 
     // Update code
     always @(*) begin
         rw__clock = clock;
         rr__clock = clock;
+        fb__clock = clock;
+        bq__clock = clock;
+        bt__clock = clock;
+        s1__clock = clock;
+        d1__clock = clock;
+        ge__clock = clock;
         rw__d = rw__q;
         rr__d = rr__q;
+        fb__d = fb__q;
+        bq__d = bq__q;
+        bt__d = bt__q;
+        s1__d = s1__q;
+        d1__d = d1__q;
+        ge__d = ge__q;
         wen = we & (vrow == c_view);
         wbase = rw__q;
         rbase = rr__q;
@@ -3864,6 +4380,20 @@ module refocus_core__taps_12(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
                 rw__d = rw__q + c_w;
             end
         end
+        if (frame_start & (sel_in == c_sidx__0)) begin
+            bq__d = c_base0__0;
+            bt__d = c_thr__0;
+        end
+        if (frame_start) begin
+            fb__d = rw__q;
+        end
+        s1__d = fb__q + bq__q;
+        d1__d = s1__q - c_sw;
+        ge__d = fb__q > bt__q;
+        nb = s1__q;
+        if (ge__q) begin
+            nb = d1__q;
+        end
         if ((sel == c_sidx__0) & advance & (nphase == c_phase__0) & (nlens >= c_lo__0) & (nlens <= c_hi__0)) begin
             if (rr__q == c_wrap) begin
                 rr__d = c_zero16;
@@ -3872,8 +4402,8 @@ module refocus_core__taps_12(clock,step,we,vrow,row_done,advance,nphase,nlens,fr
                 rr__d = rr__q + c_w;
             end
         end
-        if (frame_start & (sel_in == c_sidx__0)) begin
-            rr__d = c_base0__0;
+        if (rinit) begin
+            rr__d = nb;
         end
         if (frame_reset) begin
             rw__d = c_zero16;
@@ -3971,17 +4501,17 @@ module refocus_core__hctl(clock,reset,in_valid,in_sof,shift_sel,step,first,u,s,s
     reg  in_step;
 
     // Sub module instances
-    refocus_core__byp armed(
+    refocus_core__ge armed(
         .d(armed__d),
         .q(armed__q),
         .clock(armed__clock)
     );
-    refocus_core__byp active(
+    refocus_core__ge active(
         .d(active__d),
         .q(active__q),
         .clock(active__clock)
     );
-    refocus_core__byp first_line(
+    refocus_core__ge first_line(
         .d(first_line__d),
         .q(first_line__q),
         .clock(first_line__clock)
@@ -4006,62 +4536,62 @@ module refocus_core__hctl(clock,reset,in_valid,in_sof,shift_sel,step,first,u,s,s
         .q(rsel__q),
         .clock(rsel__clock)
     );
-    refocus_core__byp vpipe__0(
+    refocus_core__ge vpipe__0(
         .d(vpipe__0__d),
         .q(vpipe__0__q),
         .clock(vpipe__0__clock)
     );
-    refocus_core__byp vpipe__1(
+    refocus_core__ge vpipe__1(
         .d(vpipe__1__d),
         .q(vpipe__1__q),
         .clock(vpipe__1__clock)
     );
-    refocus_core__byp vpipe__2(
+    refocus_core__ge vpipe__2(
         .d(vpipe__2__d),
         .q(vpipe__2__q),
         .clock(vpipe__2__clock)
     );
-    refocus_core__byp vpipe__3(
+    refocus_core__ge vpipe__3(
         .d(vpipe__3__d),
         .q(vpipe__3__q),
         .clock(vpipe__3__clock)
     );
-    refocus_core__byp vpipe__4(
+    refocus_core__ge vpipe__4(
         .d(vpipe__4__d),
         .q(vpipe__4__q),
         .clock(vpipe__4__clock)
     );
-    refocus_core__byp vpipe__5(
+    refocus_core__ge vpipe__5(
         .d(vpipe__5__d),
         .q(vpipe__5__q),
         .clock(vpipe__5__clock)
     );
-    refocus_core__byp spipe__0(
+    refocus_core__ge spipe__0(
         .d(spipe__0__d),
         .q(spipe__0__q),
         .clock(spipe__0__clock)
     );
-    refocus_core__byp spipe__1(
+    refocus_core__ge spipe__1(
         .d(spipe__1__d),
         .q(spipe__1__q),
         .clock(spipe__1__clock)
     );
-    refocus_core__byp spipe__2(
+    refocus_core__ge spipe__2(
         .d(spipe__2__d),
         .q(spipe__2__q),
         .clock(spipe__2__clock)
     );
-    refocus_core__byp spipe__3(
+    refocus_core__ge spipe__3(
         .d(spipe__3__d),
         .q(spipe__3__q),
         .clock(spipe__3__clock)
     );
-    refocus_core__byp spipe__4(
+    refocus_core__ge spipe__4(
         .d(spipe__4__d),
         .q(spipe__4__q),
         .clock(spipe__4__clock)
     );
-    refocus_core__byp spipe__5(
+    refocus_core__ge spipe__5(
         .d(spipe__5__d),
         .q(spipe__5__q),
         .clock(spipe__5__clock)
@@ -4250,7 +4780,7 @@ module refocus_core__inw(din,dout);
     always @(*) dout = din;
 endmodule // refocus_core__inw
 
-module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,advance,nphase,nlens,phase,frame_start,frame_reset,sel,out_valid,out_sof);
+module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nlens,phase,frame_start,rinit,frame_reset,sel,out_valid,out_sof);
 
     // Module arguments
     input wire  clock;
@@ -4261,6 +4791,7 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,ad
     output reg  step;
     output reg  we;
     output reg  [15:0] kcol;
+    output reg  [15:0] wkcol;
     output reg  [4:0] vrow;
     output reg  row_done;
     output reg  advance;
@@ -4268,6 +4799,7 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,ad
     output reg  [11:0] nlens;
     output reg  [4:0] phase;
     output reg  frame_start;
+    output reg  rinit;
     output reg  frame_reset;
     output reg  [3:0] sel;
     output reg  out_valid;
@@ -4291,36 +4823,51 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,ad
     reg  armed__d;
     wire  armed__q;
     reg  armed__clock;
-    reg  flushing__d;
-    wire  flushing__q;
-    reg  flushing__clock;
+    reg  pend__d;
+    wire  pend__q;
+    reg  pend__clock;
+    reg  wlive__d;
+    wire  wlive__q;
+    reg  wlive__clock;
     reg  fl_active__d;
     wire  fl_active__q;
     reg  fl_active__clock;
-    reg  [15:0] rkcol__d;
-    wire  [15:0] rkcol__q;
-    reg  rkcol__clock;
+    reg  [15:0] wk__d;
+    wire  [15:0] wk__q;
+    reg  wk__clock;
+    reg  [15:0] rk__d;
+    wire  [15:0] rk__q;
+    reg  rk__clock;
+    reg  [11:0] wrow__d;
+    wire  [11:0] wrow__q;
+    reg  wrow__clock;
     reg  [11:0] rho__d;
     wire  [11:0] rho__q;
     reg  rho__clock;
-    reg  [4:0] rvrow__d;
-    wire  [4:0] rvrow__q;
-    reg  rvrow__clock;
+    reg  [4:0] wvrow__d;
+    wire  [4:0] wvrow__q;
+    reg  wvrow__clock;
     reg  [4:0] rphase__d;
     wire  [4:0] rphase__q;
     reg  rphase__clock;
     reg  [11:0] rlens__d;
     wire  [11:0] rlens__q;
     reg  rlens__clock;
-    reg  [15:0] cyc__d;
-    wire  [15:0] cyc__q;
-    reg  cyc__clock;
+    reg  [15:0] wcyc__d;
+    wire  [15:0] wcyc__q;
+    reg  wcyc__clock;
+    reg  [15:0] rcyc__d;
+    wire  [15:0] rcyc__q;
+    reg  rcyc__clock;
     reg  [15:0] period__d;
     wire  [15:0] period__q;
     reg  period__clock;
     reg  [3:0] rsel__d;
     wire  [3:0] rsel__q;
     reg  rsel__clock;
+    reg  [3:0] psel__d;
+    wire  [3:0] psel__q;
+    reg  psel__clock;
     reg  vpipe__0__d;
     wire  vpipe__0__q;
     reg  vpipe__0__clock;
@@ -4371,39 +4918,63 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,ad
     reg  spipe__7__clock;
 
     // Local signals
-    reg  in_step;
+    reg  start_a;
+    reg  start_b;
+    reg  b_live;
+    reg  wstep;
+    reg  wdone;
+    reg  coupled;
     reg  flush_go;
+    reg  rdone;
+    reg  a_end;
+    reg  [15:0] wk_nx;
+    reg  [11:0] wrow_nx;
 
     // Sub module instances
-    refocus_core__byp armed(
+    refocus_core__ge armed(
         .d(armed__d),
         .q(armed__q),
         .clock(armed__clock)
     );
-    refocus_core__byp flushing(
-        .d(flushing__d),
-        .q(flushing__q),
-        .clock(flushing__clock)
+    refocus_core__ge pend(
+        .d(pend__d),
+        .q(pend__q),
+        .clock(pend__clock)
     );
-    refocus_core__byp fl_active(
+    refocus_core__ge wlive(
+        .d(wlive__d),
+        .q(wlive__q),
+        .clock(wlive__clock)
+    );
+    refocus_core__ge fl_active(
         .d(fl_active__d),
         .q(fl_active__q),
         .clock(fl_active__clock)
     );
-    refocus_core__rr rkcol(
-        .d(rkcol__d),
-        .q(rkcol__q),
-        .clock(rkcol__clock)
+    refocus_core__bq wk(
+        .d(wk__d),
+        .q(wk__q),
+        .clock(wk__clock)
+    );
+    refocus_core__bq rk(
+        .d(rk__d),
+        .q(rk__q),
+        .clock(rk__clock)
+    );
+    refocus_core__rs wrow(
+        .d(wrow__d),
+        .q(wrow__q),
+        .clock(wrow__clock)
     );
     refocus_core__rs rho(
         .d(rho__d),
         .q(rho__q),
         .clock(rho__clock)
     );
-    refocus_core__ru rvrow(
-        .d(rvrow__d),
-        .q(rvrow__q),
-        .clock(rvrow__clock)
+    refocus_core__ru wvrow(
+        .d(wvrow__d),
+        .q(wvrow__q),
+        .clock(wvrow__clock)
     );
     refocus_core__ru rphase(
         .d(rphase__d),
@@ -4415,12 +4986,17 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,ad
         .q(rlens__q),
         .clock(rlens__clock)
     );
-    refocus_core__rr cyc(
-        .d(cyc__d),
-        .q(cyc__q),
-        .clock(cyc__clock)
+    refocus_core__bq wcyc(
+        .d(wcyc__d),
+        .q(wcyc__q),
+        .clock(wcyc__clock)
     );
-    refocus_core__rr period(
+    refocus_core__bq rcyc(
+        .d(rcyc__d),
+        .q(rcyc__q),
+        .clock(rcyc__clock)
+    );
+    refocus_core__bq period(
         .d(period__d),
         .q(period__q),
         .clock(period__clock)
@@ -4430,82 +5006,87 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,ad
         .q(rsel__q),
         .clock(rsel__clock)
     );
-    refocus_core__byp vpipe__0(
+    refocus_core__rsel psel(
+        .d(psel__d),
+        .q(psel__q),
+        .clock(psel__clock)
+    );
+    refocus_core__ge vpipe__0(
         .d(vpipe__0__d),
         .q(vpipe__0__q),
         .clock(vpipe__0__clock)
     );
-    refocus_core__byp vpipe__1(
+    refocus_core__ge vpipe__1(
         .d(vpipe__1__d),
         .q(vpipe__1__q),
         .clock(vpipe__1__clock)
     );
-    refocus_core__byp vpipe__2(
+    refocus_core__ge vpipe__2(
         .d(vpipe__2__d),
         .q(vpipe__2__q),
         .clock(vpipe__2__clock)
     );
-    refocus_core__byp vpipe__3(
+    refocus_core__ge vpipe__3(
         .d(vpipe__3__d),
         .q(vpipe__3__q),
         .clock(vpipe__3__clock)
     );
-    refocus_core__byp vpipe__4(
+    refocus_core__ge vpipe__4(
         .d(vpipe__4__d),
         .q(vpipe__4__q),
         .clock(vpipe__4__clock)
     );
-    refocus_core__byp vpipe__5(
+    refocus_core__ge vpipe__5(
         .d(vpipe__5__d),
         .q(vpipe__5__q),
         .clock(vpipe__5__clock)
     );
-    refocus_core__byp vpipe__6(
+    refocus_core__ge vpipe__6(
         .d(vpipe__6__d),
         .q(vpipe__6__q),
         .clock(vpipe__6__clock)
     );
-    refocus_core__byp vpipe__7(
+    refocus_core__ge vpipe__7(
         .d(vpipe__7__d),
         .q(vpipe__7__q),
         .clock(vpipe__7__clock)
     );
-    refocus_core__byp spipe__0(
+    refocus_core__ge spipe__0(
         .d(spipe__0__d),
         .q(spipe__0__q),
         .clock(spipe__0__clock)
     );
-    refocus_core__byp spipe__1(
+    refocus_core__ge spipe__1(
         .d(spipe__1__d),
         .q(spipe__1__q),
         .clock(spipe__1__clock)
     );
-    refocus_core__byp spipe__2(
+    refocus_core__ge spipe__2(
         .d(spipe__2__d),
         .q(spipe__2__q),
         .clock(spipe__2__clock)
     );
-    refocus_core__byp spipe__3(
+    refocus_core__ge spipe__3(
         .d(spipe__3__d),
         .q(spipe__3__q),
         .clock(spipe__3__clock)
     );
-    refocus_core__byp spipe__4(
+    refocus_core__ge spipe__4(
         .d(spipe__4__d),
         .q(spipe__4__q),
         .clock(spipe__4__clock)
     );
-    refocus_core__byp spipe__5(
+    refocus_core__ge spipe__5(
         .d(spipe__5__d),
         .q(spipe__5__q),
         .clock(spipe__5__clock)
     );
-    refocus_core__byp spipe__6(
+    refocus_core__ge spipe__6(
         .d(spipe__6__d),
         .q(spipe__6__q),
         .clock(spipe__6__clock)
     );
-    refocus_core__byp spipe__7(
+    refocus_core__ge spipe__7(
         .d(spipe__7__d),
         .q(spipe__7__q),
         .clock(spipe__7__clock)
@@ -4514,27 +5095,37 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,ad
     // Update code
     always @(*) begin
         armed__clock = clock;
-        flushing__clock = clock;
+        pend__clock = clock;
+        wlive__clock = clock;
         fl_active__clock = clock;
-        rkcol__clock = clock;
+        wk__clock = clock;
+        rk__clock = clock;
+        wrow__clock = clock;
         rho__clock = clock;
-        rvrow__clock = clock;
+        wvrow__clock = clock;
         rphase__clock = clock;
         rlens__clock = clock;
-        cyc__clock = clock;
+        wcyc__clock = clock;
+        rcyc__clock = clock;
         period__clock = clock;
         rsel__clock = clock;
+        psel__clock = clock;
         armed__d = armed__q;
-        flushing__d = flushing__q;
+        pend__d = pend__q;
+        wlive__d = wlive__q;
         fl_active__d = fl_active__q;
-        rkcol__d = rkcol__q;
+        wk__d = wk__q;
+        rk__d = rk__q;
+        wrow__d = wrow__q;
         rho__d = rho__q;
-        rvrow__d = rvrow__q;
+        wvrow__d = wvrow__q;
         rphase__d = rphase__q;
         rlens__d = rlens__q;
-        cyc__d = cyc__q;
+        wcyc__d = wcyc__q;
+        rcyc__d = rcyc__q;
         period__d = period__q;
         rsel__d = rsel__q;
+        psel__d = psel__q;
         vpipe__0__clock = clock;
         spipe__0__clock = clock;
         vpipe__1__clock = clock;
@@ -4567,17 +5158,70 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,ad
         spipe__7__d = spipe__6__q;
         vpipe__0__d = 1'b0;
         spipe__0__d = 1'b0;
-        frame_start = hv & hsof & ~armed__q;
-        in_step = hv & (armed__q | frame_start) & ~flushing__q;
-        flush_go = flushing__q & ~fl_active__q & (cyc__q == period__q);
-        step = in_step | fl_active__q | flush_go;
-        we = in_step;
-        kcol = rkcol__q;
-        vrow = rvrow__q;
+        frame_reset = 1'b0;
+        start_a = hv & hsof & ~armed__q;
+        start_b = hv & hsof & armed__q & ~wlive__q & ~pend__q;
+        frame_start = start_a | start_b;
+        b_live = pend__q | start_b;
+        wstep = hv & (wlive__q | frame_start);
+        wdone = wstep & (wk__q == c_w1);
+        we = wstep;
+        row_done = wdone;
+        wkcol = wk__q;
+        vrow = wvrow__q;
+        wk_nx = wk__q;
+        wrow_nx = wrow__q;
+        if (wstep) begin
+            wk_nx = wk__q + c_one16;
+        end
+        if (frame_start) begin
+            wrow_nx = c_zero12;
+            wlive__d = 1'b1;
+            wvrow__d = c_zero5;
+        end
+        if (wdone) begin
+            wk_nx = c_zero16;
+            wrow_nx = wrow__q + c_one12;
+            if (wvrow__q == c_m1) begin
+                wvrow__d = c_zero5;
+            end
+            else begin
+                wvrow__d = wvrow__q + c_one5;
+            end
+            if (wrow__q == c_h1) begin
+                wlive__d = 1'b0;
+                wrow_nx = c_zero12;
+            end
+        end
+        wk__d = wk_nx;
+        wrow__d = wrow_nx;
+        if (wcyc__q != c_max16) begin
+            wcyc__d = wcyc__q + c_one16;
+        end
+        if (wstep & (wk__q == c_zero16)) begin
+            wcyc__d = c_one16;
+            if (~frame_start) begin
+                period__d = wcyc__q;
+            end
+        end
+        coupled = ~pend__q & (wlive__q | ~armed__q);
+        flush_go = 1'b0;
+        if (armed__q & ~coupled & ~fl_active__q) begin
+            if (b_live) begin
+                flush_go = wstep & (wk__q == c_zero16);
+            end
+            else begin
+                flush_go = rcyc__q >= period__q;
+            end
+        end
+        step = (wstep & coupled) | fl_active__q | flush_go;
+        rdone = step & (rk__q == c_w1);
+        advance = rdone & (rho__q >= c_dv);
+        a_end = rdone & (rho__q == c_end);
+        kcol = rk__q;
         phase = rphase__q;
         sel = rsel__q;
-        row_done = step & (rkcol__q == c_w1);
-        advance = row_done & (rho__q >= c_dv);
+        rinit = armed__q & ~pend__q & ((rho__q < c_dv) | ((rho__q == c_dv) & (rk__q == c_zero16)));
         if (rphase__q == c_m1) begin
             nphase = c_zero5;
             nlens = rlens__q + c_one12;
@@ -4586,52 +5230,57 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,ad
             nphase = rphase__q + c_one5;
             nlens = rlens__q;
         end
-        frame_reset = 1'b0;
-        if (cyc__q != c_max16) begin
-            cyc__d = cyc__q + c_one16;
+        if (rcyc__q != c_max16) begin
+            rcyc__d = rcyc__q + c_one16;
         end
-        if (step & (rkcol__q == c_zero16)) begin
-            cyc__d = c_one16;
-            if (in_step & (rho__q != c_zero12)) begin
-                period__d = cyc__q;
-            end
-        end
-        if (frame_start) begin
-            armed__d = 1'b1;
-            rsel__d = hsel;
+        if (step & (rk__q == c_zero16)) begin
+            rcyc__d = c_one16;
         end
         if (flush_go) begin
             fl_active__d = 1'b1;
         end
         if (step) begin
-            rkcol__d = rkcol__q + c_one16;
+            rk__d = rk__q + c_one16;
             if (rho__q >= c_dv) begin
                 vpipe__0__d = 1'b1;
-                spipe__0__d = (rho__q == c_dv) & (rkcol__q == c_zero16);
+                spipe__0__d = (rho__q == c_dv) & (rk__q == c_zero16);
             end
         end
-        if (row_done) begin
-            rkcol__d = c_zero16;
+        if (rdone) begin
+            rk__d = c_zero16;
             fl_active__d = 1'b0;
             rho__d = rho__q + c_one12;
-            if (rvrow__q == c_m1) begin
-                rvrow__d = c_zero5;
-            end
-            else begin
-                rvrow__d = rvrow__q + c_one5;
-            end
             if (advance) begin
                 rphase__d = nphase;
                 rlens__d = nlens;
             end
-            if (rho__q == c_h1) begin
-                flushing__d = 1'b1;
+        end
+        if (start_a) begin
+            armed__d = 1'b1;
+            rsel__d = hsel;
+        end
+        if (start_b) begin
+            pend__d = 1'b1;
+            psel__d = hsel;
+        end
+        if (a_end) begin
+            rphase__d = c_zero5;
+            rlens__d = c_zero12;
+            if (b_live) begin
+                pend__d = 1'b0;
+                rho__d = wrow_nx;
+                rk__d = wk_nx;
+                rsel__d = psel__q;
+                if (start_b) begin
+                    rsel__d = hsel;
+                end
             end
-            if (rho__q == c_end) begin
-                frame_reset = 1'b1;
+            else begin
+                armed__d = 1'b0;
+                rho__d = c_zero12;
             end
         end
-        if (hv & hsof & armed__q) begin
+        if (hv & hsof & ~frame_start) begin
             frame_reset = 1'b1;
         end
         if (reset) begin
@@ -4655,11 +5304,14 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,vrow,row_done,ad
         end
         if (frame_reset) begin
             armed__d = 1'b0;
-            flushing__d = 1'b0;
+            pend__d = 1'b0;
+            wlive__d = 1'b0;
             fl_active__d = 1'b0;
-            rkcol__d = c_zero16;
+            wk__d = c_zero16;
+            rk__d = c_zero16;
+            wrow__d = c_zero12;
             rho__d = c_zero12;
-            rvrow__d = c_zero5;
+            wvrow__d = c_zero5;
             rphase__d = c_zero5;
             rlens__d = c_zero12;
         end

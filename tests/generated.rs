@@ -78,7 +78,7 @@ fn generate_refuses_bad_configurations_with_exit_code_2() {
         vec!["--model", "float"],
         vec!["--frac-bits", "13"],
         vec!["--lenses", "190"],
-        vec!["--board-shifts", "0,7"],
+        vec!["--board-shifts", "0,12"],
         vec!["--video", "4k"],
         vec!["--lenses", "320,180"],
         vec!["--board-shifts=0,-40"],
@@ -188,11 +188,14 @@ fn board_refusals_name_the_design_limit_and_parameter() {
         }
         Ok(_) => panic!("{extra:?} was not refused"),
     };
-    let m = msg(&["--board-shifts", "0,4,8"]);
+    // shifts past the vertical blank are taken (a' = 8 leads by 40 lines, 720p
+    // blanks 30); past block RAM they are refused
+    generate_files(&args(&["--board-shifts", "0,4,8"])).unwrap();
+    let m = msg(&["--board-shifts", "0,4,12"]);
     assert!(
-        m.contains("refocus_atlys (720p60)")
-            && m.contains("40 idle lines")
-            && m.contains("gives 30")
+        m.contains("refocus_atlys (720p60)'s multi-shift core")
+            && m.contains("RAMB16")
+            && m.contains("fits is 11")
             && m.contains("--board-shifts"),
         "{m}"
     );
