@@ -23,6 +23,7 @@ pub mod serializer;
 pub mod stream;
 pub mod test_source;
 pub mod tmds;
+pub mod vctl;
 pub mod vfir;
 pub mod video_pipe;
 pub mod video_timing;
