@@ -11,11 +11,12 @@
 //! ROMs (`lut`) or straight (`exact`), a pipelined adder tree, and the final
 //! rounding: the LUT stage, or the exact division by `m²`.
 //!
-//! At the end of a frame the stage replays `dv` flush rows on its own, paced at
-//! the measured input line period, so the output stays raster-regular.
+//! A frame's last `dv` output rows are read while the next frame is written
+//! (no idle lines between frames): the control, [`VCtl`] in `vctl.rs`, runs a
+//! write and a read side; the write bases run on across frames.
 //!
-//! Blocks: [`VCtl`] (row and column counters, flush), [`VTap`] (one bank's write
-//! and read row bases), [`VChan`] (one colour channel's banks and datapath).
+//! Blocks: [`VCtl`] (re-exported), [`VTap`] (one bank's write and read row
+//! bases), [`VChan`] (one colour channel's banks and datapath).
 
 use super::adder_tree::AdderTree;
 use super::divider::{ExactDiv, Reciprocal};
@@ -23,6 +24,7 @@ use super::hfir::{stage_rounding, TREE};
 use super::lut_rom::{lut_rom, WORD};
 use super::plan::VPlan;
 use super::row_ram::RowRam;
+pub use super::vctl::VCtl;
 use crate::error::Result;
 use crate::reference::Model;
 use rust_hdl::prelude::*;
@@ -30,236 +32,14 @@ use rust_hdl::prelude::*;
 /// Cycles from a step to the stage output: RAM read, ROM, 4 tree levels, 2 rounding.
 pub const V_PIPE: usize = 8;
 
-/// Row and column control of the vertical stage, shared by every channel.
-#[derive(LogicBlock)]
-pub struct VCtl {
-    pub clock: Signal<In, Clock>,
-    pub reset: Signal<In, Bit>,
-    /// Horizontal stage output.
-    pub hv: Signal<In, Bit>,
-    pub hsof: Signal<In, Bit>,
-    pub hsel: Signal<In, Bits<4>>,
-    pub step: Signal<Out, Bit>,
-    /// This step writes its input into the banks (not a flush row).
-    pub we: Signal<Out, Bit>,
-    pub kcol: Signal<Out, Bits<16>>,
-    pub vrow: Signal<Out, Bits<5>>,
-    pub row_done: Signal<Out, Bit>,
-    /// This step ends output row `r`: taps advance for row `r + 1`.
-    pub advance: Signal<Out, Bit>,
-    pub nphase: Signal<Out, Bits<5>>,
-    pub nlens: Signal<Out, Bits<12>>,
-    /// Phase (`r mod m`) of the output row being produced.
-    pub phase: Signal<Out, Bits<5>>,
-    pub frame_start: Signal<Out, Bit>,
-    pub frame_reset: Signal<Out, Bit>,
-    pub sel: Signal<Out, Bits<4>>,
-    pub out_valid: Signal<Out, Bit>,
-    pub out_sof: Signal<Out, Bit>,
-    armed: DFF<Bit>,
-    flushing: DFF<Bit>,
-    fl_active: DFF<Bit>,
-    rkcol: DFF<Bits<16>>,
-    rho: DFF<Bits<12>>,
-    rvrow: DFF<Bits<5>>,
-    rphase: DFF<Bits<5>>,
-    rlens: DFF<Bits<12>>,
-    cyc: DFF<Bits<16>>,
-    period: DFF<Bits<16>>,
-    rsel: DFF<Bits<4>>,
-    vpipe: Vec<DFF<Bit>>,
-    spipe: Vec<DFF<Bit>>,
-    in_step: Signal<Local, Bit>,
-    flush_go: Signal<Local, Bit>,
-    c_w1: Constant<Bits<16>>,
-    c_h1: Constant<Bits<12>>,
-    c_dv: Constant<Bits<12>>,
-    c_end: Constant<Bits<12>>,
-    c_m1: Constant<Bits<5>>,
-    c_zero5: Constant<Bits<5>>,
-    c_one5: Constant<Bits<5>>,
-    c_zero12: Constant<Bits<12>>,
-    c_one12: Constant<Bits<12>>,
-    c_zero16: Constant<Bits<16>>,
-    c_one16: Constant<Bits<16>>,
-    c_max16: Constant<Bits<16>>,
-    _pipe: usize,
-}
-
-impl VCtl {
-    /// `pipe`: cycles from a step to the channels' output ([`V_PIPE`] for nearest).
-    pub fn new(plan: &VPlan, pipe_len: usize) -> Self {
-        let h = plan.m * plan.lenses;
-        let pipe = || (0..pipe_len).map(|_| DFF::default()).collect::<Vec<_>>();
-        VCtl {
-            clock: Default::default(),
-            reset: Default::default(),
-            hv: Default::default(),
-            hsof: Default::default(),
-            hsel: Default::default(),
-            step: Default::default(),
-            we: Default::default(),
-            kcol: Default::default(),
-            vrow: Default::default(),
-            row_done: Default::default(),
-            advance: Default::default(),
-            nphase: Default::default(),
-            nlens: Default::default(),
-            phase: Default::default(),
-            frame_start: Default::default(),
-            frame_reset: Default::default(),
-            sel: Default::default(),
-            out_valid: Default::default(),
-            out_sof: Default::default(),
-            armed: Default::default(),
-            flushing: Default::default(),
-            fl_active: Default::default(),
-            rkcol: Default::default(),
-            rho: Default::default(),
-            rvrow: Default::default(),
-            rphase: Default::default(),
-            rlens: Default::default(),
-            cyc: Default::default(),
-            period: Default::default(),
-            rsel: Default::default(),
-            vpipe: pipe(),
-            spipe: pipe(),
-            in_step: Default::default(),
-            flush_go: Default::default(),
-            c_w1: Constant::new(((plan.width - 1) as u64).into()),
-            c_h1: Constant::new(((h - 1) as u64).into()),
-            c_dv: Constant::new((plan.dv as u64).into()),
-            c_end: Constant::new(((h + plan.dv - 1) as u64).into()),
-            c_m1: Constant::new(((plan.m - 1) as u64).into()),
-            c_zero5: Constant::new(0.into()),
-            c_one5: Constant::new(1.into()),
-            c_zero12: Constant::new(0.into()),
-            c_one12: Constant::new(1.into()),
-            c_zero16: Constant::new(0.into()),
-            c_one16: Constant::new(1.into()),
-            c_max16: Constant::new(0xFFFF.into()),
-            _pipe: pipe_len,
-        }
-    }
-}
-
-impl Logic for VCtl {
-    #[hdl_gen]
-    fn update(&mut self) {
-        dff_setup!(
-            self, clock, armed, flushing, fl_active, rkcol, rho, rvrow, rphase, rlens, cyc, period,
-            rsel
-        );
-        for i in 0..self._pipe {
-            self.vpipe[i].clock.next = self.clock.val();
-            self.spipe[i].clock.next = self.clock.val();
-        }
-        for i in 1..self._pipe {
-            self.vpipe[i].d.next = self.vpipe[i - 1].q.val();
-            self.spipe[i].d.next = self.spipe[i - 1].q.val();
-        }
-        self.vpipe[0].d.next = false;
-        self.spipe[0].d.next = false;
-        self.frame_start.next = self.hv.val() & self.hsof.val() & !self.armed.q.val();
-        self.in_step.next =
-            self.hv.val() & (self.armed.q.val() | self.frame_start.val()) & !self.flushing.q.val();
-        // Flush rows start one measured line period after the previous row.
-        self.flush_go.next = self.flushing.q.val()
-            & !self.fl_active.q.val()
-            & (self.cyc.q.val() == self.period.q.val());
-        self.step.next = self.in_step.val() | self.fl_active.q.val() | self.flush_go.val();
-        self.we.next = self.in_step.val();
-        self.kcol.next = self.rkcol.q.val();
-        self.vrow.next = self.rvrow.q.val();
-        self.phase.next = self.rphase.q.val();
-        self.sel.next = self.rsel.q.val();
-        self.row_done.next = self.step.val() & (self.rkcol.q.val() == self.c_w1.val());
-        self.advance.next = self.row_done.val() & (self.rho.q.val() >= self.c_dv.val());
-        if self.rphase.q.val() == self.c_m1.val() {
-            self.nphase.next = self.c_zero5.val();
-            self.nlens.next = self.rlens.q.val() + self.c_one12.val();
-        } else {
-            self.nphase.next = self.rphase.q.val() + self.c_one5.val();
-            self.nlens.next = self.rlens.q.val();
-        }
-        self.frame_reset.next = false;
-        // Line period, measured between the starts of input rows.
-        if self.cyc.q.val() != self.c_max16.val() {
-            self.cyc.d.next = self.cyc.q.val() + self.c_one16.val();
-        }
-        if self.step.val() & (self.rkcol.q.val() == self.c_zero16.val()) {
-            self.cyc.d.next = self.c_one16.val();
-            if self.in_step.val() & (self.rho.q.val() != self.c_zero12.val()) {
-                self.period.d.next = self.cyc.q.val();
-            }
-        }
-        if self.frame_start.val() {
-            self.armed.d.next = true;
-            self.rsel.d.next = self.hsel.val();
-        }
-        if self.flush_go.val() {
-            self.fl_active.d.next = true;
-        }
-        if self.step.val() {
-            self.rkcol.d.next = self.rkcol.q.val() + self.c_one16.val();
-            if self.rho.q.val() >= self.c_dv.val() {
-                self.vpipe[0].d.next = true;
-                self.spipe[0].d.next = (self.rho.q.val() == self.c_dv.val())
-                    & (self.rkcol.q.val() == self.c_zero16.val());
-            }
-        }
-        if self.row_done.val() {
-            self.rkcol.d.next = self.c_zero16.val();
-            self.fl_active.d.next = false;
-            self.rho.d.next = self.rho.q.val() + self.c_one12.val();
-            if self.rvrow.q.val() == self.c_m1.val() {
-                self.rvrow.d.next = self.c_zero5.val();
-            } else {
-                self.rvrow.d.next = self.rvrow.q.val() + self.c_one5.val();
-            }
-            if self.advance.val() {
-                self.rphase.d.next = self.nphase.val();
-                self.rlens.d.next = self.nlens.val();
-            }
-            if self.rho.q.val() == self.c_h1.val() {
-                self.flushing.d.next = true;
-            }
-            if self.rho.q.val() == self.c_end.val() {
-                self.frame_reset.next = true;
-            }
-        }
-        // A new frame while one is still in progress (the previous one was cut
-        // short): drop both and start clean at the next frame.
-        if self.hv.val() & self.hsof.val() & self.armed.q.val() {
-            self.frame_reset.next = true;
-        }
-        if self.reset.val() {
-            self.frame_reset.next = true;
-            for i in 0..self._pipe {
-                self.vpipe[i].d.next = false;
-                self.spipe[i].d.next = false;
-            }
-        }
-        if self.frame_reset.val() {
-            self.armed.d.next = false;
-            self.flushing.d.next = false;
-            self.fl_active.d.next = false;
-            self.rkcol.d.next = self.c_zero16.val();
-            self.rho.d.next = self.c_zero12.val();
-            self.rvrow.d.next = self.c_zero5.val();
-            self.rphase.d.next = self.c_zero5.val();
-            self.rlens.d.next = self.c_zero12.val();
-        }
-        // The last stage of the pipe (the loop leaves its last assignment).
-        for i in 0..self._pipe {
-            self.out_valid.next = self.vpipe[i].q.val();
-            self.out_sof.next = self.spipe[i].q.val();
-        }
-    }
-}
-
 /// One bank's row bases: where its view's next row is written, and which row
 /// slot the tap reads for the current output row.
+///
+/// The write base runs on across frames; at a frame's first write the tap notes
+/// it (`fb`) and, over the next three cycles, the frame's first read base
+/// `(fb + slot0·W) mod (slots·W)`, loaded while `rinit` holds (16-bit sums wrap
+/// as the bank's address does: `fb + b` either stays below `slots·W`, or
+/// `fb > slots·W − b − 1` and `fb + b − slots·W` is taken).
 #[derive(LogicBlock)]
 pub struct VTap {
     pub clock: Signal<In, Clock>,
@@ -271,6 +51,7 @@ pub struct VTap {
     pub nphase: Signal<In, Bits<5>>,
     pub nlens: Signal<In, Bits<12>>,
     pub frame_start: Signal<In, Bit>,
+    pub rinit: Signal<In, Bit>,
     pub frame_reset: Signal<In, Bit>,
     pub sel: Signal<In, Bits<4>>,
     pub sel_in: Signal<In, Bits<4>>,
@@ -279,10 +60,19 @@ pub struct VTap {
     pub rbase: Signal<Out, Bits<16>>,
     rw: DFF<Bits<16>>,
     rr: DFF<Bits<16>>,
+    fb: DFF<Bits<16>>,
+    bq: DFF<Bits<16>>,
+    bt: DFF<Bits<16>>,
+    s1: DFF<Bits<16>>,
+    d1: DFF<Bits<16>>,
+    ge: DFF<Bit>,
+    nb: Signal<Local, Bits<16>>,
     c_view: Constant<Bits<5>>,
     c_w: Constant<Bits<16>>,
     c_wrap: Constant<Bits<16>>,
+    c_sw: Constant<Bits<16>>,
     c_base0: Vec<Constant<Bits<16>>>,
+    c_thr: Vec<Constant<Bits<16>>>,
     c_phase: Vec<Constant<Bits<5>>>,
     c_lo: Vec<Constant<Bits<12>>>,
     c_hi: Vec<Constant<Bits<12>>>,
@@ -291,10 +81,16 @@ pub struct VTap {
     _nshift: usize,
 }
 
+/// `v mod 2^16` as a 16-bit constant (a bank of 65536 words wraps to 0).
+pub(crate) fn k16w(v: usize) -> Constant<Bits<16>> {
+    Constant::new(((v & 0xFFFF) as u64).into())
+}
+
 impl VTap {
     pub fn new(plan: &VPlan, g: usize) -> Self {
         let n = plan.shifts.len();
         let w = plan.width;
+        let sw = plan.slots[g] * w;
         VTap {
             clock: Default::default(),
             step: Default::default(),
@@ -305,6 +101,7 @@ impl VTap {
             nphase: Default::default(),
             nlens: Default::default(),
             frame_start: Default::default(),
+            rinit: Default::default(),
             frame_reset: Default::default(),
             sel: Default::default(),
             sel_in: Default::default(),
@@ -313,11 +110,20 @@ impl VTap {
             rbase: Default::default(),
             rw: Default::default(),
             rr: Default::default(),
+            fb: Default::default(),
+            bq: Default::default(),
+            bt: Default::default(),
+            s1: Default::default(),
+            d1: Default::default(),
+            ge: Default::default(),
+            nb: Default::default(),
             c_view: Constant::new(((plan.m - 1 - g) as u64).into()),
             c_w: Constant::new((w as u64).into()),
             c_wrap: Constant::new((((plan.slots[g] - 1) * w) as u64).into()),
-            c_base0: (0..n)
-                .map(|q| Constant::new(((plan.slot0(q, g) * w) as u64).into()))
+            c_sw: k16w(sw),
+            c_base0: (0..n).map(|q| k16w(plan.slot0(q, g) * w)).collect(),
+            c_thr: (0..n)
+                .map(|q| k16w(sw - plan.slot0(q, g) * w - 1))
                 .collect(),
             c_phase: (0..n)
                 .map(|q| Constant::new((plan.taps[q][g].phase as u64).into()))
@@ -338,7 +144,7 @@ impl VTap {
 impl Logic for VTap {
     #[hdl_gen]
     fn update(&mut self) {
-        dff_setup!(self, clock, rw, rr);
+        dff_setup!(self, clock, rw, rr, fb, bq, bt, s1, d1, ge);
         self.wen.next = self.we.val() & (self.vrow.val() == self.c_view.val());
         self.wbase.next = self.rw.q.val();
         self.rbase.next = self.rr.q.val();
@@ -348,6 +154,23 @@ impl Logic for VTap {
             } else {
                 self.rw.d.next = self.rw.q.val() + self.c_w.val();
             }
+        }
+        // The next read frame's first read base, settled three cycles after its start.
+        for q in 0..self._nshift {
+            if self.frame_start.val() & (self.sel_in.val() == self.c_sidx[q].val()) {
+                self.bq.d.next = self.c_base0[q].val();
+                self.bt.d.next = self.c_thr[q].val();
+            }
+        }
+        if self.frame_start.val() {
+            self.fb.d.next = self.rw.q.val();
+        }
+        self.s1.d.next = self.fb.q.val() + self.bq.q.val();
+        self.d1.d.next = self.s1.q.val() - self.c_sw.val();
+        self.ge.d.next = self.fb.q.val() > self.bt.q.val();
+        self.nb.next = self.s1.q.val();
+        if self.ge.q.val() {
+            self.nb.next = self.d1.q.val();
         }
         for q in 0..self._nshift {
             if (self.sel.val() == self.c_sidx[q].val())
@@ -362,9 +185,9 @@ impl Logic for VTap {
                     self.rr.d.next = self.rr.q.val() + self.c_w.val();
                 }
             }
-            if self.frame_start.val() & (self.sel_in.val() == self.c_sidx[q].val()) {
-                self.rr.d.next = self.c_base0[q].val();
-            }
+        }
+        if self.rinit.val() {
+            self.rr.d.next = self.nb.val();
         }
         if self.frame_reset.val() {
             self.rw.d.next = self.c_zero16.val();
@@ -379,12 +202,14 @@ pub struct VChan {
     pub step: Signal<In, Bit>,
     pub we: Signal<In, Bit>,
     pub kcol: Signal<In, Bits<16>>,
+    pub wkcol: Signal<In, Bits<16>>,
     pub vrow: Signal<In, Bits<5>>,
     pub row_done: Signal<In, Bit>,
     pub advance: Signal<In, Bit>,
     pub nphase: Signal<In, Bits<5>>,
     pub nlens: Signal<In, Bits<12>>,
     pub frame_start: Signal<In, Bit>,
+    pub rinit: Signal<In, Bit>,
     pub frame_reset: Signal<In, Bit>,
     pub sel: Signal<In, Bits<4>>,
     pub sel_in: Signal<In, Bits<4>>,
@@ -423,12 +248,14 @@ impl VChan {
             step: Default::default(),
             we: Default::default(),
             kcol: Default::default(),
+            wkcol: Default::default(),
             vrow: Default::default(),
             row_done: Default::default(),
             advance: Default::default(),
             nphase: Default::default(),
             nlens: Default::default(),
             frame_start: Default::default(),
+            rinit: Default::default(),
             frame_reset: Default::default(),
             sel: Default::default(),
             sel_in: Default::default(),
@@ -476,12 +303,13 @@ impl Logic for VChan {
             self.taps[g].nphase.next = self.nphase.val();
             self.taps[g].nlens.next = self.nlens.val();
             self.taps[g].frame_start.next = self.frame_start.val();
+            self.taps[g].rinit.next = self.rinit.val();
             self.taps[g].frame_reset.next = self.frame_reset.val();
             self.taps[g].sel.next = self.sel.val();
             self.taps[g].sel_in.next = self.sel_in.val();
             self.banks[g].clock.next = self.clock.val();
             self.banks[g].write_enable.next = self.taps[g].wen.val();
-            self.banks[g].write_address.next = self.taps[g].wbase.val() + self.kcol.val();
+            self.banks[g].write_address.next = self.taps[g].wbase.val() + self.wkcol.val();
             self.banks[g].write_data.next = self.data_in.val();
             self.banks[g].read_address.next = self.taps[g].rbase.val() + self.kcol.val();
             // Reading the row being written: take the input word, not the RAM's old one.
