@@ -273,6 +273,34 @@ fn cores_are_lint_clean_for_width() {
     lint_width(&p, "lint_exact");
 }
 
+/// The linear cores (SPEC §9: two products per tap), generated to a temp dir:
+/// the paper's lut core, and a mono exact one with several shifts of both signs
+/// (divider, 12-bit banks, shift_sel) for m = 5.
+#[test]
+fn linear_cores_are_lint_clean_for_width() {
+    if !require("verilator").unwrap() {
+        return;
+    }
+    let paper = CoreConfig {
+        interp: refocus_hdl::reference::Interp::Linear,
+        ..CoreConfig::paper()
+    };
+    let exact = CoreConfig {
+        m: 5,
+        lenses: (4, 3),
+        channels: 1,
+        shifts: vec![-4, 0, 3],
+        model: refocus_hdl::reference::Model::Exact,
+        interp: refocus_hdl::reference::Interp::Linear,
+    };
+    for (name, cfg) in [("lint_linear_lut", paper), ("lint_linear_exact", exact)] {
+        let dir = tmp(&format!("{name}_src"));
+        let p = dir.join("core.v");
+        std::fs::write(&p, core_verilog(&cfg).unwrap().0).unwrap();
+        lint_width(&p, name);
+    }
+}
+
 #[test]
 fn default_core_synthesises_for_xc6slx45() {
     if !require("yosys").unwrap() {
