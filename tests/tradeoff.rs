@@ -1,9 +1,9 @@
 //! `tradeoff --quick`: the table's errors against float stay within the proven
 //! bounds (`lut_error_bound`, `linear_lut_error_bound`, `exact_error_bound`;
-//! exact ≤ 0.5) for both interpolations, every hardware run is bit-exact with the
-//! reference, Yosys reports real resources, linear rows say why they have no
-//! hardware yet, the focus sweep is reported, and the Markdown, CSV and PNGs are
-//! written (with text when a font is found).
+//! exact ≤ 0.5) for both interpolations, every hardware run (nearest and linear
+//! cores) is bit-exact with the reference, Yosys reports real resources, rows
+//! left without hardware say why, the focus sweep is reported, and the Markdown,
+//! CSV and PNGs are written (with text when a font is found).
 
 use refocus_hdl::analysis::{plot, tradeoff};
 use refocus_hdl::reference::{
@@ -74,20 +74,31 @@ fn quick_tradeoff_within_bounds() {
             "{}: {truth:?}",
             r.name()
         );
-        if r.model != Model::Float && r.interp == Interp::Nearest {
-            assert!(r.latency.unwrap() > 0);
-            assert!((r.latency_us().unwrap() - r.latency.unwrap() as f64 / 74.25).abs() < 1e-9);
-            assert!(r.rusthdl_hz.unwrap() > 0.0);
-            assert!(r.hw_note.is_none());
-        }
-        if r.model != Model::Float && r.interp == Interp::Linear {
-            // No linear core yet: every hardware column empty, and the row says why.
-            assert!(r.latency.is_none() && r.rusthdl_hz.is_none() && r.resources.is_none());
+        // The full-size exact linear core at a' = 4 needs ~126 RAMB16 (the
+        // XC6SLX45 has 116): no latency, and the row says so.
+        let too_big = r.model == Model::Exact && r.interp == Interp::Linear;
+        if too_big {
+            assert!(r.latency.is_none());
             let note = r.hw_note.as_deref().unwrap();
             assert!(
-                note.contains("refocus_core") && note.contains("linear"),
+                note.contains("does not fit") && note.contains("116"),
                 "{note}"
             );
+        } else if r.model != Model::Float {
+            // Latency comes from the plan for every row.
+            assert!(r.latency.unwrap() > 0);
+            assert!((r.latency_us().unwrap() - r.latency.unwrap() as f64 / 74.25).abs() < 1e-9);
+        }
+        let hw = opt.hw_models.as_ref().unwrap().contains(&r.model);
+        if hw {
+            // Quick mode runs the reduced core, which fits, in every tool.
+            assert!(r.rusthdl_hz.unwrap() > 0.0, "{}", r.name());
+            assert!(too_big || r.hw_note.is_none());
+        } else if r.model != Model::Float {
+            // Quick mode leaves F = 0's hardware out, and the row says so.
+            assert!(r.rusthdl_hz.is_none() && r.resources.is_none());
+            let note = r.hw_note.as_deref().unwrap();
+            assert!(note.contains("not measured for lut(F=0)"), "{note}");
         }
         // The focus sweep ran over a' ± 6 and the in-focus shift is in it.
         assert_eq!(r.sweep.shifts.len(), 13);
@@ -115,9 +126,11 @@ fn quick_tradeoff_within_bounds() {
     for r in t
         .rows
         .iter()
-        .filter(|r| r.model != Model::Float && r.interp == Interp::Nearest)
+        .filter(|r| opt.hw_models.as_ref().unwrap().contains(&r.model))
     {
-        if yosys {
+        // Quick mode synthesises nearest only (tests/core_verilog.rs: linear).
+        assert_eq!(r.resources.is_some(), yosys && r.interp == Interp::Nearest);
+        if yosys && r.interp == Interp::Nearest {
             let res = r.resources.as_ref().expect("resources");
             assert!(
                 res.lut > 100 && res.ff > 100 && res.lut_levels > 0,
@@ -127,6 +140,12 @@ fn quick_tradeoff_within_bounds() {
         }
         if verilator {
             assert!(r.verilator_s.unwrap() > 0.0);
+        }
+    }
+    // Linear's pipeline is longer (SPEC §9; the README has the full-size numbers).
+    for (n, l) in t.rows[..4].iter().zip(&t.rows[4..]) {
+        if let (Some(ln), Some(ll)) = (n.latency, l.latency) {
+            assert!(ll > ln, "{}", l.name());
         }
     }
 
@@ -161,7 +180,7 @@ fn quick_tradeoff_within_bounds() {
     assert!(md.contains("| model | interp | bound |"), "{md}");
     assert!(md.contains("| lut F=4 | nearest |") && md.contains("| exact | nearest |"));
     assert!(md.contains("| lut F=4 linear | linear |"), "{md}");
-    assert!(md.contains("does not support --interp linear"), "{md}");
+    assert!(md.contains("not measured for lut(F=0)"), "{md}");
     let png = png::Decoder::new(std::fs::File::open(out.join("tradeoff.png")).unwrap());
     let reader = png.read_info().unwrap();
     assert_eq!((reader.info().width, reader.info().height), (1280, 540));
@@ -170,13 +189,15 @@ fn quick_tradeoff_within_bounds() {
     assert_eq!((reader.info().width, reader.info().height), (960, 540));
 }
 
-/// Linear rows alone need no tools (no linear core yet): bounds, the reason for
-/// the empty hardware columns, the focus sweep, and both figures written.
+/// `--interp linear` alone, without hardware runs (no tools needed): only linear
+/// rows, within their bounds, peaking at the scene's shift, "n/a" hardware
+/// columns with the reason, and both figures written.
 #[test]
 fn linear_rows_without_hardware() {
     let tmp = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("tradeoff_linear");
     let mut opt = tradeoff::Options::paper().quick();
     opt.interps = vec![Interp::Linear];
+    opt.hw_models = Some(vec![]);
     opt.work = tmp.join("work");
     opt.progress = false;
     let t = tradeoff::measure(&opt).unwrap();
@@ -191,13 +212,10 @@ fn linear_rows_without_hardware() {
             assert!(r.scene.max_abs <= 0.5 && r.noise.max_abs <= 0.5);
         }
         if r.model != Model::Float {
-            assert!(r
-                .hw_note
-                .as_deref()
-                .unwrap()
-                .contains("does not support --interp linear"));
+            let note = r.hw_note.as_deref().unwrap();
+            assert!(note.contains("measured: none"), "{note}");
         }
-        assert!(r.latency.is_none() && r.resources.is_none() && r.verilator_s.is_none());
+        assert!(r.resources.is_none() && r.verilator_s.is_none() && r.rusthdl_hz.is_none());
         assert_eq!(r.sweep_peak(), opt.shift, "{}", r.name());
     }
     assert!(t.recommended().is_none());

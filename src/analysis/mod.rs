@@ -6,12 +6,15 @@
 //! - [`hdmi_stage`]: a video-timing + TMDS stage for any frame size, its
 //!   software twin and lane decoding.
 //! - [`simulate`]: `refocus-hdl simulate SCENE.toml`.
-//! - [`tradeoff`]: `refocus-hdl tradeoff` (measurements; [`tradeoff_hw`] runs the
-//!   hardware, [`tradeoff_report`] writes the table and files).
+//! - [`tradeoff`]: `refocus-hdl tradeoff` (measurements; [`tradeoff_sw`] the
+//!   accuracy, reference time and focus sweep, [`tradeoff_hw`] the hardware,
+//!   [`tradeoff_method`] how each column was measured, [`tradeoff_report`] the
+//!   table and files; [`cpu_time`] the CPU-time stopwatch of its timings).
 //! - [`plot`]: the trade-off figure (plotters, bitmap backend).
 //! - [`progress`]: a progress bar or step lines for long measurements.
 //! - [`focus_sweep`]: sharpness (gradient energy) of a frame refocused at many shifts.
 
+pub mod cpu_time;
 pub mod depth_score;
 pub mod focus_sweep;
 pub mod hdmi_stage;
@@ -21,4 +24,6 @@ pub mod progress;
 pub mod simulate;
 pub mod tradeoff;
 pub mod tradeoff_hw;
+pub mod tradeoff_method;
 pub mod tradeoff_report;
+pub mod tradeoff_sw;

@@ -227,16 +227,16 @@ fn draw(t: &Tradeoff, path: &Path, text: bool) -> Result<()> {
     let (left, right) = root.split_horizontally(640);
     let lat: Vec<&Row> = t.rows.iter().filter(|r| r.latency.is_some()).collect();
     let bram: Vec<&Row> = t.rows.iter().filter(|r| r.resources.is_some()).collect();
-    let missing = |rows: &[&Row]| {
+    let missing = |rows: &[&Row], why: &str| {
         let n = t
             .rows
             .iter()
             .filter(|r| r.model != Model::Float && !rows.iter().any(|x| std::ptr::eq(*x, *r)))
             .count();
-        if n > 0 {
-            format!(" ({n} rows without hardware not shown)")
-        } else {
-            String::new()
+        match n {
+            0 => String::new(),
+            1 => format!(" (1 row {why} not shown)"),
+            n => format!(" ({n} rows {why} not shown)"),
         }
     };
     let mut labels = vec![];
@@ -246,7 +246,10 @@ fn draw(t: &Tradeoff, path: &Path, text: bool) -> Result<()> {
             &lat,
             |r| r.latency_us().unwrap_or(0.0),
             "error vs latency",
-            &format!("latency (µs at 74.25 MHz){}", missing(&lat)),
+            &format!(
+                "latency (µs at 74.25 MHz){}",
+                missing(&lat, "without a fitting core")
+            ),
             text,
         )?);
     }
@@ -256,7 +259,10 @@ fn draw(t: &Tradeoff, path: &Path, text: bool) -> Result<()> {
             &bram,
             |r| r.resources.as_ref().map_or(0.0, |x| x.ramb16_equiv()),
             "error vs block RAM (Yosys, xc6s)",
-            &format!("RAMB16 equivalents (RAMB8 = 1/2){}", missing(&bram)),
+            &format!(
+                "RAMB16 equivalents (RAMB8 = 1/2){}",
+                missing(&bram, "not synthesised")
+            ),
             text,
         )?);
     }

@@ -152,10 +152,14 @@ impl Tradeoff {
             "- Capacity of the XC6SLX45: {} LUT, {} FF, {} RAMB16, {} DSP48A1.",
             XC6SLX45.lut, XC6SLX45.ff, XC6SLX45.ramb16, XC6SLX45.dsp
         );
-        let mut notes: Vec<String> = self.rows.iter().filter_map(|r| r.hw_note.clone()).collect();
-        notes.dedup();
-        for n in notes {
-            let _ = writeln!(s, "- Hardware columns \"n/a\" for those rows: {n}.");
+        for r in &self.rows {
+            if let Some(n) = &r.hw_note {
+                let _ = writeln!(
+                    s,
+                    "- {} (hardware columns n/a where not measured): {n}",
+                    r.name()
+                );
+            }
         }
         let bad: Vec<String> = self
             .rows

@@ -1,8 +1,8 @@
-//! `refocus-hdl tradeoff [--m 6 --shift 4 --lenses 190,120] [--interp I] [--scene FILE] [--out DIR] [--quick]`.
+//! `refocus-hdl tradeoff [--m 6 --shift 4 --lenses 190,120] [--interp I] [--frac-bits 0,4] [--scene FILE] [--out DIR] [--quick]`.
 
 use crate::analysis::tradeoff::{measure, Options};
 use crate::error::{Error, Result};
-use crate::reference::Interp;
+use crate::reference::{Interp, Model};
 use std::path::PathBuf;
 
 /// Measure, for each arithmetic choice (lut F = 0..=8 and exact, with float as
@@ -36,13 +36,40 @@ pub struct Args {
     /// Only this interpolation (nearest or linear); default: both, side by side.
     #[arg(long)]
     pub interp: Option<Interp>,
-    /// Fewer variants (lut F = 0, 4, exact) and a small core for the hardware.
+    /// The lut rows' fraction bits, comma-separated (default 0..=8; float and
+    /// exact rows are always measured). Fewer rows: a shorter run.
+    #[arg(long, value_name = "F,F,..")]
+    pub frac_bits: Option<String>,
+    /// Fewer variants (lut F = 0, 4, exact), hardware for lut F = 4 and exact
+    /// only, and a small core for the hardware.
     #[arg(long)]
     pub quick: bool,
 }
 
 pub fn parse_lenses(s: &str) -> Result<(usize, usize)> {
     super::args::parse_lenses(s, "--lenses")
+}
+
+/// `0,4,8` → `[0, 4, 8]`: each in 0..=12 (SPEC §3), no repeats.
+pub fn parse_frac_bits(s: &str) -> Result<Vec<u32>> {
+    let mut out = vec![];
+    for p in s.split(',') {
+        let f: u32 = p.trim().parse().map_err(|_| {
+            Error::usage(format!(
+                "--frac-bits {s}: {p:?} is not a number of fraction bits"
+            ))
+        })?;
+        if f > 12 {
+            return Err(Error::usage(format!(
+                "--frac-bits {s}: F = {f} is out of range 0..=12"
+            )));
+        }
+        if out.contains(&f) {
+            return Err(Error::usage(format!("--frac-bits {s}: F = {f} repeated")));
+        }
+        out.push(f);
+    }
+    Ok(out)
 }
 
 pub fn run(args: Args) -> Result<()> {
@@ -58,7 +85,13 @@ pub fn run(args: Args) -> Result<()> {
     )?;
     super::args::check_core_frame(args.m, opt.lenses, "--lenses")?;
     // --out is checked before the (long) measurement, not after it.
-    let names = ["tradeoff.md", "tradeoff.csv", "tradeoff.png"].map(PathBuf::from);
+    let names = [
+        "tradeoff.md",
+        "tradeoff.csv",
+        "tradeoff.png",
+        "tradeoff_focus.png",
+    ]
+    .map(PathBuf::from);
     crate::output::validate(&args.out, "--out", &names)?;
     // Accuracy is measured on the scene: its camera must be the one labelled.
     let sc = match &args.scene {
@@ -78,6 +111,15 @@ pub fn run(args: Args) -> Result<()> {
     }
     if let Some(i) = args.interp {
         opt.interps = vec![i];
+    }
+    if let Some(list) = &args.frac_bits {
+        let fs = parse_frac_bits(list)?;
+        opt.variants.retain(|v| !matches!(v, Model::Lut { .. }));
+        opt.variants
+            .splice(1..1, fs.iter().map(|&f| Model::Lut { frac_bits: f }));
+        if let Some(hw) = &mut opt.hw_models {
+            hw.retain(|v| !matches!(v, Model::Lut { .. }) || opt.variants.contains(v));
+        }
     }
     // Without --work, a scratch directory of this run only, removed at the end.
     let _scratch = match &args.work {
@@ -104,6 +146,9 @@ pub fn run(args: Args) -> Result<()> {
     }
     if let Some(i) = args.interp {
         command.push_str(&format!(" --interp {i}"));
+    }
+    if let Some(f) = &args.frac_bits {
+        command.push_str(&format!(" --frac-bits {f}"));
     }
     if args.quick {
         command.push_str(" --quick");
