@@ -4,6 +4,7 @@ pub mod core;
 pub mod dvi_rx;
 pub mod header;
 pub mod ise;
+pub mod stack;
 pub mod testbench;
 pub mod ucf;
 pub mod verilog;

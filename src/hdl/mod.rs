@@ -20,6 +20,7 @@ pub mod plan;
 pub mod resize;
 pub mod row_ram;
 pub mod serializer;
+pub mod stack;
 pub mod stream;
 pub mod test_source;
 pub mod tmds;

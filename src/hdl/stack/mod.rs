@@ -1,0 +1,323 @@
+//! The focal-stack core (SPEC §11): `K` refocusing slices of one input stream
+//! in lockstep, their focus measures, the per-pixel argmax (ties → lower
+//! index) and the all-in-focus composite, bit-exact to
+//! [`crate::reference::stack`].
+//!
+//! Shared by all slices: the input registers, the horizontal and vertical
+//! control ([`super::hfir::HCtl`], [`super::vfir::VCtl`] built from the plan of
+//! the whole shift list, so every slice has the same leads and comes out in
+//! the same cycle), and the focus-stage control ([`focus::FCtl`]). Per
+//! slice ([`slice::VSlice`]): the horizontal stage, the vertical row banks
+//! (sized for that slice's shift at the shared lead, [`slice_vplan`]), the
+//! focus measure's row buffers and the pixel delay ([`focus::FocusSlice`]).
+//!
+//! Blocks: [`slice`], [`focus`], [`select`], [`delay`], [`top`]; the plan
+//! and budget are here.
+
+pub mod delay;
+pub mod focus;
+pub mod run;
+pub mod select;
+pub mod slice;
+pub mod top;
+
+use super::core::{bram_estimate, CoreConfig, XC6SLX45_RAMB16};
+use super::hfir::H_PIPE;
+use super::plan::{sub_src, HPlan, VPlan};
+use super::vfir::V_PIPE;
+use crate::error::{Error, Result};
+use crate::reference::focus::MAX_RADIUS;
+use crate::reference::{Interp, Model};
+
+/// Name of the exported stack core.
+pub const STACK_TOP: &str = "refocus_stack";
+/// Most slices: the 4-bit view select shows the composite, the depth or one slice.
+pub const MAX_STACK_SLICES: usize = 14;
+
+/// Generation-time parameters of a stack core.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StackHwConfig {
+    pub m: usize,
+    pub lenses: (usize, usize),
+    pub channels: usize,
+    /// The slices' shifts, in depth-index order.
+    pub shifts: Vec<i64>,
+    pub model: Model,
+    pub interp: Interp,
+    /// Focus window radius (`(2r+1)²`).
+    pub radius: usize,
+}
+
+impl StackHwConfig {
+    pub fn width(&self) -> usize {
+        self.m * self.lenses.0
+    }
+    pub fn height(&self) -> usize {
+        self.m * self.lenses.1
+    }
+    /// The refocusing core these slices are built from (all shifts, one plan).
+    pub fn core(&self) -> CoreConfig {
+        CoreConfig {
+            m: self.m,
+            lenses: self.lenses,
+            channels: self.channels,
+            shifts: self.shifts.clone(),
+            model: self.model,
+            interp: self.interp,
+        }
+    }
+}
+
+/// What the stack core's view select (`shift_sel`, sampled at `in_sof`) shows.
+pub fn view_name(view: usize, shifts: &[i64]) -> String {
+    match view {
+        0 => "all-in-focus".into(),
+        1 => "depth index (in every byte)".into(),
+        v if v - 2 < shifts.len() => format!("slice {} (a' = {})", v - 2, shifts[v - 2]),
+        _ => "all-in-focus (unused view)".into(),
+    }
+}
+
+/// Fixed timing of a stack core.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct StackTiming {
+    /// Vertical lead of the slices (rows).
+    pub dv: usize,
+    /// Rows the focus window adds (`r + 1`).
+    pub focus_rows: usize,
+    pub min_line_idle: usize,
+    /// Least idle after a frame, in line periods.
+    pub min_frame_idle_lines: usize,
+    /// Cycles from input pixel `(x, y + dv + r + 1)` to output pixel `(x, y)`.
+    pub pixel_latency: usize,
+}
+
+impl StackTiming {
+    pub fn latency_cycles(&self, line_period: usize) -> usize {
+        (self.dv + self.focus_rows) * line_period + self.pixel_latency
+    }
+}
+
+/// Cycles from a slice pixel to its focus measure and delayed pixel (see `focus`).
+pub const FOCUS_PIPE: usize = 5;
+
+/// The block RAM of one stack core, in RAMB16 equivalents, by part.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StackBram {
+    /// Per slice: vertical row banks.
+    pub banks: Vec<f64>,
+    /// Per slice: focus rows (luma row, gradient ring, column sums) and pixel delay.
+    pub focus: f64,
+    pub total: f64,
+}
+
+/// RAMB8 halves (9 Kb) a `depth × bits` memory takes, the best of the
+/// RAMB8BWER shapes (8K×1 … 512×18) or, wider, RAMB16 512×36 as two halves.
+pub fn ram_halves(depth: usize, bits: usize) -> usize {
+    let shapes = [(8192, 1), (4096, 2), (2048, 4), (1024, 9), (512, 18)];
+    let best8 = shapes
+        .iter()
+        .map(|&(d, w)| depth.div_ceil(d) * bits.div_ceil(w))
+        .min()
+        .unwrap_or(usize::MAX);
+    let best16 = 2 * depth.div_ceil(512) * bits.div_ceil(36);
+    best8.min(best16)
+}
+
+/// Bits of a column sum of `g` over `2r + 1` rows (`510·(2r+1)`).
+pub fn col_bits(radius: usize) -> usize {
+    let max = 510 * (2 * radius + 1);
+    (usize::BITS - max.leading_zeros()) as usize
+}
+
+/// The vertical plan of slice `j`: the shared plan's lead and its own shift's
+/// taps, with banks only as deep as that shift needs at that lead.
+pub fn slice_vplan(shared: &VPlan, j: usize) -> VPlan {
+    let (m, n) = (shared.m, shared.lenses);
+    let h = m * n;
+    let a = shared.shifts[j];
+    let taps = shared.taps[j].clone();
+    let nt = taps.len();
+    let mut slots = vec![1usize; m];
+    let mut last_use = vec![None::<usize>; h];
+    for r in 0..h {
+        for t in 0..nt {
+            let s = sub_src(r, t, m, a, n, shared.interp);
+            last_use[s] = Some(last_use[s].map_or(r, |x: usize| x.max(r)));
+        }
+    }
+    for (row, lu) in last_use.iter().enumerate() {
+        if let Some(r) = lu {
+            let g = m - 1 - row % m;
+            // Same rule as `VPlan`: row `row` is overwritten at row time
+            // `row + m·slots`, last read at `r + dv`.
+            let need = (r + shared.dv - row) / m + 1;
+            slots[g] = slots[g].max(need);
+        }
+    }
+    VPlan {
+        shifts: vec![a],
+        taps: vec![taps],
+        slots,
+        ..shared.clone()
+    }
+}
+
+/// The checked plan of a stack core.
+#[derive(Clone, Debug)]
+pub struct StackPlan {
+    pub hp: HPlan,
+    /// The shared vertical plan (lead and control).
+    pub vp: VPlan,
+    /// One per slice.
+    pub slices: Vec<VPlan>,
+    pub timing: StackTiming,
+    pub bram: StackBram,
+    pub lut_estimate: usize,
+}
+
+/// LUT6 the stack is estimated to take (`lut` F = 4 / exact, nearest), from
+/// Yosys runs of the stack core (docs/notes/stackhw.md): a fixed part plus a
+/// part per slice and channel; refusals use it before any work.
+pub fn lut_estimate(cfg: &StackHwConfig) -> usize {
+    let (base, per_slice, per_chan) = match cfg.model {
+        Model::Exact => (STACK_LUT_BASE, STACK_LUT_SLICE, STACK_LUT_CHAN_EXACT),
+        _ => (STACK_LUT_BASE, STACK_LUT_SLICE, STACK_LUT_CHAN_LUT),
+    };
+    base + cfg.shifts.len() * (per_slice + cfg.channels * per_chan)
+}
+/// Fixed part of [`lut_estimate`] (controls, shared ROMs and delay lines).
+pub const STACK_LUT_BASE: usize = 1_500;
+/// Per slice: focus measure and selection stage.
+pub const STACK_LUT_SLICE: usize = 450;
+/// Per slice and channel: hold taps, trees, vertical banks' datapath.
+pub const STACK_LUT_CHAN_LUT: usize = 800;
+pub const STACK_LUT_CHAN_EXACT: usize = 700;
+
+/// Plans a stack core; refusals name the stack core and the parameter to change.
+pub fn plan(cfg: &StackHwConfig) -> Result<StackPlan> {
+    let name = "the stack core refocus_stack";
+    if cfg.interp == Interp::Linear {
+        return Err(Error::usage(format!(
+            "{name} does not support --interp linear yet (its slices are the nearest FIR pair); use --interp nearest"
+        )));
+    }
+    if cfg.shifts.is_empty() || cfg.shifts.len() > MAX_STACK_SLICES {
+        return Err(Error::usage(format!(
+            "{name} takes 1..={MAX_STACK_SLICES} slices (a 4-bit view select: composite, depth, each slice), got {}; change --stack",
+            cfg.shifts.len()
+        )));
+    }
+    if cfg.radius > MAX_RADIUS {
+        return Err(Error::usage(format!(
+            "{name}: focus radius {} is out of range 0..={MAX_RADIUS}; change --focus-radius",
+            cfg.radius
+        )));
+    }
+    let core = cfg.core();
+    core.validate()?;
+    let mut uniq = cfg.shifts.clone();
+    uniq.sort_unstable();
+    uniq.dedup();
+    if uniq.len() != cfg.shifts.len() {
+        return Err(Error::usage(format!("{name}: the --stack shifts repeat")));
+    }
+    // Leads and the 12-bit counters, as the core checks them (no BRAM check:
+    // the stack's banks are per slice, counted below).
+    let hp = HPlan::with_interp(cfg.m, cfg.lenses.0, &cfg.shifts, cfg.interp)?;
+    let vp = VPlan::with_interp(cfg.m, cfg.lenses.1, cfg.width(), &cfg.shifts, cfg.interp)?;
+    let (w, h) = (cfg.width(), cfg.height());
+    let r = cfg.radius;
+    if w + hp.dh > 4095 || h + vp.dv + r + 1 > 4095 || w + r > 4095 {
+        return Err(Error::DoesNotFit(format!(
+            "{name}: {w} x {h} plus the leads ({} columns, {} + {} rows) exceeds the 12-bit counters; change --lenses or --stack",
+            hp.dh,
+            vp.dv,
+            r + 1
+        )));
+    }
+    let slices: Vec<VPlan> = (0..cfg.shifts.len()).map(|j| slice_vplan(&vp, j)).collect();
+    let one = CoreConfig {
+        shifts: vec![0],
+        ..core.clone()
+    };
+    let banks: Vec<f64> = slices.iter().map(|s| bram_estimate(s, &one)).collect();
+    let focus_halves = ram_halves(w, 8)
+        + ram_halves((2 * r + 1) * w, 9)
+        + ram_halves(w, col_bits(r))
+        + ram_halves((r + 1) * w, 8 * cfg.channels);
+    let focus = focus_halves as f64 / 2.0;
+    let k = cfg.shifts.len();
+    let total = banks.iter().sum::<f64>() + k as f64 * focus;
+    let bram = StackBram {
+        banks,
+        focus,
+        total,
+    };
+    if total > XC6SLX45_RAMB16 as f64 {
+        return Err(Error::DoesNotFit(format!(
+            "{name} does not fit: {k} slices need about {total:.1} RAMB16 (row banks {:.1}, focus rows and pixel delay {:.1} per slice); the XC6SLX45 has {XC6SLX45_RAMB16}. Change --stack (fewer or smaller shifts), --channels, --focus-radius or --lenses",
+            bram.banks.iter().sum::<f64>(),
+            focus
+        )));
+    }
+    let luts = lut_estimate(cfg);
+    let cap = crate::device::XC6SLX45.capacity.lut;
+    if luts > cap {
+        return Err(Error::DoesNotFit(format!(
+            "{name} does not fit: {k} slices x {} channel(s) need about {luts} LUT6 (estimate); the XC6SLX45 has {cap}. Change --stack or --channels",
+            cfg.channels
+        )));
+    }
+    let focus_rows = r + 1;
+    let timing = StackTiming {
+        dv: vp.dv,
+        focus_rows,
+        // The focus stage runs `r` steps past each line's last pixel.
+        min_line_idle: hp.dh.max(r + 2),
+        min_frame_idle_lines: vp.dv.max(focus_rows + 1),
+        pixel_latency: hp.dh + H_PIPE + V_PIPE + r + FOCUS_PIPE + k + 1,
+    };
+    Ok(StackPlan {
+        hp,
+        vp,
+        slices,
+        timing,
+        bram,
+        lut_estimate: luts,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::shift::src_index;
+
+    #[test]
+    fn slice_banks_reproduce_srcv_at_the_shared_lead() {
+        for m in [2usize, 3, 5, 6] {
+            for n in [1usize, 2, 4] {
+                let shifts: Vec<i64> = vec![-2 * m as i64, -1, 0, 3, m as i64 + 1];
+                let vp = VPlan::new(m, n, 4, &shifts).unwrap();
+                for (j, &a) in shifts.iter().enumerate() {
+                    let sp = slice_vplan(&vp, j);
+                    assert!(sp.slots.iter().zip(&vp.slots).all(|(a, b)| a <= b));
+                    let got = sp.simulate_sources(0).unwrap();
+                    for (r, taps) in got.iter().enumerate() {
+                        for (g, &row) in taps.iter().enumerate() {
+                            assert_eq!(row, src_index(r, g, m, a, n), "m={m} n={n} a={a}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn ram_shapes() {
+        assert_eq!(ram_halves(1140, 8), 2);
+        assert_eq!(ram_halves(1024, 9), 1);
+        assert_eq!(ram_halves(512, 36), 2);
+        assert_eq!(col_bits(3), 12);
+    }
+}

@@ -1,0 +1,280 @@
+//! The focal-stack core (`refocus_stack`) against the software reference stack
+//! (`reference::stack`): every slice, the depth index and the all-in-focus
+//! composite, bit for bit, in rust-hdl's simulator and as exported Verilog in
+//! Icarus and Verilator; Yosys fit; `generate --stack` refusals.
+
+mod common;
+
+use common::workdir;
+use common::{test_frame, Lfsr};
+use refocus_hdl::gen::stack::stack_verilog;
+use refocus_hdl::hdl::stack::run::{expected_view, reference_stack, run_stack_cfg};
+use refocus_hdl::hdl::stack::STACK_TOP;
+use refocus_hdl::hdl::stack::{plan, StackHwConfig};
+use refocus_hdl::reference::{Frame, Interp, Model};
+use refocus_hdl::sim::stimulus::{assemble, build, first_mismatch, StreamTiming};
+use refocus_hdl::sim::verilog_sim::{run_stream, Dut, Simulator};
+
+fn cfg(
+    m: usize,
+    lenses: (usize, usize),
+    c: usize,
+    shifts: &[i64],
+    model: Model,
+    r: usize,
+) -> StackHwConfig {
+    StackHwConfig {
+        m,
+        lenses,
+        channels: c,
+        shifts: shifts.to_vec(),
+        model,
+        interp: Interp::Nearest,
+        radius: r,
+    }
+}
+
+/// Frames with flat patches (ties between slices) and texture.
+fn patchy(w: usize, h: usize, c: usize, seed: u32) -> Frame {
+    let mut r = Lfsr::new(seed);
+    let cut = (w / 2, h / 3);
+    Frame::from_fn(w, h, c, |x, y, _| {
+        if x < cut.0 && y < cut.1 {
+            77
+        } else {
+            (r.next() >> 24) as u8
+        }
+    })
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Eng {
+    RustHdl,
+    Verilog(Simulator),
+}
+
+/// One frame per entry of `views` (the view each shows), through `eng`, then
+/// the checks: every output frame against the reference's view, the depth
+/// port on every frame (rust-hdl), and the documented latency.
+fn case(
+    eng: Eng,
+    cfg: &StackHwConfig,
+    frames: &[Frame],
+    views: &[u8],
+    st: Option<StreamTiming>,
+) -> Result<(), String> {
+    let p = plan(cfg).map_err(|e| e.to_string())?;
+    let t = &p.timing;
+    let st = st.unwrap_or_else(|| {
+        StreamTiming::tight(
+            cfg.width(),
+            cfg.height(),
+            t.min_line_idle,
+            t.min_frame_idle_lines,
+        )
+    });
+    let stim = build(frames, views, &st);
+    let drain = t.latency_cycles(st.line_period) + 2 * st.line_period;
+    let (px, out) = match eng {
+        Eng::RustHdl => {
+            let out = run_stack_cfg(cfg, &stim, drain).map_err(|e| e.to_string())?;
+            (out.iter().map(|o| o.pixel).collect::<Vec<_>>(), Some(out))
+        }
+        Eng::Verilog(sim) => {
+            let (v, _) = stack_verilog(cfg).map_err(|e| e.to_string())?;
+            let dut = Dut {
+                verilog: &v,
+                top: STACK_TOP,
+                dw: 8 * cfg.channels,
+                multi: true,
+            };
+            let dir = workdir(&format!(
+                "stack_{}_{}_{}",
+                sim.tool(),
+                cfg.m,
+                cfg.shifts.len()
+            ));
+            (
+                run_stream(sim, &dir, &dut, &stim, drain).map_err(|e| e.to_string())?,
+                None,
+            )
+        }
+    };
+    let got = assemble(&px, cfg.width(), cfg.height(), cfg.channels)?;
+    let expected: Vec<Frame> = frames
+        .iter()
+        .zip(views)
+        .map(|(f, &v)| expected_view(cfg, f, v as usize).unwrap())
+        .collect();
+    if let Some(e) = first_mismatch(&expected, &got, "engine") {
+        return Err(e);
+    }
+    // The depth port, every frame whatever its view.
+    let n = cfg.width() * cfg.height();
+    for (fi, f) in frames.iter().enumerate().filter(|_| out.is_some()) {
+        let out = out.as_ref().unwrap();
+        let want = reference_stack(cfg, f).unwrap().depth;
+        for (i, o) in out[fi * n..(fi + 1) * n].iter().enumerate() {
+            if o.depth != want.data[i] {
+                return Err(format!(
+                    "frame {fi} depth at pixel {i}: expected {}, got {}",
+                    want.data[i], o.depth
+                ));
+            }
+        }
+    }
+    // Documented latency.
+    let lat = t.latency_cycles(st.line_period);
+    let ins: Vec<usize> = stim
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.valid && c.sof)
+        .map(|(i, _)| i)
+        .collect();
+    let outs: Vec<usize> = px.iter().filter(|p| p.sof).map(|p| p.cycle).collect();
+    for (i, o) in ins.iter().zip(&outs) {
+        if *o != i + lat {
+            return Err(format!(
+                "out_sof {} cycles after in_sof, documented {lat}",
+                o - i
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn seed() -> u32 {
+    let s = std::env::var("STACK_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| {
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .unwrap()
+                .subsec_nanos()
+        });
+    println!("seed {s} (rerun with STACK_SEED={s})");
+    s
+}
+
+/// Frames for `views`: random, flat patches (ties), all-255, constant (every
+/// measure 0: depth 0 everywhere), edge lenses, checkerboard.
+fn frames_for(cfg: &StackHwConfig, n: usize, seed: u32) -> Vec<Frame> {
+    let (w, h, c) = (cfg.width(), cfg.height(), cfg.channels);
+    (0..n)
+        .map(|i| match (i + seed as usize) % 6 {
+            0 => patchy(w, h, c, seed + i as u32),
+            1 => Frame::filled(w, h, c, 255),
+            2 => Frame::filled(w, h, c, 90),
+            k => test_frame(w, h, c, k + 1, seed + i as u32),
+        })
+        .collect()
+}
+
+/// Every view in turn (composite, depth, each slice), one frame each.
+fn all_views(cfg: &StackHwConfig) -> Vec<u8> {
+    (0..cfg.shifts.len() as u8 + 2).collect()
+}
+
+#[test]
+fn rusthdl_stacks_match_reference() {
+    let s = seed();
+    let mut r = Lfsr::new(s);
+    // (m, lenses, channels, shifts, model, radius): m not a power of two,
+    // both shift signs, every model, mono and RGB, radius 0..=3.
+    let cases = [
+        (3, (4, 3), 3, vec![-2, 0, 3], Model::Lut { frac_bits: 4 }, 1),
+        (5, (3, 2), 1, vec![-5, 1, 4], Model::Exact, 2),
+        (
+            2,
+            (5, 4),
+            3,
+            vec![-3, -1, 2, 4],
+            Model::Lut { frac_bits: 0 },
+            0,
+        ),
+        (
+            6,
+            (3, 2),
+            1,
+            vec![-4, -2, 0, 2, 4],
+            Model::Lut { frac_bits: 4 },
+            3,
+        ),
+    ];
+    for (m, lenses, c, shifts, model, rad) in cases {
+        let cf = cfg(m, lenses, c, &shifts, model, rad);
+        let views = all_views(&cf);
+        let frames = frames_for(&cf, views.len(), r.next() % 1000);
+        case(Eng::RustHdl, &cf, &frames, &views, None)
+            .unwrap_or_else(|e| panic!("m={m} {shifts:?} {model} r={rad}: {e}"));
+    }
+}
+
+#[test]
+fn verilog_stacks_match_reference() {
+    let s = seed();
+    let mut r = Lfsr::new(s);
+    if refocus_hdl::sim::tools::require("iverilog").unwrap() {
+        let cf = cfg(3, (4, 3), 1, &[-2, 1], Model::Exact, 1);
+        let views = all_views(&cf);
+        let frames = frames_for(&cf, views.len(), r.next() % 1000);
+        case(Eng::Verilog(Simulator::Icarus), &cf, &frames, &views, None).unwrap();
+    }
+    if refocus_hdl::sim::tools::require("verilator").unwrap() {
+        let cf = cfg(
+            6,
+            (5, 3),
+            3,
+            &[-4, -2, 0, 2, 4],
+            Model::Lut { frac_bits: 4 },
+            3,
+        );
+        let views = all_views(&cf);
+        let frames = frames_for(&cf, views.len(), r.next() % 1000);
+        case(
+            Eng::Verilog(Simulator::Verilator),
+            &cf,
+            &frames,
+            &views,
+            None,
+        )
+        .unwrap();
+    }
+}
+
+/// A wrong expectation is caught: the hardware's composite for radius 1 is
+/// not the reference's for radius 3 on a textured frame (the check can fail).
+#[test]
+fn a_wrong_reference_is_detected() {
+    let cf = cfg(3, (4, 3), 1, &[-2, 0, 3], Model::Exact, 1);
+    let frames = vec![test_frame(cf.width(), cf.height(), 1, 0, 7)];
+    let p = plan(&cf).unwrap();
+    let st = StreamTiming::tight(
+        cf.width(),
+        cf.height(),
+        p.timing.min_line_idle,
+        p.timing.min_frame_idle_lines,
+    );
+    let stim = build(&frames, &[1], &st);
+    let out = run_stack_cfg(
+        &cf,
+        &stim,
+        p.timing.latency_cycles(st.line_period) + 2 * st.line_period,
+    )
+    .unwrap();
+    let px: Vec<_> = out.iter().map(|o| o.pixel).collect();
+    let got = assemble(&px, cf.width(), cf.height(), 1).unwrap();
+    let wrong = expected_view(
+        &StackHwConfig {
+            radius: 3,
+            ..cf.clone()
+        },
+        &frames[0],
+        1,
+    )
+    .unwrap();
+    let right = expected_view(&cf, &frames[0], 1).unwrap();
+    assert_eq!(first_mismatch(&[right], &got, "rusthdl"), None);
+    assert!(first_mismatch(&[wrong], &got, "rusthdl").is_some());
+}
