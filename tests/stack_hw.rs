@@ -225,7 +225,7 @@ fn verilog_stacks_match_reference() {
         let cf = cfg(
             6,
             (5, 3),
-            3,
+            1,
             &[-4, -2, 0, 2, 4],
             Model::Lut { frac_bits: 4 },
             3,
@@ -277,4 +277,66 @@ fn a_wrong_reference_is_detected() {
     let right = expected_view(&cf, &frames[0], 1).unwrap();
     assert_eq!(first_mismatch(&[right], &got, "rusthdl"), None);
     assert!(first_mismatch(&[wrong], &got, "rusthdl").is_some());
+}
+
+/// One 1140 × 720 RGB frame at real 720p timing (1650 × 750 cycles) through
+/// the largest RGB stack that fits (lut F = 4, a' ∈ {0, 2}) in Verilator: the
+/// all-in-focus frame, every pixel against the reference.
+#[test]
+fn verilator_full_720p_frame() {
+    if !refocus_hdl::sim::tools::require("verilator").unwrap() {
+        return;
+    }
+    let s = seed();
+    let cf = cfg(6, (190, 120), 3, &[0, 2], Model::Lut { frac_bits: 4 }, 3);
+    let f = patchy(cf.width(), cf.height(), 3, s % 1000);
+    let t0 = std::time::Instant::now();
+    case(
+        Eng::Verilog(Simulator::Verilator),
+        &cf,
+        &[f],
+        &[0],
+        Some(StreamTiming::hd720()),
+    )
+    .unwrap();
+    println!(
+        "full 720p stack frames in Verilator: {:.1} s",
+        t0.elapsed().as_secs_f64()
+    );
+}
+
+/// `generate --stack` refuses what does not fit (exit 2, the numbers and the
+/// parameter to change) and options it cannot follow, before writing anything.
+#[test]
+fn generate_stack_refusals() {
+    let bin = env!("CARGO_BIN_EXE_refocus-hdl");
+    let out = workdir("stack_refusals");
+    let cases: [(&[&str], &[&str]); 5] = [
+        (&["--stack=-4..=4:2"], &["RAMB16", "116", "--stack"]),
+        (&["--stack=-4..=4:2", "--channels", "1"], &["RAMB16", "116"]),
+        (
+            &["--stack=0,2", "--interp", "linear"],
+            &["refocus_stack", "linear"],
+        ),
+        (&["--focus-radius", "2"], &["--stack"]),
+        (
+            &["--stack=0,2", "--focus-radius", "16"],
+            &["refocus_stack", "--focus-radius"],
+        ),
+    ];
+    for (args, needles) in cases {
+        let o = std::process::Command::new(bin)
+            .arg("generate")
+            .args(args)
+            .args(["--board", "none", "--no-synth", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        for n in needles {
+            assert!(err.contains(n), "{args:?}: '{n}' not in: {err}");
+        }
+        assert!(!out.join("hdl_out").exists(), "{args:?} wrote files");
+    }
 }

@@ -8,6 +8,7 @@ use crate::gen::core::{core_verilog, regenerate_command, CORE_TOP};
 use crate::gen::header::{regenerate_line, GenerateOptions};
 use crate::gen::testbench::{core_testbench, write_tb_data};
 use crate::hdl::core::{plan, CoreConfig};
+use crate::hdl::stack::STACK_TOP;
 use crate::hdl::tmds::{tmds_header, TmdsEncoder};
 use crate::outln;
 use crate::reference::video_timing::video_format;
@@ -79,6 +80,14 @@ pub struct Args {
     /// Also write the testbench's input.hex and golden.hex into this directory.
     #[arg(long)]
     pub tb_data: Option<PathBuf>,
+    /// Also write the focal-stack core `hdl_out/refocus_stack.v` for these
+    /// slices: `A0..=A1[:STEP]` or a list `A,B,C` (from --m, --lenses,
+    /// --channels, --model, --frac-bits, --interp, --focus-radius).
+    #[arg(long, allow_hyphen_values = true)]
+    pub stack: Option<String>,
+    /// Focus window radius of the stack core (`(2r+1)²`; default 3; needs --stack).
+    #[arg(long)]
+    pub focus_radius: Option<usize>,
 }
 
 use super::args::parse_lenses;
@@ -165,6 +174,9 @@ pub fn generate_files(args: &Args) -> Result<Vec<Generated>> {
             text: core_testbench(&cfg, &t, &regen)?,
         },
     ];
+    if let Some(st) = crate::gen::stack::stack_file(args)? {
+        files.push(st);
+    }
     let mut enc = TmdsEncoder::default();
     enc.connect_all();
     files.push(Generated {
@@ -251,7 +263,7 @@ pub fn run(args: Args) -> Result<()> {
             let dir = scratch.path();
             for f in &files {
                 let top = match f.path.file_stem().and_then(|s| s.to_str()) {
-                    Some(t) if t == CORE_TOP || t == "refocus_atlys" => t,
+                    Some(t) if t == CORE_TOP || t == "refocus_atlys" || t == STACK_TOP => t,
                     _ => continue,
                 };
                 outln!("synthesising {top} with yosys synth_xilinx -flatten -family xc6s ...")?;
@@ -265,7 +277,9 @@ pub fn run(args: Args) -> Result<()> {
                     )));
                 }
                 if let Some(over) = r.does_not_fit(&dev.capacity) {
-                    let what = if top == CORE_TOP {
+                    let what = if top == STACK_TOP {
+                        "the stack core refocus_stack (change --stack, --channels or --focus-radius)"
+                    } else if top == CORE_TOP {
                         "the core refocus_core (change --shifts, --lenses or --model)"
                     } else {
                         "the board top refocus_atlys (change --board-shifts, --lenses or --model)"

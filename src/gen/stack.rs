@@ -105,6 +105,39 @@ pub fn stack_verilog(cfg: &StackHwConfig) -> Result<(String, StackTiming)> {
     Ok((v, t))
 }
 
+/// The stack core's file for `generate --stack` (`None` without `--stack`;
+/// `--focus-radius` alone is refused). Refuses what does not fit before any work.
+pub fn stack_file(
+    args: &crate::cli::generate::Args,
+) -> Result<Option<crate::cli::generate::Generated>> {
+    let Some(spec) = &args.stack else {
+        if args.focus_radius.is_some() {
+            return Err(Error::usage(
+                "--focus-radius sets the stack core's focus window: it needs --stack",
+            ));
+        }
+        return Ok(None);
+    };
+    let core = args.core_config()?;
+    let cfg = StackHwConfig {
+        m: core.m,
+        lenses: core.lenses,
+        channels: core.channels,
+        shifts: parse_stack(spec)?,
+        model: core.model,
+        interp: core.interp,
+        radius: args
+            .focus_radius
+            .unwrap_or(crate::reference::focus::DEFAULT_RADIUS),
+    };
+    plan(&cfg)?;
+    let (v, _) = stack_verilog(&cfg)?;
+    Ok(Some(crate::cli::generate::Generated {
+        path: std::path::PathBuf::from(format!("hdl_out/{STACK_TOP}.v")),
+        text: v,
+    }))
+}
+
 /// `K` shifts centred on 0, `step` apart (`K = 5, step 2`: −4, −2, 0, 2, 4).
 pub fn centred_shifts(k: usize, step: i64) -> Vec<i64> {
     let lo = -((k as i64 - 1) / 2);
