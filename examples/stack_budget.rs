@@ -4,7 +4,7 @@
 //! `--synth`, Yosys `synth_xilinx -family xc6s` of the largest K of each row.
 //! Also the per-slice-bank versus shared-raw-row-buffer comparison.
 //!
-//!     cargo run --release --example stack_budget [-- --synth]
+//!     cargo run --release --example stack_budget [-- --synth [--only 3,lut]]
 
 use refocus_hdl::gen::stack::{centred_shifts, largest_k, stack_verilog};
 use refocus_hdl::hdl::core::{bram_estimate, CoreConfig};
@@ -14,6 +14,8 @@ use refocus_hdl::reference::{Interp, Model};
 
 fn main() -> refocus_hdl::error::Result<()> {
     let synth = std::env::args().any(|a| a == "--synth");
+    // `--only 3,lut`: synthesise that row only (Yosys takes minutes a row).
+    let only: Option<String> = std::env::args().skip_while(|a| a != "--only").nth(1);
     let radius = 3;
     let base = |c: usize, model: Model| StackHwConfig {
         m: 6,
@@ -43,7 +45,10 @@ fn main() -> refocus_hdl::error::Result<()> {
                 ..b.clone()
             };
             let p = plan(&cfg)?;
-            let y = if synth {
+            let want = only
+                .as_ref()
+                .is_none_or(|o| o == &format!("{c},{}", model.kind()));
+            let y = if synth && want {
                 let (v, _) = stack_verilog(&cfg)?;
                 let dir = std::env::temp_dir().join(format!("stack_budget_{c}_{}", model.kind()));
                 let r = refocus_hdl::sim::yosys::synth_xc6s(&v, STACK_TOP, &dir, &[])?;

@@ -283,6 +283,7 @@ fn a_wrong_reference_is_detected() {
 /// the largest RGB stack that fits (lut F = 4, a' ∈ {0, 2}) in Verilator: the
 /// all-in-focus frame, every pixel against the reference.
 #[test]
+#[ignore] // ~2.5 min wall on the shared machine (build + 1.24 M cycles): run with --ignored
 fn verilator_full_720p_frame() {
     if !refocus_hdl::sim::tools::require("verilator").unwrap() {
         return;
@@ -339,4 +340,55 @@ fn generate_stack_refusals() {
         }
         assert!(!out.join("hdl_out").exists(), "{args:?} wrote files");
     }
+}
+
+fn synth(cf: &StackHwConfig, name: &str) -> refocus_hdl::sim::yosys::Resources {
+    let (v, _) = stack_verilog(cf).unwrap();
+    refocus_hdl::sim::yosys::synth_xc6s(&v, STACK_TOP, &workdir(name), &[]).unwrap()
+}
+
+/// Yosys `synth_xilinx -family xc6s` of a five-slice stack (a' = −4..=4 step
+/// 2, m = 6) on a small frame: no latches, no undriven nets, at most 6 LUTs
+/// between registers (the datapath and counters do not depend on the frame
+/// size; only the block RAM does).
+#[test]
+#[ignore] // 2 min of Yosys CPU (9 min wall on the shared machine): over the CI budget
+fn yosys_stack_logic_depth_and_latches() {
+    if !refocus_hdl::sim::tools::require("yosys").unwrap() {
+        return;
+    }
+    let cf = cfg(
+        6,
+        (24, 16),
+        1,
+        &[-4, -2, 0, 2, 4],
+        Model::Lut { frac_bits: 4 },
+        3,
+    );
+    let r = synth(&cf, "stack_yosys_small");
+    println!("{}", r.summary(&refocus_hdl::sim::yosys::XC6SLX45));
+    assert_eq!((r.latches, r.undriven), (0, 0));
+    assert!(
+        r.lut_levels <= 6,
+        "{} LUT levels: {:?}",
+        r.lut_levels,
+        r.deepest_path
+    );
+}
+
+/// The largest RGB stack the plan admits at 720p (lut F = 4, a' ∈ {0, 2})
+/// fits the XC6SLX45 in Yosys. Minutes of Yosys: run with `--ignored`
+/// (numbers in docs/notes/stackhw.md).
+#[test]
+#[ignore]
+fn yosys_largest_rgb_stack_fits() {
+    if !refocus_hdl::sim::tools::require("yosys").unwrap() {
+        return;
+    }
+    let cf = cfg(6, (190, 120), 3, &[0, 2], Model::Lut { frac_bits: 4 }, 3);
+    let r = synth(&cf, "stack_yosys_720p");
+    println!("{}", r.summary(&refocus_hdl::sim::yosys::XC6SLX45));
+    assert_eq!((r.latches, r.undriven), (0, 0));
+    assert!(r.lut_levels <= 6);
+    assert_eq!(r.does_not_fit(&refocus_hdl::sim::yosys::XC6SLX45), None);
 }
