@@ -72,6 +72,25 @@ impl Board {
     }
 }
 
+/// The board top's video source (`generate --input`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Input {
+    /// The built-in plenoptic test pattern.
+    #[default]
+    Pattern,
+    /// HDMI input (Atlys J3, SPEC §10): the received frame, centred.
+    Hdmi,
+}
+
+impl Input {
+    pub fn name(self) -> &'static str {
+        match self {
+            Input::Pattern => "pattern",
+            Input::Hdmi => "hdmi",
+        }
+    }
+}
+
 /// One top level for a board: what `generate --board ...` builds it from.
 #[derive(Clone, Debug)]
 pub struct BoardConfig {
@@ -83,6 +102,8 @@ pub struct BoardConfig {
     /// The built-in source's picture (its geometry is the core's).
     pub source: TestSourceConfig,
     pub clock: ClockPlan,
+    /// `--input`: the test pattern or HDMI in.
+    pub input: Input,
 }
 
 impl BoardConfig {
@@ -96,6 +117,7 @@ impl BoardConfig {
             source: TestSourceConfig::for_window(core.m, core.lenses.0, core.lenses.1),
             core,
             clock,
+            input: Input::Pattern,
         })
     }
     /// The Atlys at 720p60 with the paper's core (m = 6, 190 × 120, RGB, lut
@@ -135,12 +157,25 @@ impl BoardConfig {
         Ok(cfg)
     }
 
-    /// The design refusals name: `refocus_atlys (720p60)`.
+    /// The design refusals name: `refocus_atlys (720p60)`, with
+    /// `, --input hdmi` for the HDMI-input top.
     pub fn design(&self) -> String {
+        let input = match self.input {
+            Input::Pattern => "",
+            Input::Hdmi => ", --input hdmi",
+        };
         format!(
-            "the {} top refocus_{} ({})",
+            "the {} top refocus_{} ({}{input})",
             self.board.title, self.board.name, self.video.name
         )
+    }
+
+    /// This config with HDMI input (the board's pins and asynchronous inputs
+    /// gain the input's).
+    pub fn with_hdmi_input(mut self) -> Self {
+        self.input = Input::Hdmi;
+        self.board = atlys::hdmi_in_board();
+        self
     }
 
     /// Top-left corner of the input window, centred in the active area.
@@ -156,6 +191,13 @@ impl BoardConfig {
     /// the limit with its numbers, and the parameter to change.
     pub fn validate(&self) -> Result<()> {
         let d = self.design();
+        if self.input == Input::Hdmi && self.video.vic.is_none() {
+            return Err(Error::usage(format!(
+                "{d}: a source sends only a standard mode (the EDID lists 720p60, and 1080p30 when \
+                 generated for it); --video {} is for simulation: choose --video 720p60 or 1080p30",
+                self.video.name
+            )));
+        }
         self.source.validate()?;
         if (self.source.m, self.source.n_s, self.source.n_t)
             != (self.core.m, self.core.lenses.0, self.core.lenses.1)

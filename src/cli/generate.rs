@@ -70,6 +70,10 @@ pub struct Args {
     /// (a 24 x 12 raster for simulation).
     #[arg(long, default_value = "720p60")]
     pub video: String,
+    /// The board top's video source: the built-in test pattern, or HDMI in
+    /// (Atlys J3; the frame centred in --video's raster).
+    #[arg(long, value_enum, default_value = "pattern")]
+    pub input: InputKind,
     /// Directory the `hdl_out/`, `constraints/`, `testbench/` trees go into.
     #[arg(long, default_value = ".")]
     pub out: PathBuf,
@@ -82,6 +86,13 @@ pub struct Args {
 }
 
 use super::args::parse_lenses;
+
+/// `--input`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum InputKind {
+    Pattern,
+    Hdmi,
+}
 pub use super::args::parse_shift_list;
 
 impl Args {
@@ -115,7 +126,10 @@ impl Args {
             Board::Atlys => &crate::boards::atlys::ATLYS,
             Board::None => return Err(Error::usage("--board none has no top level")),
         };
-        let cfg = BoardConfig::new(b, video_format(&self.video)?, core)?;
+        let mut cfg = BoardConfig::new(b, video_format(&self.video)?, core)?;
+        if self.input == InputKind::Hdmi {
+            cfg = cfg.with_hdmi_input();
+        }
         cfg.validate()?;
         Ok(cfg)
     }
@@ -133,6 +147,7 @@ impl Args {
             board: (self.board == Board::Atlys).then(|| "atlys".to_string()),
             board_shifts: parse_shift_list(&self.board_shifts)?,
             video: self.video.clone(),
+            input: format!("{:?}", self.input).to_lowercase(),
         })
     }
 }
@@ -150,6 +165,11 @@ pub fn generate_files(args: &Args) -> Result<Vec<Generated>> {
     // the board top is checked before anything is built
     let board = match args.board {
         Board::Atlys => Some(args.board_config()?),
+        Board::None if args.input == InputKind::Hdmi => {
+            return Err(Error::usage(
+                "--input hdmi is a board top's source: it needs --board atlys",
+            ))
+        }
         Board::None => None,
     };
     let (core, t) = core_verilog(&cfg)?;

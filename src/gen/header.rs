@@ -22,6 +22,8 @@ pub struct GenerateOptions {
     pub board: Option<String>,
     pub board_shifts: Vec<i64>,
     pub video: String,
+    /// The board top's source: `pattern` or `hdmi` (`--input`).
+    pub input: String,
 }
 
 impl GenerateOptions {
@@ -50,9 +52,10 @@ impl GenerateOptions {
         }
         match &self.board {
             Some(b) => s.push_str(&format!(
-                " --board {b} --board-shifts={} --video {}",
+                " --board {b} --board-shifts={} --video {} --input {}",
                 list(&self.board_shifts),
-                self.video
+                self.video,
+                self.input
             )),
             None => s.push_str(" --board none"),
         }
@@ -76,11 +79,12 @@ mod tests {
             board: Some("atlys".into()),
             board_shifts: vec![-2, 2],
             video: "1080p30".into(),
+            input: "hdmi".into(),
         };
         assert_eq!(
             o.command(),
             "refocus-hdl generate --m 4 --lenses 20,12 --channels 1 --shifts=0,2 --model exact \
-             --board atlys --board-shifts=-2,2 --video 1080p30"
+             --board atlys --board-shifts=-2,2 --video 1080p30 --input hdmi"
         );
     }
 }

@@ -8,6 +8,8 @@
 //! `--channels`, `--model`, `--frac-bits` as the core, the switch-selectable
 //! `--board-shifts`, and `--video`. Its port names are fixed (the pin table's).
 
+pub mod hdmi_clocking;
+pub mod hdmi_in;
 pub mod pins;
 
 use crate::boards::{join, Board, BoardConfig};
@@ -30,6 +32,17 @@ pub const ATLYS: Board = Board {
     async_inputs: pins::ASYNC_INPUTS,
     config_lines: pins::CONFIG_LINES,
 };
+
+/// The Atlys as the HDMI-input top sees it: the same board with J3, its DDC and
+/// LD6 in the pin table and the DDC among the asynchronous inputs.
+pub fn hdmi_in_board() -> &'static Board {
+    static B: std::sync::OnceLock<Board> = std::sync::OnceLock::new();
+    B.get_or_init(|| Board {
+        pins: Box::leak(pins::hdmi_in_pins(&ATLYS).into_boxed_slice()),
+        async_inputs: pins::HDMI_IN_ASYNC_INPUTS,
+        ..ATLYS
+    })
+}
 
 /// The Atlys top level; `DW = 8·C` is the core's bus width.
 #[derive(LogicBlock)]
@@ -117,7 +130,7 @@ impl<const DW: usize> RefocusAtlys<DW> {
 }
 
 /// Adds LOC and IOSTANDARD to one bit of a port.
-trait PinTarget {
+pub(crate) trait PinTarget {
     fn pin(&mut self, bit: usize, loc: &str, std: &str);
 }
 
@@ -166,9 +179,16 @@ impl<const DW: usize> Logic for RefocusAtlys<DW> {
 pub fn describe(cfg: &BoardConfig) -> Vec<String> {
     let (x0, y0) = cfg.window();
     let c = &cfg.core;
+    let source = match cfg.input {
+        crate::boards::Input::Pattern => "built-in plenoptic test source".to_string(),
+        crate::boards::Input::Hdmi => format!(
+            "HDMI input on J3 (a {} source; EDID on its DDC; black unless locked, LD6)",
+            cfg.video.name
+        ),
+    };
     vec![
         format!(
-            "{TOP}: {} ({}) top level: built-in plenoptic test source,",
+            "{TOP}: {} ({}) top level: {source},",
             cfg.board.title,
             cfg.board.device.part_name().to_uppercase()
         ),
@@ -204,6 +224,24 @@ pub fn with_top<R>(
     f: impl FnOnce(&dyn AtlysTop) -> crate::Result<R>,
 ) -> crate::Result<R> {
     cfg.validate()?;
+    if cfg.input == crate::boards::Input::Hdmi {
+        return match cfg.core.channels {
+            3 => {
+                let mut top = hdmi_in::RefocusAtlysHdmi::<24>::new(cfg)?;
+                top.connect_all();
+                f(&top)
+            }
+            1 => {
+                let mut top = hdmi_in::RefocusAtlysHdmi::<8>::new(cfg)?;
+                top.connect_all();
+                f(&top)
+            }
+            c => Err(crate::Error::usage(format!(
+                "{}: channels = {c} (must be 1 or 3)",
+                cfg.design()
+            ))),
+        };
+    }
     match cfg.core.channels {
         3 => {
             let mut top = RefocusAtlys::<24>::new(cfg)?;
@@ -228,6 +266,15 @@ pub trait AtlysTop {
     fn verilog(&self, header: &[String]) -> crate::Result<String>;
     /// rust-hdl's UCF lines for the pin constraints.
     fn ucf_lines(&self) -> String;
+}
+
+impl<const DW: usize> AtlysTop for hdmi_in::RefocusAtlysHdmi<DW> {
+    fn verilog(&self, header: &[String]) -> crate::Result<String> {
+        crate::gen::verilog::export_verilog(self, TOP, header)
+    }
+    fn ucf_lines(&self) -> String {
+        rust_hdl::fpga::toolchains::ise::generate_ucf(self)
+    }
 }
 
 impl<const DW: usize> AtlysTop for RefocusAtlys<DW> {
@@ -268,6 +315,7 @@ pub fn regenerate_command(cfg: &BoardConfig) -> String {
         board: Some(cfg.board.name.to_string()),
         board_shifts: c.shifts.clone(),
         video: cfg.video.name.to_string(),
+        input: cfg.input.name().to_string(),
     }
     .command()
 }

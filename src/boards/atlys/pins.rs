@@ -50,3 +50,29 @@ pub const ASYNC_INPUTS: &[&str] = &["reset_n", "sw"];
 
 /// UCF lines the pins cannot express: the HDMI banks' VCCAUX.
 pub const CONFIG_LINES: &[&str] = &["CONFIG VCCAUX = \"3.3\";"];
+
+/// The HDMI-input top's extra pins (SPEC §10): J3 (bank 1) TMDS_33 inputs, its
+/// DDC (SCL in, SDA open drain; the board pulls both up) and LD6 for input lock.
+/// LD6's pin is P16 in Digilent's master UCF (verify on the board's revision).
+pub const HDMI_IN_PINS: &[Pin] = &[
+    pin("led_input", 0, "P16", "LVCMOS33"),
+    pin("hdmi_in_clk_p", 0, "H17", "TMDS_33"),
+    pin("hdmi_in_clk_n", 0, "H18", "TMDS_33"),
+    pin("hdmi_in_d0_p", 0, "K17", "TMDS_33"),
+    pin("hdmi_in_d0_n", 0, "K18", "TMDS_33"),
+    pin("hdmi_in_d1_p", 0, "L17", "TMDS_33"),
+    pin("hdmi_in_d1_n", 0, "L18", "TMDS_33"),
+    pin("hdmi_in_d2_p", 0, "J16", "TMDS_33"),
+    pin("hdmi_in_d2_n", 0, "J18", "TMDS_33"),
+    pin("hdmi_in_scl", 0, "M16", "LVCMOS33"),
+    pin("hdmi_in_sda", 0, "M18", "LVCMOS33"),
+];
+
+/// Every pin of the HDMI-input top: the board's and [`HDMI_IN_PINS`].
+pub fn hdmi_in_pins(board: &crate::boards::Board) -> Vec<Pin> {
+    board.pins.iter().chain(HDMI_IN_PINS).copied().collect()
+}
+
+/// The HDMI-input top's asynchronous inputs (the DDC is sampled by the I²C
+/// slave's synchronisers).
+pub const HDMI_IN_ASYNC_INPUTS: &[&str] = &["reset_n", "sw", "hdmi_in_scl", "hdmi_in_sda"];

@@ -49,6 +49,8 @@ pub struct RxClocking {
     pub clk_n: Signal<In, Bit>,
     pub reset: Signal<In, Bit>,
     pub pclk: Signal<Out, Clock>,
+    /// The PLL's pixel-clock output before its BUFG (for a BUFGMUX).
+    pub pclk_pll: Signal<Out, Clock>,
     pub pclk2x: Signal<Out, Clock>,
     pub ioclk: Signal<Out, Clock>,
     pub strobe: Signal<Out, Bit>,
@@ -74,6 +76,7 @@ impl RxClocking {
             clk_n: Default::default(),
             reset: Default::default(),
             pclk: Default::default(),
+            pclk_pll: Default::default(),
             pclk2x: Default::default(),
             ioclk: Default::default(),
             strobe: Default::default(),
@@ -108,6 +111,7 @@ impl Logic for RxClocking {
         self.bufpll.gclk.next = self.bufg_x2.o.val();
         self.bufpll.locked.next = self.pll.locked.val();
         self.pclk.next = self.bufg_x1.o.val();
+        self.pclk_pll.next = self.pll.clkout2.val();
         self.pclk2x.next = self.bufg_x2.o.val();
         self.ioclk.next = self.bufpll.ioclk.val();
         self.strobe.next = self.bufpll.serdesstrobe.val();

@@ -20,6 +20,8 @@ pub struct DviRxPhy {
     pub d2_n: Signal<In, Bit>,
     pub reset: Signal<In, Bit>,
     pub pclk: Signal<Out, Clock>,
+    /// The receiver PLL's pixel clock before its BUFG (for a BUFGMUX).
+    pub pclk_pll: Signal<Out, Clock>,
     /// Synchronous reset in the `pclk` domain (clocks not locked).
     pub rst_pclk: Signal<Out, Bit>,
     pub raw0: Signal<Out, Bits<10>>,
@@ -52,6 +54,7 @@ impl DviRxPhy {
             d2_n: Default::default(),
             reset: Default::default(),
             pclk: Default::default(),
+            pclk_pll: Default::default(),
             rst_pclk: Default::default(),
             raw0: Default::default(),
             raw1: Default::default(),
@@ -78,6 +81,7 @@ impl Logic for DviRxPhy {
         self.clocking.clk_n.next = self.clk_n.val();
         self.clocking.reset.next = self.reset.val();
         self.pclk.next = self.clocking.pclk.val();
+        self.pclk_pll.next = self.clocking.pclk_pll.val();
         self.rst_pclk.next = self.clocking.rst_pclk.val();
         self.cap0.in_p.next = self.d0_p.val();
         self.cap0.in_n.next = self.d0_n.val();

@@ -5,10 +5,12 @@
 //! are checked against Yosys's Spartan-6 declarations in `tests/hdmi.rs`.
 
 pub mod bufg;
+pub mod bufgmux;
 pub mod bufio2;
 pub mod bufpll;
 pub mod dcm_clkgen;
 pub mod ibufds;
+pub mod iobuf;
 pub mod iodelay2;
 pub mod iserdes2;
 pub mod obufds;
@@ -16,8 +18,10 @@ pub mod oserdes2;
 pub mod pll_base;
 
 pub use bufg::Bufg;
+pub use bufgmux::Bufgmux;
 pub use bufpll::BufPll;
 pub use dcm_clkgen::DcmClkgen;
+pub use iobuf::IobufOd;
 pub use obufds::Obufds;
 pub use oserdes2::Oserdes2x5;
 pub use pll_base::PllBase;
