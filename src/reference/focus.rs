@@ -72,6 +72,7 @@ impl Focus {
     }
 
     /// `F(x, y)` of `frame`, one row at a time: `sink(y, F(·, y))` for `y = 0..H`.
+    #[inline(always)]
     pub fn measure_rows(&mut self, frame: &Frame, mut sink: impl FnMut(usize, &[u32])) {
         let (w, h, r, c) = (frame.width, frame.height, self.radius, frame.channels);
         let span = 2 * r + 1;
@@ -120,6 +121,7 @@ impl Focus {
     }
 }
 
+#[inline(always)]
 fn luma_row(px: &[u8], c: usize, y: &mut [u8]) {
     if c == 3 {
         for (o, p) in y.iter_mut().zip(px.chunks_exact(3)) {
@@ -133,6 +135,7 @@ fn luma_row(px: &[u8], c: usize, y: &mut [u8]) {
 }
 
 /// `g` of one row from its `Y` and the next row's (the row itself at the bottom).
+#[inline(always)]
 fn gradient_row(cur: &[u8], next: &[u8], g: &mut [u16]) {
     let w = cur.len();
     let it = g[..w - 1]
@@ -148,6 +151,7 @@ fn gradient_row(cur: &[u8], next: &[u8], g: &mut [u16]) {
 /// Horizontal window sums (clipped): a running sum entering `x + r + 1`,
 /// leaving `x − r` after output `x`. Head, middle and tail are separate loops
 /// so that the middle one has no edge tests.
+#[inline(always)]
 fn box_row(g: &[u16], r: usize, out: &mut [u32]) {
     let w = g.len();
     if 2 * r + 1 >= w {

@@ -13,6 +13,7 @@ pub mod model;
 pub mod refocus;
 pub mod shift;
 pub mod stack;
+pub mod stack_slices;
 pub mod test_source;
 pub mod tmds;
 pub mod video_pipe;

@@ -21,6 +21,7 @@ use super::focus::{Focus, MAX_RADIUS};
 use super::frame::Frame;
 use super::interp::Interp;
 use super::model::Model;
+use super::stack_slices::NearestSlicer;
 use crate::error::{Error, Result};
 
 /// Most slices a depth map can index in 8 bits.
@@ -90,6 +91,7 @@ impl Choice {
 
     /// Folds row `y` of slice `index` (pixels `slice`, measure `f`) in:
     /// strictly greater wins, the first slice is taken whatever its measure.
+    #[inline(always)]
     fn offer_row(&mut self, first: bool, index: u8, y: usize, slice: &[u8], f: &[u32], c: usize) {
         let w = f.len();
         let (best, depth) = (
@@ -184,17 +186,65 @@ fn run(
     m: usize,
     cfg: &StackConfig,
     range: std::ops::Range<usize>,
+    on_slice: impl FnMut(usize, &Frame) -> Result<()>,
+) -> Result<Choice> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above); the code is the same
+        // safe integer Rust, only compiled for 256-bit vectors.
+        return unsafe { run_avx2(frame, m, cfg, range, on_slice) };
+    }
+    run_body(frame, m, cfg, range, on_slice)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn run_avx2(
+    frame: &Frame,
+    m: usize,
+    cfg: &StackConfig,
+    range: std::ops::Range<usize>,
+    on_slice: impl FnMut(usize, &Frame) -> Result<()>,
+) -> Result<Choice> {
+    run_body(frame, m, cfg, range, on_slice)
+}
+
+#[inline(always)]
+fn run_body(
+    frame: &Frame,
+    m: usize,
+    cfg: &StackConfig,
+    range: std::ops::Range<usize>,
     mut on_slice: impl FnMut(usize, &Frame) -> Result<()>,
 ) -> Result<Choice> {
     let (w, h, c) = (frame.width, frame.height, frame.channels);
     let mut choice = Choice::new(w * h, c);
     let mut focus = Focus::new(cfg.radius);
+    // Nearest slices share the input's view split and every buffer (bit-exact).
+    let mut fast = match cfg.interp {
+        Interp::Nearest => {
+            super::refocus::check_geometry(w, h, m)?;
+            super::refocus::check_model(cfg.model)?;
+            NearestSlicer::new(frame, m, &cfg.shifts[range.clone()], cfg.model)
+        }
+        Interp::Linear => None,
+    };
+    let mut buf = Frame::filled(w, h, c, 0);
     for j in range {
-        let s = slice(frame, m, cfg.shifts[j], cfg.model, cfg.interp)?;
-        on_slice(j, &s)?;
+        let s = match fast.as_mut() {
+            Some(f) => {
+                f.slice(cfg.shifts[j], &mut buf);
+                &buf
+            }
+            None => {
+                buf = slice(frame, m, cfg.shifts[j], cfg.model, cfg.interp)?;
+                &buf
+            }
+        };
+        on_slice(j, s)?;
         let first = choice.empty;
         let n = w * c;
-        focus.measure_rows(&s, |y, f| {
+        focus.measure_rows(s, |y, f| {
             choice.offer_row(first, j as u8, y, &s.data[y * n..(y + 1) * n], f, c)
         });
         choice.empty = false;
