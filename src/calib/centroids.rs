@@ -22,16 +22,36 @@ pub fn smooth(img: &Plane, r: usize) -> Plane {
 
 fn blur_axis(img: &Plane, r: usize, along_x: bool) -> Plane {
     let (w, h) = (img.width, img.height);
-    let (len, lines) = if along_x { (w, h) } else { (h, w) };
     let mut out = vec![0.0f32; w * h];
-    let idx = |line: usize, k: usize| if along_x { line * w + k } else { k * w + line };
     let n = (2 * r + 1) as f64;
-    for line in 0..lines {
-        let get = |k: i64| img.data[idx(line, k.clamp(0, len as i64 - 1) as usize)] as f64;
-        let mut acc: f64 = (-(r as i64)..=r as i64).map(get).sum();
-        for k in 0..len {
-            out[idx(line, k)] = (acc / n) as f32;
-            acc += get(k as i64 + r as i64 + 1) - get(k as i64 - r as i64);
+    let ri = r as i64;
+    if along_x {
+        for (row, o) in img.data.chunks_exact(w).zip(out.chunks_exact_mut(w)) {
+            let get = |k: i64| row[k.clamp(0, w as i64 - 1) as usize] as f64;
+            let mut acc: f64 = (-ri..=ri).map(get).sum();
+            for (k, o) in o.iter_mut().enumerate() {
+                *o = (acc / n) as f32;
+                acc += get(k as i64 + ri + 1) - get(k as i64 - ri);
+            }
+        }
+    } else {
+        // Whole rows at a time (the same sums, in the same order, per column).
+        let row = |k: i64| {
+            let y = k.clamp(0, h as i64 - 1) as usize;
+            &img.data[y * w..(y + 1) * w]
+        };
+        let mut acc = vec![0.0f64; w];
+        for k in -ri..=ri {
+            for (a, &v) in acc.iter_mut().zip(row(k)) {
+                *a += v as f64;
+            }
+        }
+        for (k, o) in out.chunks_exact_mut(w).enumerate() {
+            let (add, sub) = (row(k as i64 + ri + 1), row(k as i64 - ri));
+            for (((o, a), &p), &q) in o.iter_mut().zip(acc.iter_mut()).zip(add).zip(sub) {
+                *o = (*a / n) as f32;
+                *a += p as f64 - q as f64;
+            }
         }
     }
     Plane::new(w, h, out)
@@ -40,26 +60,23 @@ fn blur_axis(img: &Plane, r: usize, along_x: bool) -> Plane {
 /// Pixels that are the largest within `±k` on both axes and above `threshold`.
 pub fn local_maxima(img: &Plane, k: usize, threshold: f32) -> Vec<(usize, usize)> {
     let (w, h) = (img.width, img.height);
-    // Separable running maximum.
-    let mut rowmax = vec![0.0f32; w * h];
-    for y in 0..h {
-        for x in 0..w {
-            let (a, b) = (x.saturating_sub(k), (x + k).min(w - 1));
-            rowmax[y * w + x] = img.data[y * w + a..=y * w + b]
-                .iter()
-                .fold(f32::MIN, |m, &v| m.max(v));
-        }
-    }
+    let at = |x: usize, y: usize| img.data[y * w + x];
     let mut out = vec![];
     for y in 0..h {
-        let (a, b) = (y.saturating_sub(k), (y + k).min(h - 1));
+        let (ya, yb) = (y.saturating_sub(1), (y + 1).min(h - 1));
         for x in 0..w {
-            let v = img.data[y * w + x];
+            let v = at(x, y);
             if v <= threshold {
                 continue;
             }
-            let m = (a..=b).fold(f32::MIN, |m, yy| m.max(rowmax[yy * w + x]));
-            if v >= m {
+            // A maximum within ±k is one within ±1: test that cheaply first.
+            let (xa, xb) = (x.saturating_sub(1), (x + 1).min(w - 1));
+            if (ya..=yb).any(|yy| (xa..=xb).any(|xx| at(xx, yy) > v)) {
+                continue;
+            }
+            let (xa, xb) = (x.saturating_sub(k), (x + k).min(w - 1));
+            let (ya, yb) = (y.saturating_sub(k), (y + k).min(h - 1));
+            if (ya..=yb).all(|yy| img.data[yy * w + xa..=yy * w + xb].iter().all(|&u| u <= v)) {
                 out.push((x, y));
             }
         }
@@ -97,12 +114,47 @@ fn box_centroid(img: &Plane, c: [f64; 2], pitch: [f64; 2], background: f32) -> O
     let (xa, xb) = ((x0 + 0.5).floor() as usize, (x1 - 0.5).ceil() as usize);
     let (ya, yb) = ((y0 + 0.5).floor() as usize, (y1 - 0.5).ceil() as usize);
     let (xb, yb) = (xb.min(img.width - 1), yb.min(img.height - 1));
+    // The column weights are the same on every row.
+    let mut wx = [0.0f64; 64];
+    let nx = xb + 1 - xa;
+    let wx = if nx <= wx.len() {
+        for (k, o) in wx[..nx].iter_mut().enumerate() {
+            *o = cover((xa + k) as f64, x0, x1);
+        }
+        &wx[..nx]
+    } else {
+        return box_centroid_plain(img, [x0, x1, y0, y1], [xa, xb, ya, yb], background);
+    };
     let (mut sw, mut sx, mut sy) = (0.0f64, 0.0f64, 0.0f64);
     for py in ya..=yb {
         let wy = cover(py as f64, y0, y1);
         if wy == 0.0 {
             continue;
         }
+        let row = &img.data[py * img.width + xa..=py * img.width + xb];
+        let (mut rw, mut rx) = (0.0f64, 0.0f64);
+        for (k, (&v, &cw)) in row.iter().zip(wx).enumerate() {
+            let wgt = cw * (v - background).max(0.0) as f64;
+            rw += wgt;
+            rx += wgt * (xa + k) as f64;
+        }
+        sw += wy * rw;
+        sx += wy * rx;
+        sy += wy * rw * py as f64;
+    }
+    (sw > 0.0).then(|| [sx / sw, sy / sw])
+}
+
+/// [`box_centroid`] for boxes wider than its column-weight buffer.
+fn box_centroid_plain(
+    img: &Plane,
+    [x0, x1, y0, y1]: [f64; 4],
+    [xa, xb, ya, yb]: [usize; 4],
+    background: f32,
+) -> Option<[f64; 2]> {
+    let (mut sw, mut sx, mut sy) = (0.0f64, 0.0f64, 0.0f64);
+    for py in ya..=yb {
+        let wy = cover(py as f64, y0, y1);
         for px in xa..=xb {
             let v = (img.at(px, py) - background).max(0.0) as f64;
             let wgt = wy * cover(px as f64, x0, x1) * v;

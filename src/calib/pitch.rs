@@ -40,34 +40,49 @@ pub fn estimate(img: &Plane, axis: usize) -> Option<PitchEstimate> {
     let (f0, f1) = (1.0 / pmax, 1.0 / PITCH_MIN);
     let df = 0.25 / len as f64;
     let nf = ((f1 - f0) / df) as usize + 1;
-    let mut power = vec![0.0f64; nf];
     let window: Vec<f64> = (0..len)
         .map(|k| 0.5 - 0.5 * (2.0 * std::f64::consts::PI * (k as f64 + 0.5) / len as f64).cos())
         .collect();
+    let mut profs = Vec::with_capacity(n_strips);
     for s in 0..n_strips {
         let a0 = s * step;
         let mut prof = vec![0.0f64; len];
         for a in a0..a0 + strip {
-            for (k, p) in prof.iter_mut().enumerate() {
-                *p += if axis == 0 {
-                    img.at(k, a)
-                } else {
-                    img.at(a, k)
-                } as f64;
+            if axis == 0 {
+                let row = &img.data[a * img.width..(a + 1) * img.width];
+                for (p, &v) in prof.iter_mut().zip(row) {
+                    *p += v as f64;
+                }
+            } else {
+                for (k, p) in prof.iter_mut().enumerate() {
+                    *p += img.at(a, k) as f64;
+                }
             }
         }
         detrend(&mut prof);
         for (p, w) in prof.iter_mut().zip(&window) {
             *p *= w;
         }
-        for (fi, pw) in power.iter_mut().enumerate() {
-            *pw += dft_power(&prof, f0 + fi as f64 * df);
-        }
+        profs.push(prof);
     }
-    let mut sorted = power.clone();
+    // The 4×-oversampled spectrum, evaluated where it is looked at: every 4th
+    // frequency (the Hann window's main lobe is 16 of them wide, so no peak
+    // falls between), then around the peaks.
+    let mut power = vec![f64::NAN; nf];
+    let mut at = |fi: usize| -> f64 {
+        if power[fi].is_nan() {
+            let f = f0 + fi as f64 * df;
+            power[fi] = dft_power_sum(&profs, f);
+        }
+        power[fi]
+    };
+    let coarse: Vec<usize> = (0..nf).step_by(4).collect();
+    let mut sorted: Vec<f64> = coarse.iter().map(|&fi| at(fi)).collect();
     sorted.sort_by(|a, b| a.total_cmp(b));
-    let median = sorted[nf / 2].max(f64::MIN_POSITIVE);
-    let best = argmax(&power, 0, nf)?;
+    let median = sorted[sorted.len() / 2].max(f64::MIN_POSITIVE);
+    let c0 = *coarse.iter().max_by(|&&a, &&b| at(a).total_cmp(&at(b)))?;
+    let best = argmax_by(&mut at, c0.saturating_sub(3), (c0 + 4).min(nf))?;
+    let pbest = at(best);
     // The fundamental, not a harmonic: the lowest local peak near best/k that
     // carries a fair share of the peak power.
     let mut fund = best;
@@ -78,12 +93,16 @@ pub fn estimate(img: &Plane, axis: usize) -> Option<PitchEstimate> {
         }
         let c = ((fk - f0) / df).round() as usize;
         let (lo, hi) = (c.saturating_sub(3), (c + 4).min(nf));
-        if let Some(b) = argmax(&power, lo, hi) {
-            if power[b] >= 0.15 * power[best] && b > lo && b + 1 < hi {
+        if let Some(b) = argmax_by(&mut at, lo, hi) {
+            if at(b) >= 0.15 * pbest && b > lo && b + 1 < hi {
                 fund = b;
                 break;
             }
         }
+    }
+    if fund > 0 && fund + 1 < nf {
+        at(fund - 1);
+        at(fund + 1);
     }
     // Parabolic interpolation of the peak.
     let mut f = f0 + fund as f64 * df;
@@ -100,8 +119,16 @@ pub fn estimate(img: &Plane, axis: usize) -> Option<PitchEstimate> {
     })
 }
 
-fn argmax(v: &[f64], lo: usize, hi: usize) -> Option<usize> {
-    (lo..hi).max_by(|&a, &b| v[a].total_cmp(&v[b]))
+fn argmax_by(at: &mut impl FnMut(usize) -> f64, lo: usize, hi: usize) -> Option<usize> {
+    let mut best: Option<(usize, f64)> = None;
+    for i in lo..hi {
+        let v = at(i);
+        // Later wins ties, as `max_by` does.
+        if best.is_none_or(|(_, b)| v.total_cmp(&b).is_ge()) {
+            best = Some((i, v));
+        }
+    }
+    best.map(|(i, _)| i)
 }
 
 /// Removes the least-squares line (a smooth fall-off is not a grid).
@@ -119,6 +146,37 @@ fn detrend(p: &mut [f64]) {
     for (k, v) in p.iter_mut().enumerate() {
         *v -= ym + slope * (k as f64 - xm);
     }
+}
+
+/// `Σ_s |Σ_k p_s[k]·e^{−2πi f k}|²` over the strips' profiles: one rotating
+/// phasor for all of them (each strip's sum is the one [`dft_power`] forms).
+fn dft_power_sum(profs: &[Vec<f64>], f: f64) -> f64 {
+    const N: usize = MAX_STRIPS;
+    if profs.len() > N {
+        return profs.iter().map(|p| dft_power(p, f)).sum();
+    }
+    let len = profs.first().map_or(0, |p| p.len());
+    let w = -2.0 * std::f64::consts::PI * f;
+    let (c1, s1) = (w.cos(), w.sin());
+    let (mut c, mut s) = (1.0f64, 0.0f64);
+    let (mut re, mut im) = ([0.0f64; N], [0.0f64; N]);
+    let ns = profs.len();
+    for k in 0..len {
+        for ((r, i), p) in re.iter_mut().zip(im.iter_mut()).zip(profs) {
+            let v = p[k];
+            *r += v * c;
+            *i += v * s;
+        }
+        let nc = c * c1 - s * s1;
+        s = c * s1 + s * c1;
+        c = nc;
+        if k % 256 == 255 {
+            let a = w * (k + 1) as f64;
+            c = a.cos();
+            s = a.sin();
+        }
+    }
+    (0..ns).map(|j| re[j] * re[j] + im[j] * im[j]).sum()
 }
 
 /// `|Σ p[k]·e^{−2πi f k}|²` by a rotating phasor.
