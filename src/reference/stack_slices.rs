@@ -108,7 +108,12 @@ impl NearestSlicer {
     /// the frame), and the caller uses [`super::refocus`].
     pub fn new(frame: &Frame, m: usize, shifts: &[i64], model: Model) -> Option<Self> {
         let (w, h, c) = (frame.width, frame.height, frame.channels);
-        if m < 2 || w % m != 0 || h % m != 0 || c == 0 || frame.data.len() != w * h * c {
+        if !(2..=16).contains(&m)
+            || w % m != 0
+            || h % m != 0
+            || c == 0
+            || frame.data.len() != w * h * c
+        {
             return None;
         }
         let (ns, nt) = (w / m, h / m);
@@ -309,7 +314,7 @@ mod tests {
                 st ^= st << 13;
                 st ^= st >> 17;
                 st ^= st << 5;
-                if st % 7 == 0 {
+                if st.is_multiple_of(7) {
                     255
                 } else {
                     (st >> 24) as u8
