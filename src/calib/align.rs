@@ -235,8 +235,9 @@ pub fn align(
                 .step_by((values.len() / 200_000).max(1))
                 .copied()
                 .collect();
-            s.sort_by(|a, b| a.total_cmp(b));
-            (s[((s.len() - 1) as f64 * 0.999).round() as usize] as f64).max(1.0)
+            // The k-th smallest, as a full sort would give it, in linear time.
+            let q = ((s.len() - 1) as f64 * 0.999).round() as usize;
+            (*s.select_nth_unstable_by(q, |a, b| a.total_cmp(b)).1 as f64).max(1.0)
         }
     };
     let k = 255.0 / full;

@@ -204,8 +204,9 @@ pub fn refine(img: &Plane, x: f64, y: f64, pitch: [f64; 2], background: f32) -> 
 pub fn percentile(img: &Plane, q: f64) -> f32 {
     let step = (img.data.len() / 100_000).max(1);
     let mut v: Vec<f32> = img.data.iter().step_by(step).copied().collect();
-    v.sort_by(|a, b| a.total_cmp(b));
-    v[((v.len() - 1) as f64 * q).round() as usize]
+    // The k-th smallest, as a full sort would give it, in linear time.
+    let k = ((v.len() - 1) as f64 * q).round() as usize;
+    *v.select_nth_unstable_by(k, |a, b| a.total_cmp(b)).1
 }
 
 /// All micro-image centroids of a white image with the given pitch estimate.
