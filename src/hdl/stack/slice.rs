@@ -21,12 +21,14 @@ pub struct VSlice {
     pub step: Signal<In, Bit>,
     pub we: Signal<In, Bit>,
     pub kcol: Signal<In, Bits<16>>,
+    pub wkcol: Signal<In, Bits<16>>,
     pub vrow: Signal<In, Bits<5>>,
     pub row_done: Signal<In, Bit>,
     pub advance: Signal<In, Bit>,
     pub nphase: Signal<In, Bits<5>>,
     pub nlens: Signal<In, Bits<12>>,
     pub frame_start: Signal<In, Bit>,
+    pub rinit: Signal<In, Bit>,
     pub frame_reset: Signal<In, Bit>,
     pub h_step: Signal<In, Bit>,
     pub h_first: Signal<In, Bit>,
@@ -55,12 +57,14 @@ impl VSlice {
             step: Default::default(),
             we: Default::default(),
             kcol: Default::default(),
+            wkcol: Default::default(),
             vrow: Default::default(),
             row_done: Default::default(),
             advance: Default::default(),
             nphase: Default::default(),
             nlens: Default::default(),
             frame_start: Default::default(),
+            rinit: Default::default(),
             frame_reset: Default::default(),
             h_step: Default::default(),
             h_first: Default::default(),
@@ -93,12 +97,14 @@ impl Logic for VSlice {
             self.v[c].step.next = self.step.val();
             self.v[c].we.next = self.we.val();
             self.v[c].kcol.next = self.kcol.val();
+            self.v[c].wkcol.next = self.wkcol.val();
             self.v[c].vrow.next = self.vrow.val();
             self.v[c].row_done.next = self.row_done.val();
             self.v[c].advance.next = self.advance.val();
             self.v[c].nphase.next = self.nphase.val();
             self.v[c].nlens.next = self.nlens.val();
             self.v[c].frame_start.next = self.frame_start.val();
+            self.v[c].rinit.next = self.rinit.val();
             self.v[c].frame_reset.next = self.frame_reset.val();
             // The banks hold this slice's shift only (index 0).
             self.v[c].sel.next = self.c_zero4.val();

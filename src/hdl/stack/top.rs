@@ -112,12 +112,14 @@ impl<const DW: usize> Logic for StackCore<DW> {
             self.v[j].step.next = self.vctl.step.val();
             self.v[j].we.next = self.vctl.we.val();
             self.v[j].kcol.next = self.vctl.kcol.val();
+            self.v[j].wkcol.next = self.vctl.wkcol.val();
             self.v[j].vrow.next = self.vctl.vrow.val();
             self.v[j].row_done.next = self.vctl.row_done.val();
             self.v[j].advance.next = self.vctl.advance.val();
             self.v[j].nphase.next = self.vctl.nphase.val();
             self.v[j].nlens.next = self.vctl.nlens.val();
             self.v[j].frame_start.next = self.vctl.frame_start.val();
+            self.v[j].rinit.next = self.vctl.rinit.val();
             self.v[j].frame_reset.next = self.vctl.frame_reset.val();
             self.v[j].h_step.next = self.hctl.step.val();
             self.v[j].h_first.next = self.hctl.first.val();
