@@ -5,6 +5,8 @@
 //! - [`metrics`]: error statistics (max / mean absolute error, PSNR).
 //! - [`hdmi_stage`]: a video-timing + TMDS stage for any frame size, its
 //!   software twin and lane decoding.
+//! - [`hdmi_in_stage`]: the scene's frame sent as TMDS and received by the DVI
+//!   receiver's pixel domain, in every engine.
 //! - [`simulate`]: `refocus-hdl simulate SCENE.toml`.
 //! - [`tradeoff`]: `refocus-hdl tradeoff` (measurements; [`tradeoff_sw`] the
 //!   accuracy, reference time and focus sweep, [`tradeoff_hw`] the hardware,
@@ -17,6 +19,7 @@
 pub mod cpu_time;
 pub mod depth_score;
 pub mod focus_sweep;
+pub mod hdmi_in_stage;
 pub mod hdmi_stage;
 pub mod metrics;
 pub mod plot;

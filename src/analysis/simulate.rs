@@ -3,6 +3,9 @@
 //! 1. The scene is rendered with only the effects it lists (the render report
 //!    says which ran).
 //! 2. Only the stages it lists are built:
+//!    - `hdmi_in`: the frame sent as TMDS, once per shift, and received by the
+//!      DVI receiver's pixel domain (`dvi_rx_decoder`); each engine's received
+//!      frames feed its refocus stage (see [`super::hdmi_in_stage`]);
 //!    - `refocus`: one [`RefocusCore`](crate::hdl::core::RefocusCore) generated
 //!      for all the scene's shifts (`shift_sel` picks one per frame); the raw
 //!      frame is sent once per shift at the core's tightest documented timing,
@@ -107,7 +110,7 @@ impl Fault {
 /// The first pixel where an engine differs from the reference.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Mismatch {
-    /// `refocus` or `hdmi`.
+    /// `hdmi_in`, `refocus` or `hdmi`.
     pub stage: &'static str,
     pub engine: &'static str,
     /// Output frame (= index into the scene's shifts).
@@ -328,6 +331,7 @@ pub fn fmt_duration(t: Duration) -> String {
 
 fn stage_name(s: Stage) -> &'static str {
     match s {
+        Stage::HdmiIn => "hdmi_in",
         Stage::Refocus => "refocus",
         Stage::Hdmi => "hdmi",
     }
@@ -379,6 +383,13 @@ pub fn simulate_scene(sc: &Scene, opt: &Options) -> Result<Report> {
     let stages = &sc.simulate.stages;
     let has_refocus = stages.contains(&Stage::Refocus);
     let has_hdmi = stages.contains(&Stage::Hdmi);
+    let has_hdmi_in = stages.contains(&Stage::HdmiIn);
+    if has_hdmi_in && !has_refocus {
+        return Err(Error::usage(format!(
+            "{}: stage hdmi_in feeds the refocus stage: list stages = [\"hdmi_in\", \"refocus\"(, \"hdmi\")]",
+            sc.name
+        )));
+    }
     let cfg = CoreConfig {
         m: cam.m,
         lenses: cam.lenses,
@@ -471,6 +482,16 @@ pub fn simulate_scene(sc: &Scene, opt: &Options) -> Result<Report> {
     let mut stage_list = vec![];
     // Per engine, the frames its refocus stage produced (input of its HDMI stage).
     let mut produced: Vec<(Engine, Vec<Frame>)> = vec![];
+    // Per engine, the frames its hdmi_in stage received (input of its refocus stage).
+    let mut received: Vec<(Engine, Vec<Frame>)> = vec![];
+    if has_hdmi_in {
+        stage_list.push("hdmi_in");
+        let so = super::hdmi_in_stage::run_stage(&engines, raw, &shifts, &work, opt.progress)?;
+        runs.extend(so.runs);
+        modules.extend(so.modules);
+        times.extend(so.times);
+        received = so.received;
+    }
 
     if has_refocus {
         stage_list.push("refocus");
@@ -509,15 +530,23 @@ pub fn simulate_scene(sc: &Scene, opt: &Options) -> Result<Report> {
                     opt,
                     &format!("refocus stage in {} ({cycles} cycles)", e.name()),
                 );
+                let own;
+                let job = match received.iter().find(|(re, _)| *re == e) {
+                    Some((_, f)) => {
+                        own = Job::new(&cfg, f, &sels, &st)?;
+                        &own
+                    }
+                    None => &job,
+                };
                 let t0 = Instant::now();
-                let out = run_hw(e, &cfg, &job, &work.join(format!("{}_core", e.name())))?;
+                let out = run_hw(e, &cfg, job, &work.join(format!("{}_core", e.name())))?;
                 run.time = t0.elapsed();
                 times.push((
                     format!("refocus / {} ({cycles} cycles)", e.name()),
                     run.time,
                 ));
                 let fault = opt.inject_fault.as_ref().filter(|f| f.engine == e.name());
-                let got = check_core(e, &cfg, &job, &out, &expected, &shifts, &mut run, fault);
+                let got = check_core(e, &cfg, job, &out, &expected, &shifts, &mut run, fault);
                 produced.push((e, got));
                 runs.push(run);
             }

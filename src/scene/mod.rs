@@ -113,6 +113,10 @@ impl Effects {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Deserialize, serde::Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Stage {
+    /// The scene's frame sent as TMDS and received by the DVI receiver's pixel
+    /// domain (`dvi_rx_decoder`); only before `refocus`, which it feeds.
+    #[serde(rename = "hdmi_in")]
+    HdmiIn,
     /// The refocusing core alone.
     Refocus,
     /// HDMI 720p timing and TMDS encoding, decoded back.

@@ -19,8 +19,9 @@
 //! - `[simulate]` (optional): `shifts` (non-empty, default: each layer's integer
 //!   shift, or the two integers around a fractional one), `model` (default `lut`),
 //!   `frac_bits` 0..=12 (default 4), `interp` nearest | linear (default nearest,
-//!   SPEC §9), `stages` ⊆ {refocus, hdmi} (default
-//!   `["refocus"]`), `engines` ⊆ {reference, rusthdl, verilator, iverilog}
+//!   SPEC §9), `stages` ⊆ {hdmi_in, refocus, hdmi} (default
+//!   `["refocus"]`; `hdmi_in` only as `["hdmi_in", "refocus"]` or
+//!   `["hdmi_in", "refocus", "hdmi"]`: it feeds the refocus stage), `engines` ⊆ {reference, rusthdl, verilator, iverilog}
 //!   (default `["reference", "rusthdl"]`), `all_in_focus` (default false: the
 //!   focal stack over `shifts`, SPEC §11); lists may not repeat an entry.
 //! - `[raw]` (optional): the raw sensor, see [`super::raw_camera`] and `docs/notes/calib.md`.
@@ -340,6 +341,7 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         }
         if let Some(st) = &s.stages {
             simulate.stages = nonempty_unique(&cx, st, "stages")?;
+            check_stage_order(&cx, st)?;
         }
         if let Some(en) = &s.engines {
             simulate.engines = nonempty_unique(&cx, en, "engines")?;
@@ -393,6 +395,36 @@ fn nonempty_unique<T: Copy + PartialEq + std::fmt::Debug>(
         }
     }
     Ok(list.clone())
+}
+
+/// `hdmi_in` feeds the refocus stage: only `hdmi_in, refocus[, hdmi]`.
+fn check_stage_order(cx: &Ctx, st: &Spanned<Vec<Stage>>) -> Result<()> {
+    use Stage::*;
+    let list = st.get_ref();
+    if list.contains(&HdmiIn)
+        && !matches!(list.as_slice(), [HdmiIn, Refocus] | [HdmiIn, Refocus, Hdmi])
+    {
+        let names: Vec<String> = list
+            .iter()
+            .map(|s| format!("\"{}\"", stage_key(*s)))
+            .collect();
+        return Err(cx.err(
+            Some(st.span()),
+            format!(
+                "stages = [{}]: hdmi_in feeds the refocus stage, so the order must be hdmi_in, refocus[, hdmi]",
+                names.join(", ")
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn stage_key(s: Stage) -> &'static str {
+    match s {
+        Stage::HdmiIn => "hdmi_in",
+        Stage::Refocus => "refocus",
+        Stage::Hdmi => "hdmi",
+    }
 }
 
 /// Each layer's shift if it is an integer, else the two integers around it.
