@@ -5,7 +5,7 @@ use crate::analysis::simulate::{simulate_file, Fault, Options};
 use crate::error::{Error, Result};
 use std::path::PathBuf;
 
-/// Render a scene, build only the hardware stages it lists (`refocus`, `hdmi`),
+/// Render a scene, build only the hardware stages it lists (`hdmi_in`, `refocus`, `hdmi`),
 /// run every engine it lists and compare each with the software reference, bit
 /// for bit. Prints per shift the bit-exactness of every engine, the error
 /// against the ground truth, the time of every stage, the hardware modules built
