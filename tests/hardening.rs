@@ -9,7 +9,7 @@ mod cli_common;
 use cli_common::*;
 use refocus_hdl::imageio;
 use refocus_hdl::reference::Frame;
-use std::os::unix::process::ExitStatusExt;
+use std::os::unix::process::{CommandExt, ExitStatusExt};
 use std::path::{Path, PathBuf};
 use std::process::Stdio;
 use std::time::{Duration, Instant};
@@ -425,6 +425,17 @@ fn interrupted(
     sig: i32,
 ) -> std::process::ExitStatus {
     let mut c = command(args, None);
+    // The child must start with the default dispositions even when this test
+    // runs under nohup or in a script's background job (SIGINT ignored there,
+    // and the command rightly keeps an inherited ignore).
+    // SAFETY: only async-signal-safe calls between fork and exec.
+    unsafe {
+        c.pre_exec(|| {
+            libc::signal(libc::SIGINT, libc::SIG_DFL);
+            libc::signal(libc::SIGTERM, libc::SIG_DFL);
+            Ok(())
+        })
+    };
     c.env("REFOCUS_TEST_WRITE_DELAY_MS", "300")
         .stdout(Stdio::null())
         .stderr(Stdio::null());
@@ -516,6 +527,33 @@ fn class4_interrupts_leave_the_old_tree_or_the_new() {
     assert_eq!(status.signal(), Some(libc::SIGINT));
     unchanged(&d, &before);
     no_staging(&d);
+}
+
+#[test]
+fn class4_an_inherited_ignore_of_sigint_is_kept() {
+    // Under nohup (SIGINT ignored) an interrupt must neither kill nor abort
+    // the write: the command finishes and the new tree is in place.
+    let d = dir("hardening", "sigign");
+    let (old, new) = old_and_new_generate(&d);
+    let want_new = snapshot(&new);
+    let mut c = command(&gen_args(&old, "1,2"), None);
+    // SAFETY: only async-signal-safe calls between fork and exec.
+    unsafe {
+        c.pre_exec(|| {
+            libc::signal(libc::SIGINT, libc::SIG_IGN);
+            Ok(())
+        })
+    };
+    c.env("REFOCUS_TEST_WRITE_DELAY_MS", "300")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null());
+    let mut child = c.spawn().unwrap();
+    wait_for_staging(&old, &mut child);
+    unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
+    let st = child.wait().unwrap();
+    assert!(st.success(), "{st:?}");
+    assert!(snapshot(&old) == want_new, "not the new tree");
+    no_staging(&old);
 }
 
 #[test]

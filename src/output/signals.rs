@@ -30,6 +30,13 @@ impl HeldSignals {
                     note_signal as extern "C" fn(libc::c_int) as libc::sighandler_t,
                 )
             };
+            if prev == libc::SIG_IGN {
+                // Ignored by whoever started us (nohup, `cmd &` in a script):
+                // stay ignored, as the user asked, rather than abort on it.
+                // SAFETY: puts back the disposition that was there.
+                unsafe { libc::signal(sig, libc::SIG_IGN) };
+                continue;
+            }
             old.push((sig, prev));
         }
         HeldSignals { old }
