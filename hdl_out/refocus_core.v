@@ -5,7 +5,7 @@
 // m = 6, lenses = 190 x 120, input = output = 1140 x 720 pixels, channels = 3, model = lut(F=4), interp = nearest
 // shifts a' = [4]
 // latency: 20 line periods + 35 cycles from input pixel (x, y) to output pixel (x, y)
-// least idle: 21 cycles after each line; 0 x (the last line's period) after each frame's last pixel
+// least idle: 21 cycles after each line; no idle lines between frames (the next frame may start one line period after the last line)
 // ports: clock, reset (sync, active high), in_valid, in_sof, in_data[8C-1:0] (R in the top byte),
 //        out_valid, out_sof, out_data[8C-1:0]
 `timescale 1ns / 1ps

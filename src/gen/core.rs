@@ -50,10 +50,18 @@ pub fn header(cfg: &CoreConfig, t: &CoreTiming) -> Vec<String> {
             "latency: {} line periods + {} cycles from input pixel (x, y) to output pixel (x, y)",
             t.dv, t.pixel_latency
         ),
-        format!(
-            "least idle: {} cycles after each line; {} x (the last line's period) after each frame's last pixel",
-            t.min_line_idle, t.min_frame_idle_lines
-        ),
+        if t.min_frame_idle_lines == 0 {
+            format!(
+                "least idle: {} cycles after each line; no idle lines between frames \
+                 (the next frame may start one line period after the last line)",
+                t.min_line_idle
+            )
+        } else {
+            format!(
+                "least idle: {} cycles after each line; {} x (the last line's period) after each frame's last pixel",
+                t.min_line_idle, t.min_frame_idle_lines
+            )
+        },
         "ports: clock, reset (sync, active high), in_valid, in_sof, in_data[8C-1:0] (R in the top byte),".to_string(),
         format!(
             "       {}out_valid, out_sof, out_data[8C-1:0]",
