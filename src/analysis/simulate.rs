@@ -414,7 +414,7 @@ pub fn simulate_scene(sc: &Scene, opt: &Options) -> Result<Report> {
     }
     if sc.simulate.all_in_focus && (!hw.is_empty() || !has_refocus) {
         return Err(Error::usage(format!(
-            "{}: all_in_focus = true runs in the reference only (there is no hardware focal stack yet) \
+            "{}: all_in_focus = true runs in the reference only (simulate does not drive the stack core refocus_stack yet) \
              and needs the refocus stage: use engines = [\"reference\"], stages = [\"refocus\"]",
             sc.name
         )));
