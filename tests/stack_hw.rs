@@ -351,8 +351,7 @@ fn synth(cf: &StackHwConfig, name: &str) -> refocus_hdl::sim::yosys::Resources {
 /// 2, m = 6) on a small frame: no latches, no undriven nets, at most 6 LUTs
 /// between registers (the datapath and counters do not depend on the frame
 /// size; only the block RAM does).
-#[test]
-#[ignore] // 2 min of Yosys CPU (9 min wall on the shared machine): over the CI budget
+#[test] // 140 s of Yosys on an idle machine
 fn yosys_stack_logic_depth_and_latches() {
     if !refocus_hdl::sim::tools::require("yosys").unwrap() {
         return;
