@@ -12,8 +12,10 @@ use refocus_hdl::hdl::stack::run::{expected_view, reference_stack, run_stack_cfg
 use refocus_hdl::hdl::stack::STACK_TOP;
 use refocus_hdl::hdl::stack::{plan, StackHwConfig};
 use refocus_hdl::reference::{Frame, Interp, Model};
+use refocus_hdl::sim::stack::run_stack_verilog;
 use refocus_hdl::sim::stimulus::{assemble, build, first_mismatch, StreamTiming};
-use refocus_hdl::sim::verilog_sim::{run_stream, Dut, Simulator};
+use refocus_hdl::sim::tools::CxxEffort;
+use refocus_hdl::sim::verilog_sim::Simulator;
 
 fn cfg(
     m: usize,
@@ -55,13 +57,15 @@ enum Eng {
 
 /// One frame per entry of `views` (the view each shows), through `eng`, then
 /// the checks: every output frame against the reference's view, the depth
-/// port on every frame (rust-hdl), and the documented latency.
+/// port on every frame, and the documented latency. `effort`: Verilator's
+/// C++ effort (default: by the run's length).
 fn case(
     eng: Eng,
     cfg: &StackHwConfig,
     frames: &[Frame],
     views: &[u8],
     st: Option<StreamTiming>,
+    effort: Option<CxxEffort>,
 ) -> Result<(), String> {
     let p = plan(cfg).map_err(|e| e.to_string())?;
     let t = &p.timing;
@@ -75,31 +79,21 @@ fn case(
     });
     let stim = build(frames, views, &st);
     let drain = t.latency_cycles(st.line_period) + 2 * st.line_period;
-    let (px, out) = match eng {
-        Eng::RustHdl => {
-            let out = run_stack_cfg(cfg, &stim, drain).map_err(|e| e.to_string())?;
-            (out.iter().map(|o| o.pixel).collect::<Vec<_>>(), Some(out))
-        }
+    let out = match eng {
+        Eng::RustHdl => run_stack_cfg(cfg, &stim, drain).map_err(|e| e.to_string())?,
         Eng::Verilog(sim) => {
-            let (v, _) = stack_verilog(cfg).map_err(|e| e.to_string())?;
-            let dut = Dut {
-                verilog: &v,
-                top: STACK_TOP,
-                dw: 8 * cfg.channels,
-                multi: true,
-            };
             let dir = workdir(&format!(
-                "stack_{}_{}_{}",
+                "stack_{}_{}_{}_{}",
                 sim.tool(),
                 cfg.m,
-                cfg.shifts.len()
+                cfg.shifts.len(),
+                cfg.width()
             ));
-            (
-                run_stream(sim, &dir, &dut, &stim, drain).map_err(|e| e.to_string())?,
-                None,
-            )
+            let effort = effort.unwrap_or(CxxEffort::for_cycles(stim.len() + drain));
+            run_stack_verilog(sim, &dir, cfg, &stim, drain, effort).map_err(|e| e.to_string())?
         }
     };
+    let px: Vec<_> = out.iter().map(|o| o.pixel).collect();
     let got = assemble(&px, cfg.width(), cfg.height(), cfg.channels)?;
     let expected: Vec<Frame> = frames
         .iter()
@@ -111,8 +105,7 @@ fn case(
     }
     // The depth port, every frame whatever its view.
     let n = cfg.width() * cfg.height();
-    for (fi, f) in frames.iter().enumerate().filter(|_| out.is_some()) {
-        let out = out.as_ref().unwrap();
+    for (fi, f) in frames.iter().enumerate() {
         let want = reference_stack(cfg, f).unwrap().depth;
         for (i, o) in out[fi * n..(fi + 1) * n].iter().enumerate() {
             if o.depth != want.data[i] {
@@ -206,7 +199,7 @@ fn rusthdl_stacks_match_reference() {
         let cf = cfg(m, lenses, c, &shifts, model, rad);
         let views = all_views(&cf);
         let frames = frames_for(&cf, views.len(), r.next() % 1000);
-        case(Eng::RustHdl, &cf, &frames, &views, None)
+        case(Eng::RustHdl, &cf, &frames, &views, None, None)
             .unwrap_or_else(|e| panic!("m={m} {shifts:?} {model} r={rad}: {e}"));
     }
 }
@@ -219,7 +212,15 @@ fn verilog_stacks_match_reference() {
         let cf = cfg(3, (4, 3), 1, &[-2, 1], Model::Exact, 1);
         let views = all_views(&cf);
         let frames = frames_for(&cf, views.len(), r.next() % 1000);
-        case(Eng::Verilog(Simulator::Icarus), &cf, &frames, &views, None).unwrap();
+        case(
+            Eng::Verilog(Simulator::Icarus),
+            &cf,
+            &frames,
+            &views,
+            None,
+            None,
+        )
+        .unwrap();
     }
     if refocus_hdl::sim::tools::require("verilator").unwrap() {
         let cf = cfg(
@@ -237,6 +238,7 @@ fn verilog_stacks_match_reference() {
             &cf,
             &frames,
             &views,
+            None,
             None,
         )
         .unwrap();
@@ -279,18 +281,21 @@ fn a_wrong_reference_is_detected() {
     assert!(first_mismatch(&[wrong], &got, "rusthdl").is_some());
 }
 
-/// One 1140 × 720 RGB frame at real 720p timing (1650 × 750 cycles) through
-/// the largest RGB stack that fits (lut F = 4, a' ∈ {0, 2}) in Verilator: the
-/// all-in-focus frame, every pixel against the reference.
+/// A full 1140 × 720 frame at real 720p timing (1650 × 750 cycles) through a
+/// stack core in Verilator: the cheapest stack that is still the paper's
+/// frame (m = 6, 190 × 120 lenses, mono, lut F = 4, a' ∈ {−2, 2}: both
+/// signs, r = 3), showing the all-in-focus view; every pixel and the depth
+/// port of every pixel against the reference stack, and the latency. The run
+/// dominates, not the C++ build (measured without ccache: `Quick` 9.7 CPU-s
+/// to build + 17.6 to run, `Long` 12.8 + 6.8), so it is built at `Long`.
 #[test]
-#[ignore] // ~2.5 min wall on the shared machine (build + 1.24 M cycles): run with --ignored
 fn verilator_full_720p_frame() {
     if !refocus_hdl::sim::tools::require("verilator").unwrap() {
         return;
     }
     let s = seed();
-    let cf = cfg(6, (190, 120), 3, &[0, 2], Model::Lut { frac_bits: 4 }, 3);
-    let f = patchy(cf.width(), cf.height(), 3, s % 1000);
+    let cf = cfg(6, (190, 120), 1, &[-2, 2], Model::Lut { frac_bits: 4 }, 3);
+    let f = patchy(cf.width(), cf.height(), 1, s % 1000);
     let t0 = std::time::Instant::now();
     case(
         Eng::Verilog(Simulator::Verilator),
@@ -298,10 +303,11 @@ fn verilator_full_720p_frame() {
         &[f],
         &[0],
         Some(StreamTiming::hd720()),
+        Some(CxxEffort::Long),
     )
     .unwrap();
     println!(
-        "full 720p stack frames in Verilator: {:.1} s",
+        "full 720p stack frame in Verilator: {:.1} s",
         t0.elapsed().as_secs_f64()
     );
 }

@@ -3,6 +3,7 @@
 
 pub mod engine;
 pub mod rusthdl;
+pub mod stack;
 pub mod stimulus;
 pub mod tools;
 pub mod verilog_sim;

@@ -55,6 +55,20 @@ pub fn run_stream(
     stim: &[InCycle],
     drain: usize,
 ) -> Result<Vec<OutPixel>> {
+    let effort = CxxEffort::for_cycles(stim.len() + drain);
+    run_stream_effort(sim, dir, dut, stim, drain, effort)
+}
+
+/// [`run_stream`] with Verilator's C++ effort chosen by the caller (a design
+/// whose C++ build dominates even a whole frame runs cheaper at `Quick`).
+pub fn run_stream_effort(
+    sim: Simulator,
+    dir: &Path,
+    dut: &Dut,
+    stim: &[InCycle],
+    drain: usize,
+    effort: CxxEffort,
+) -> Result<Vec<OutPixel>> {
     let Dut {
         verilog,
         top,
@@ -86,8 +100,7 @@ pub fn run_stream(
     let log = match sim {
         Simulator::Verilator => {
             run(
-                verilator_command("stream_tb", CxxEffort::for_cycles(stim.len() + drain))
-                    .args(["tb.v", "core.v"]),
+                verilator_command("stream_tb", effort).args(["tb.v", "core.v"]),
                 &dir,
             )?;
             run(&mut Command::new("./obj/Vstream_tb"), &dir)?
