@@ -391,6 +391,7 @@ fn base(engine: &'static str, frame: usize, shifts: &[i64]) -> Mismatch {
         engine,
         frame,
         shift: shifts.get(frame).copied().unwrap_or(0),
+        view: None,
         x: 0,
         y: 0,
         expected: 0,

@@ -7,7 +7,11 @@
 //!   software twin and lane decoding.
 //! - [`hdmi_in_stage`]: the scene's frame sent as TMDS and received by the DVI
 //!   receiver's pixel domain, in every engine.
-//! - [`simulate`]: `refocus-hdl simulate SCENE.toml`.
+//! - [`simulate`]: `refocus-hdl simulate SCENE.toml` (the order of the work and
+//!   the refusals); its stages [`refocus_stage`], [`stack_stage`] (the focal
+//!   stack core with `all_in_focus = true`), [`hdmi_out_stage`];
+//!   [`simulate_report`] what it found and prints; [`inject_fault`] the
+//!   test-only fault.
 //! - [`tradeoff`]: `refocus-hdl tradeoff` (measurements; [`tradeoff_sw`] the
 //!   accuracy, reference time and focus sweep, [`tradeoff_hw`] the hardware,
 //!   [`tradeoff_method`] how each column was measured, [`tradeoff_report`] the
@@ -20,11 +24,16 @@ pub mod cpu_time;
 pub mod depth_score;
 pub mod focus_sweep;
 pub mod hdmi_in_stage;
+pub mod hdmi_out_stage;
 pub mod hdmi_stage;
+pub mod inject_fault;
 pub mod metrics;
 pub mod plot;
 pub mod progress;
+pub mod refocus_stage;
 pub mod simulate;
+pub mod simulate_report;
+pub mod stack_stage;
 pub mod tradeoff;
 pub mod tradeoff_hw;
 pub mod tradeoff_method;

@@ -3,6 +3,7 @@
 
 use crate::analysis::simulate::{simulate_file, Fault, Options};
 use crate::error::{Error, Result};
+use crate::scene::Stage;
 use std::path::PathBuf;
 
 /// Render a scene, build only the hardware stages it lists (`hdmi_in`, `refocus`, `hdmi`),
@@ -20,17 +21,31 @@ pub struct Args {
     #[arg(long, value_name = "DIR")]
     pub work: Option<PathBuf>,
     /// Test only: flip bit 0 of one pixel of one engine's refocus output
-    /// (`ENGINE:FRAME:X,Y`), to show the comparison catches it.
-    #[arg(long, value_name = "ENGINE:FRAME:X,Y", hide = true, value_parser = parse_fault)]
+    /// (`ENGINE:FRAME:X,Y`) or, with `all_in_focus = true`, of its stack
+    /// output (`stack:ENGINE:VIEW:X,Y`), to show the comparison catches it.
+    #[arg(long, value_name = "[STAGE:]ENGINE:FRAME:X,Y", hide = true, value_parser = parse_fault)]
     pub inject_fault: Option<Fault>,
 }
 
-/// `rusthdl:0:3,2`.
+/// `rusthdl:0:3,2` (the refocus stage) or `stack:rusthdl:0:3,2` (STAGE is
+/// `refocus` or `stack`).
 pub fn parse_fault(s: &str) -> std::result::Result<Fault, String> {
-    let bad = || format!("'{s}': expected ENGINE:FRAME:X,Y (e.g. rusthdl:0:3,2)");
-    let mut it = s.splitn(3, ':');
-    let (e, f, xy) = match (it.next(), it.next(), it.next()) {
-        (Some(e), Some(f), Some(xy)) => (e, f, xy),
+    let bad = || {
+        format!(
+            "'{s}': expected [STAGE:]ENGINE:FRAME:X,Y (e.g. rusthdl:0:3,2 or stack:rusthdl:0:3,2)"
+        )
+    };
+    let parts: Vec<&str> = s.split(':').collect();
+    let (stage, e, f, xy) = match parts.as_slice() {
+        [e, f, xy] => (Stage::Refocus, *e, *f, *xy),
+        [st, e, f, xy] => {
+            let stage = match *st {
+                "refocus" => Stage::Refocus,
+                "stack" => Stage::Stack,
+                _ => return Err(format!("'{s}': stage must be refocus or stack")),
+            };
+            (stage, *e, *f, *xy)
+        }
         _ => return Err(bad()),
     };
     let engine = match e {
@@ -44,6 +59,7 @@ pub fn parse_fault(s: &str) -> std::result::Result<Fault, String> {
     let (x, y) = xy.split_once(',').ok_or_else(bad)?;
     let n = |t: &str| t.trim().parse::<usize>().map_err(|_| bad());
     Ok(Fault {
+        stage,
         engine,
         frame: n(f)?,
         x: n(x)?,

@@ -121,6 +121,10 @@ pub enum Stage {
     Refocus,
     /// HDMI 720p timing and TMDS encoding, decoded back.
     Hdmi,
+    /// The focal-stack core `refocus_stack`: not listed in `stages`, it runs
+    /// over the hardware engines when `all_in_focus = true`.
+    #[serde(skip)]
+    Stack,
 }
 
 /// Engines `simulate` may run a scene through.
@@ -157,6 +161,18 @@ pub struct Simulate {
     /// Default false: also run the focal stack over `shifts` and score its depth
     /// map against the scene's (SPEC §11).
     pub all_in_focus: bool,
+    /// Where the file sets the keys a refusal points at.
+    pub at: SimulateAt,
+}
+
+/// `file:line:col` of `[simulate]` keys the file sets (`None`: not set, the
+/// default applies); refusals of `simulate` point there.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SimulateAt {
+    pub shifts: Option<String>,
+    pub model: Option<String>,
+    pub interp: Option<String>,
+    pub all_in_focus: Option<String>,
 }
 
 impl Simulate {

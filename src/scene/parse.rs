@@ -120,17 +120,17 @@ struct RawSimulate {
     #[serde(default)]
     shifts: Option<Spanned<Vec<i64>>>,
     #[serde(default)]
-    model: Option<ModelKind>,
+    model: Option<Spanned<ModelKind>>,
     #[serde(default)]
     frac_bits: Option<Spanned<i64>>,
     #[serde(default)]
-    interp: Option<Interp>,
+    interp: Option<Spanned<Interp>>,
     #[serde(default)]
     stages: Option<Spanned<Vec<Stage>>>,
     #[serde(default)]
     engines: Option<Spanned<Vec<Engine>>>,
     #[serde(default)]
-    all_in_focus: Option<bool>,
+    all_in_focus: Option<Spanned<bool>>,
 }
 
 /// 1-based line and column (in characters) of a byte offset.
@@ -160,6 +160,11 @@ struct Ctx<'a> {
 }
 
 impl Ctx<'_> {
+    /// `file:line:col` of a span.
+    fn at(&self, span: Range<usize>) -> String {
+        let (l, c) = line_col(self.text, span.start);
+        format!("{}:{l}:{c}", self.name)
+    }
     fn err(&self, span: Option<Range<usize>>, msg: impl std::fmt::Display) -> Error {
         match span {
             Some(s) => {
@@ -302,6 +307,7 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         stages: vec![Stage::Refocus],
         engines: vec![Engine::Reference, Engine::Rusthdl],
         all_in_focus: false,
+        at: Default::default(),
     };
     if let Some(s) = &raw.simulate {
         if let Some(sh) = &s.shifts {
@@ -319,9 +325,11 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
                 return Err(cx.err(Some(sh.span()), format!("shifts lists {} twice", v[i])));
             }
             simulate.shifts = v.clone();
+            simulate.at.shifts = Some(cx.at(sh.span()));
         }
-        if let Some(k) = s.model {
-            simulate.model = k;
+        if let Some(k) = &s.model {
+            simulate.model = *k.get_ref();
+            simulate.at.model = Some(cx.at(k.span()));
         }
         if let Some(f) = &s.frac_bits {
             let v = *f.get_ref();
@@ -336,8 +344,9 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
             }
             simulate.frac_bits = v as u32;
         }
-        if let Some(i) = s.interp {
-            simulate.interp = i;
+        if let Some(i) = &s.interp {
+            simulate.interp = *i.get_ref();
+            simulate.at.interp = Some(cx.at(i.span()));
         }
         if let Some(st) = &s.stages {
             simulate.stages = nonempty_unique(&cx, st, "stages")?;
@@ -346,8 +355,9 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         if let Some(en) = &s.engines {
             simulate.engines = nonempty_unique(&cx, en, "engines")?;
         }
-        if let Some(a) = s.all_in_focus {
-            simulate.all_in_focus = a;
+        if let Some(a) = &s.all_in_focus {
+            simulate.all_in_focus = *a.get_ref();
+            simulate.at.all_in_focus = Some(cx.at(a.span()));
         }
     }
 
@@ -424,6 +434,7 @@ fn stage_key(s: Stage) -> &'static str {
         Stage::HdmiIn => "hdmi_in",
         Stage::Refocus => "refocus",
         Stage::Hdmi => "hdmi",
+        Stage::Stack => "stack",
     }
 }
 
