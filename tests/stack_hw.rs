@@ -1,7 +1,8 @@
 //! The focal-stack core (`refocus_stack`) against the software reference stack
 //! (`reference::stack`): every slice, the depth index and the all-in-focus
 //! composite, bit for bit, in rust-hdl's simulator and as exported Verilog in
-//! Icarus and Verilator; Yosys fit; `generate --stack` refusals.
+//! Icarus and Verilator (the depth port too); a full 720p frame in
+//! Verilator; Yosys fit; `generate --stack` refusals.
 
 mod common;
 

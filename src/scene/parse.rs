@@ -23,7 +23,10 @@
 //!   `["refocus"]`; `hdmi_in` only as `["hdmi_in", "refocus"]` or
 //!   `["hdmi_in", "refocus", "hdmi"]`: it feeds the refocus stage), `engines` ⊆ {reference, rusthdl, verilator, iverilog}
 //!   (default `["reference", "rusthdl"]`), `all_in_focus` (default false: the
-//!   focal stack over `shifts`, SPEC §11); lists may not repeat an entry.
+//!   focal stack over `shifts`, SPEC §11: the reference's depth score, and
+//!   over the hardware engines the stack core `refocus_stack`); lists may not
+//!   repeat an entry. Where the file sets `shifts`, `model`, `interp` and
+//!   `all_in_focus` is kept ([`super::SimulateAt`]) for `simulate`'s refusals.
 //! - `[raw]` (optional): the raw sensor, see [`super::raw_camera`] and `docs/notes/calib.md`.
 
 use super::texture::{Direction, Texture};
