@@ -6,16 +6,20 @@
 //! Shared by all slices: the input registers, the horizontal and vertical
 //! control ([`super::hfir::HCtl`], [`super::vfir::VCtl`] built from the plan of
 //! the whole shift list, so every slice has the same leads and comes out in
-//! the same cycle), and the focus-stage control ([`focus::FCtl`]). Per
-//! slice ([`slice::VSlice`]): the horizontal stage, the vertical row banks
-//! (sized for that slice's shift at the shared lead, [`slice_vplan`]), the
-//! focus measure's row buffers and the pixel delay ([`focus::FocusSlice`]).
+//! the same cycle), the product ROM and horizontal delay line of each channel
+//! and tap 0's hold ([`hshare::HShared`]: each slice's taps read their own
+//! positions of the one line), and the focus-stage control ([`focus::FCtl`]).
+//! Per slice: the hold registers of taps `1..m` and the adder tree
+//! (`hshare`), the vertical row banks (sized for that slice's shift at the
+//! shared lead, [`slice_vplan`], in [`slice::VSlices`]), the focus measure's
+//! row buffers and the pixel delay ([`focus::FocusSlice`]).
 //!
-//! Blocks: [`slice`], [`focus`], [`select`], [`delay`], [`top`]; the plan
+//! Blocks: [`hshare`], [`slice`], [`focus`], [`select`], [`delay`], [`top`]; the plan
 //! and budget are here.
 
 pub mod delay;
 pub mod focus;
+pub mod hshare;
 pub mod run;
 pub mod select;
 pub mod slice;
@@ -28,6 +32,11 @@ use super::vfir::V_PIPE;
 use crate::error::{Error, Result};
 use crate::reference::focus::MAX_RADIUS;
 use crate::reference::{Interp, Model};
+
+/// `n` default signals (or blocks): the blocks' flat vectors.
+fn sigs<T: Default>(n: usize) -> Vec<T> {
+    (0..n).map(|_| T::default()).collect()
+}
 
 /// Name of the exported stack core.
 pub const STACK_TOP: &str = "refocus_stack";

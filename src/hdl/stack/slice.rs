@@ -1,22 +1,21 @@
-//! One slice, every colour channel: the horizontal stage ([`HChan`] of the
-//! shared plan with the shift index fixed to the slice's) and the vertical
-//! stage ([`VChan`], banks sized for its own shift at the shared lead), the
-//! bytes packed as the bus.
+//! The vertical stage of every slice and channel ([`VChan`], banks sized for
+//! the slice's own shift at the shared lead), fed by [`super::hshare::HShared`],
+//! and each slice's bytes packed as the bus.
 //!
-//! The product ROM and delay line are per slice: sharing them across slices
-//! needs a vector port on a vector of blocks, which rust-hdl 0.46's Verilog
-//! generator does not index (it emits `slices__0__line[d]`).
+//! One block holding flat vectors (`v[j·C + c]`): rust-hdl 0.46 exports only
+//! the first index of a name, so a vector of blocks with vector ports would
+//! come out unindexed (see `hshare`).
 
+use super::sigs;
 use crate::error::Result;
-use crate::hdl::hfir::HChan;
 use crate::hdl::lut_rom::WORD;
-use crate::hdl::plan::{HPlan, VPlan};
+use crate::hdl::plan::VPlan;
 use crate::hdl::vfir::VChan;
 use crate::reference::Model;
 use rust_hdl::prelude::*;
 
 #[derive(LogicBlock)]
-pub struct VSlice {
+pub struct VSlices {
     pub clock: Signal<In, Clock>,
     pub step: Signal<In, Bit>,
     pub we: Signal<In, Bit>,
@@ -30,29 +29,26 @@ pub struct VSlice {
     pub frame_start: Signal<In, Bit>,
     pub rinit: Signal<In, Bit>,
     pub frame_reset: Signal<In, Bit>,
-    pub h_step: Signal<In, Bit>,
-    pub h_first: Signal<In, Bit>,
-    pub h_u: Signal<In, Bits<5>>,
-    pub h_s: Signal<In, Bits<12>>,
-    /// The input pixel (all channels, R in the top byte).
-    pub data_in: Signal<In, Bits<WORD>>,
-    /// The slice pixel, channel 0 (R) in the top byte.
-    pub pixel: Signal<Out, Bits<WORD>>,
-    h: Vec<HChan>,
+    /// `h[j·C + c]`: slice `j`'s horizontal stage output, channel `c`.
+    pub h: Vec<Signal<In, Bits<WORD>>>,
+    /// `pixel[j]`: slice `j`'s pixel, channel 0 (R) in the top byte.
+    pub pixel: Vec<Signal<Out, Bits<WORD>>>,
     v: Vec<VChan>,
     cat: Vec<Signal<Local, Bits<WORD>>>,
     c_ff: Constant<Bits<WORD>>,
     c_s8: Constant<Bits<5>>,
     c_zero4: Constant<Bits<4>>,
-    c_sel: Constant<Bits<4>>,
-    c_off: Vec<Constant<Bits<5>>>,
+    _k: usize,
     _c: usize,
+    _c1: usize,
+    _kc: usize,
 }
 
-impl VSlice {
-    /// Slice `j` of the shared horizontal plan `hp`, with its vertical plan `vp`.
-    pub fn new(hp: &HPlan, j: usize, vp: &VPlan, channels: usize, model: Model) -> Result<Self> {
-        Ok(VSlice {
+impl VSlices {
+    /// One vertical plan per slice.
+    pub fn new(slices: &[VPlan], channels: usize, model: Model) -> Result<Self> {
+        let (k, c) = (slices.len(), channels);
+        Ok(VSlices {
             clock: Default::default(),
             step: Default::default(),
             we: Default::default(),
@@ -66,68 +62,55 @@ impl VSlice {
             frame_start: Default::default(),
             rinit: Default::default(),
             frame_reset: Default::default(),
-            h_step: Default::default(),
-            h_first: Default::default(),
-            h_u: Default::default(),
-            h_s: Default::default(),
-            data_in: Default::default(),
-            pixel: Default::default(),
-            h: (0..channels).map(|_| HChan::new(hp, model)).collect(),
-            v: (0..channels)
-                .map(|_| VChan::new(vp, model))
+            h: sigs(k * c),
+            pixel: sigs(k),
+            v: (0..k * c)
+                .map(|q| VChan::new(&slices[q / c], model))
                 .collect::<Result<_>>()?,
-            cat: (0..channels).map(|_| Default::default()).collect(),
+            cat: sigs(k * c),
             c_ff: Constant::new(0xFF.into()),
             c_s8: Constant::new(8.into()),
             c_zero4: Constant::new(0.into()),
-            c_sel: Constant::new((j as u64).into()),
-            c_off: (0..channels)
-                .map(|i| Constant::new(((8 * (channels - 1 - i)) as u64).into()))
-                .collect(),
-            _c: channels,
+            _k: k,
+            _c: c,
+            _c1: c + 1,
+            _kc: k * c,
         })
     }
 }
 
-impl Logic for VSlice {
+impl Logic for VSlices {
     #[hdl_gen]
     fn update(&mut self) {
-        for c in 0..self._c {
-            self.v[c].clock.next = self.clock.val();
-            self.v[c].step.next = self.step.val();
-            self.v[c].we.next = self.we.val();
-            self.v[c].kcol.next = self.kcol.val();
-            self.v[c].wkcol.next = self.wkcol.val();
-            self.v[c].vrow.next = self.vrow.val();
-            self.v[c].row_done.next = self.row_done.val();
-            self.v[c].advance.next = self.advance.val();
-            self.v[c].nphase.next = self.nphase.val();
-            self.v[c].nlens.next = self.nlens.val();
-            self.v[c].frame_start.next = self.frame_start.val();
-            self.v[c].rinit.next = self.rinit.val();
-            self.v[c].frame_reset.next = self.frame_reset.val();
-            // The banks hold this slice's shift only (index 0).
-            self.v[c].sel.next = self.c_zero4.val();
-            self.v[c].sel_in.next = self.c_zero4.val();
-            self.h[c].clock.next = self.clock.val();
-            self.h[c].step.next = self.h_step.val();
-            self.h[c].first.next = self.h_first.val();
-            self.h[c].sel.next = self.c_sel.val();
-            self.h[c].u.next = self.h_u.val();
-            self.h[c].s.next = self.h_s.val();
-            self.h[c].data_in.next = self
-                .data_in
-                .val()
-                .get_bits::<8>(self.c_off[c].val().index());
-            self.v[c].data_in.next = self.h[c].data_out.val();
+        for q in 0..self._kc {
+            self.v[q].clock.next = self.clock.val();
+            self.v[q].step.next = self.step.val();
+            self.v[q].we.next = self.we.val();
+            self.v[q].kcol.next = self.kcol.val();
+            self.v[q].wkcol.next = self.wkcol.val();
+            self.v[q].vrow.next = self.vrow.val();
+            self.v[q].row_done.next = self.row_done.val();
+            self.v[q].advance.next = self.advance.val();
+            self.v[q].nphase.next = self.nphase.val();
+            self.v[q].nlens.next = self.nlens.val();
+            self.v[q].frame_start.next = self.frame_start.val();
+            self.v[q].rinit.next = self.rinit.val();
+            self.v[q].frame_reset.next = self.frame_reset.val();
+            // The banks hold their slice's shift only (index 0).
+            self.v[q].sel.next = self.c_zero4.val();
+            self.v[q].sel_in.next = self.c_zero4.val();
+            self.v[q].data_in.next = self.h[q].val();
         }
-        self.cat[0].next = self.v[0].data_out.val() & self.c_ff.val();
-        for c in 1..self._c {
-            self.cat[c].next = (self.cat[c - 1].val() << self.c_s8.val())
-                | (self.v[c].data_out.val() & self.c_ff.val());
-        }
-        for c in 0..self._c {
-            self.pixel.next = self.cat[c].val();
+        // One-pass loop: `cc = C` as the index stride.
+        for cc in self._c..self._c1 {
+            for j in 0..self._k {
+                self.cat[j * cc].next = self.v[j * cc].data_out.val() & self.c_ff.val();
+                for c in 1..self._c {
+                    self.cat[j * cc + c].next = (self.cat[j * cc + c - 1].val() << self.c_s8.val())
+                        | (self.v[j * cc + c].data_out.val() & self.c_ff.val());
+                }
+                self.pixel[j].next = self.cat[j * cc + cc - 1].val();
+            }
         }
     }
 }

@@ -4,8 +4,9 @@
 //! and `out_depth`, the depth index of every output pixel.
 
 use super::focus::{FCtl, FocusSlice};
+use super::hshare::HShared;
 use super::select::Select;
-use super::slice::VSlice;
+use super::slice::VSlices;
 use super::{plan, StackHwConfig, StackPlan};
 use crate::error::Result;
 use crate::hdl::hfir::{HCtl, H_PIPE};
@@ -33,13 +34,16 @@ pub struct StackCore<const DW: usize> {
     outw: Resize<WORD, DW>,
     hctl: HCtl,
     vctl: VCtl,
-    /// Slice `j`'s vertical stage (all channels).
-    v: Vec<VSlice>,
+    /// Every slice's horizontal stage (one ROM and delay line per channel).
+    hs: HShared,
+    /// Every slice's vertical stage.
+    vs: VSlices,
     fctl: FCtl,
     fs: Vec<FocusSlice>,
     sel: Select,
     _k: usize,
     _c: usize,
+    _kc: usize,
     _plan: StackPlan,
 }
 
@@ -48,12 +52,8 @@ impl<const DW: usize> StackCore<DW> {
         assert_eq!(DW, 8 * cfg.channels, "bus width must be 8 x channels");
         let p = plan(cfg)?;
         let (k, c) = (cfg.shifts.len(), cfg.channels);
-        let v = p
-            .slices
-            .iter()
-            .enumerate()
-            .map(|(j, sp)| VSlice::new(&p.hp, j, sp, c, cfg.model))
-            .collect::<Result<Vec<_>>>()?;
+        let hs = HShared::new(&p.hp, c, cfg.model);
+        let vs = VSlices::new(&p.slices, c, cfg.model)?;
         Ok(StackCore {
             clock: Default::default(),
             reset: Default::default(),
@@ -72,7 +72,8 @@ impl<const DW: usize> StackCore<DW> {
             outw: Default::default(),
             hctl: HCtl::new(&p.hp, H_PIPE),
             vctl: VCtl::new(&p.vp, V_PIPE),
-            v,
+            hs,
+            vs,
             fctl: FCtl::new(cfg.width(), cfg.height(), cfg.radius),
             fs: (0..k)
                 .map(|_| FocusSlice::new(cfg.width(), cfg.radius, c))
@@ -80,6 +81,7 @@ impl<const DW: usize> StackCore<DW> {
             sel: Select::new(k, c),
             _k: k,
             _c: c,
+            _kc: k * c,
             _plan: p,
         })
     }
@@ -107,25 +109,27 @@ impl<const DW: usize> Logic for StackCore<DW> {
         self.vctl.hsof.next = self.hctl.out_sof.val();
         // The view rides along with the frame as the cores' shift index does.
         self.vctl.hsel.next = self.hctl.sel.val();
-        for j in 0..self._k {
-            self.v[j].clock.next = self.clock.val();
-            self.v[j].step.next = self.vctl.step.val();
-            self.v[j].we.next = self.vctl.we.val();
-            self.v[j].kcol.next = self.vctl.kcol.val();
-            self.v[j].wkcol.next = self.vctl.wkcol.val();
-            self.v[j].vrow.next = self.vctl.vrow.val();
-            self.v[j].row_done.next = self.vctl.row_done.val();
-            self.v[j].advance.next = self.vctl.advance.val();
-            self.v[j].nphase.next = self.vctl.nphase.val();
-            self.v[j].nlens.next = self.vctl.nlens.val();
-            self.v[j].frame_start.next = self.vctl.frame_start.val();
-            self.v[j].rinit.next = self.vctl.rinit.val();
-            self.v[j].frame_reset.next = self.vctl.frame_reset.val();
-            self.v[j].h_step.next = self.hctl.step.val();
-            self.v[j].h_first.next = self.hctl.first.val();
-            self.v[j].h_u.next = self.hctl.u.val();
-            self.v[j].h_s.next = self.hctl.s.val();
-            self.v[j].data_in.next = self.idata.q.val();
+        self.hs.clock.next = self.clock.val();
+        self.hs.step.next = self.hctl.step.val();
+        self.hs.first.next = self.hctl.first.val();
+        self.hs.u.next = self.hctl.u.val();
+        self.hs.s.next = self.hctl.s.val();
+        self.hs.data_in.next = self.idata.q.val();
+        self.vs.clock.next = self.clock.val();
+        self.vs.step.next = self.vctl.step.val();
+        self.vs.we.next = self.vctl.we.val();
+        self.vs.kcol.next = self.vctl.kcol.val();
+        self.vs.wkcol.next = self.vctl.wkcol.val();
+        self.vs.vrow.next = self.vctl.vrow.val();
+        self.vs.row_done.next = self.vctl.row_done.val();
+        self.vs.advance.next = self.vctl.advance.val();
+        self.vs.nphase.next = self.vctl.nphase.val();
+        self.vs.nlens.next = self.vctl.nlens.val();
+        self.vs.frame_start.next = self.vctl.frame_start.val();
+        self.vs.rinit.next = self.vctl.rinit.val();
+        self.vs.frame_reset.next = self.vctl.frame_reset.val();
+        for q in 0..self._kc {
+            self.vs.h[q].next = self.hs.data_out[q].val();
         }
         self.fctl.clock.next = self.clock.val();
         self.fctl.reset.next = self.reset.val();
@@ -134,7 +138,7 @@ impl<const DW: usize> Logic for StackCore<DW> {
         self.fctl.view_in.next = self.vctl.sel.val();
         for j in 0..self._k {
             self.fs[j].clock.next = self.clock.val();
-            self.fs[j].data_in.next = self.v[j].pixel.val();
+            self.fs[j].data_in.next = self.vs.pixel[j].val();
             self.fs[j].y_raddr.next = self.fctl.y_raddr.val();
             self.fs[j].fl1.next = self.fctl.fl1.val();
             self.fs[j].fl2.next = self.fctl.fl2.val();
