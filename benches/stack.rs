@@ -50,6 +50,12 @@ fn main() {
         .max(1);
     let shifts: Vec<i64> = (-6..=6).collect();
     let interps = [Interp::Nearest, Interp::Linear];
+    // `BENCH_ONLY=exact,nearest,1` runs only the configurations whose label
+    // contains every comma-separated word (profiling one of them).
+    let only: Vec<String> = std::env::var("BENCH_ONLY")
+        .map(|s| s.split(',').map(str::to_owned).collect())
+        .unwrap_or_default();
+    let wanted = |label: &str| only.iter().all(|w| label.contains(w.as_str()));
     println!(
         "focal stack, {w} x {h} x 3, m = {m}, {} slices a' = -6..=6, window {win}x{win}, median of {runs}",
         shifts.len(),
@@ -64,6 +70,9 @@ fn main() {
                 radius: DEFAULT_RADIUS,
             };
             for threads in [1, 2] {
+                if !wanted(&format!("{model} {interp} {threads} stack")) {
+                    continue;
+                }
                 let (med, lo, hi, cpu) = median(runs, || {
                     std::hint::black_box(all_in_focus(&frame, m, &cfg, threads).unwrap());
                 });
@@ -78,6 +87,9 @@ fn main() {
                 );
             }
         }
+        if !wanted(&format!("{model} refocus")) {
+            continue;
+        }
         let (med, .., cpu) = median(runs, || {
             for &a in &shifts {
                 std::hint::black_box(refocus(&frame, m, a, model).unwrap());
@@ -87,6 +99,9 @@ fn main() {
             "{:>10}   13 refocus calls alone: {med:7.1} ms wall, CPU {cpu:.1} ms",
             model.to_string()
         );
+    }
+    if !wanted("focus") {
+        return;
     }
     let slice = refocus(&frame, m, 3, Model::Exact).unwrap();
     let mut focus = Focus::new(DEFAULT_RADIUS);

@@ -21,7 +21,8 @@ use super::focus::{Focus, MAX_RADIUS};
 use super::frame::Frame;
 use super::interp::Interp;
 use super::model::Model;
-use super::stack_slices::NearestSlicer;
+use super::stack_select::{PlanarChoice, PlanarMeasure, MAX_FAST_RADIUS};
+use super::stack_slices::{interleave, RowSlicer, Views};
 use crate::error::{Error, Result};
 
 /// Most slices a depth map can index in 8 bits.
@@ -220,27 +221,9 @@ fn run_body(
     let (w, h, c) = (frame.width, frame.height, frame.channels);
     let mut choice = Choice::new(w * h, c);
     let mut focus = Focus::new(cfg.radius);
-    // Nearest slices share the input's view split and every buffer (bit-exact).
-    let mut fast = match cfg.interp {
-        Interp::Nearest => {
-            super::refocus::check_geometry(w, h, m)?;
-            super::refocus::check_model(cfg.model)?;
-            NearestSlicer::new(frame, m, &cfg.shifts[range.clone()], cfg.model)
-        }
-        Interp::Linear => None,
-    };
-    let mut buf = Frame::filled(w, h, c, 0);
     for j in range {
-        let s = match fast.as_mut() {
-            Some(f) => {
-                f.slice(cfg.shifts[j], &mut buf);
-                &buf
-            }
-            None => {
-                buf = slice(frame, m, cfg.shifts[j], cfg.model, cfg.interp)?;
-                &buf
-            }
-        };
+        let buf = slice(frame, m, cfg.shifts[j], cfg.model, cfg.interp)?;
+        let s = &buf;
         on_slice(j, s)?;
         let first = choice.empty;
         let n = w * c;
@@ -250,6 +233,94 @@ fn run_body(
         choice.empty = false;
     }
     Ok(choice)
+}
+
+/// The shared view split when the fused nearest path applies (`None`: the plain path).
+fn fast_views(frame: &Frame, m: usize, cfg: &StackConfig) -> Result<Option<Views>> {
+    if cfg.interp != Interp::Nearest || cfg.radius > MAX_FAST_RADIUS {
+        return Ok(None);
+    }
+    super::refocus::check_geometry(frame.width, frame.height, m)?;
+    super::refocus::check_model(cfg.model)?;
+    Ok(Views::new(frame, m, &cfg.shifts, cfg.model))
+}
+
+/// Slices `range` of the stack from the shared views, each row measured and
+/// folded in as it is made (`stack_slices`, `stack_select`); with `emit`,
+/// `on_slice(j, I_j)` sees each slice in sensor order.
+fn run_fast(
+    v: &Views,
+    frame: &Frame,
+    m: usize,
+    cfg: &StackConfig,
+    range: std::ops::Range<usize>,
+    emit: bool,
+    on_slice: impl FnMut(usize, &Frame) -> Result<()>,
+) -> Result<PlanarChoice> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above); the code is the same
+        // safe integer Rust, only compiled for 256-bit vectors.
+        return unsafe { run_fast_avx2(v, frame, m, cfg, range, emit, on_slice) };
+    }
+    run_fast_body(v, frame, m, cfg, range, emit, on_slice)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn run_fast_avx2(
+    v: &Views,
+    frame: &Frame,
+    m: usize,
+    cfg: &StackConfig,
+    range: std::ops::Range<usize>,
+    emit: bool,
+    on_slice: impl FnMut(usize, &Frame) -> Result<()>,
+) -> Result<PlanarChoice> {
+    run_fast_body(v, frame, m, cfg, range, emit, on_slice)
+}
+
+#[inline(always)]
+fn run_fast_body(
+    v: &Views,
+    frame: &Frame,
+    m: usize,
+    cfg: &StackConfig,
+    range: std::ops::Range<usize>,
+    emit: bool,
+    mut on_slice: impl FnMut(usize, &Frame) -> Result<()>,
+) -> Result<PlanarChoice> {
+    let (w, h, c) = (frame.width, frame.height, frame.channels);
+    let (ns, nt) = (w / m, h / m);
+    let mut choice = PlanarChoice::new(m, c, ns, nt);
+    let mut measure = PlanarMeasure::new(m, c, ns, nt, cfg.radius);
+    let mut slicer = RowSlicer::new(v, &cfg.shifts[range.clone()]);
+    let mut buf = if emit {
+        Frame::new(w, h, c)
+    } else {
+        Frame::new(0, 0, c)
+    };
+    let n = w * c;
+    for j in range {
+        let first = choice.empty;
+        slicer.slice_rows(cfg.shifts[j], |y, row| {
+            if emit {
+                interleave(row, m, ns, c, &mut buf.data[y * n..(y + 1) * n]);
+            }
+            measure.push(&mut choice, first, j as u8, y, row);
+        });
+        measure.finish(&mut choice, first, j as u8);
+        choice.empty = false;
+        if emit {
+            on_slice(j, &buf)?;
+        }
+    }
+    Ok(choice)
+}
+
+fn finish_planar(choice: PlanarChoice) -> AllInFocus {
+    let (depth, image) = choice.into_frames();
+    AllInFocus { depth, image }
 }
 
 fn finish(frame: &Frame, choice: Choice) -> AllInFocus {
@@ -279,7 +350,13 @@ pub fn all_in_focus_with(
     on_slice: impl FnMut(usize, &Frame) -> Result<()>,
 ) -> Result<AllInFocus> {
     cfg.check()?;
-    let choice = run(frame, m, cfg, 0..cfg.shifts.len(), on_slice)?;
+    let all = 0..cfg.shifts.len();
+    if let Some(v) = fast_views(frame, m, cfg)? {
+        return Ok(finish_planar(run_fast(
+            &v, frame, m, cfg, all, true, on_slice,
+        )?));
+    }
+    let choice = run(frame, m, cfg, all, on_slice)?;
     Ok(finish(frame, choice))
 }
 
@@ -294,10 +371,43 @@ pub fn all_in_focus(
     cfg.check()?;
     let k = cfg.shifts.len();
     let t = threads.clamp(1, k);
-    if t == 1 {
-        return all_in_focus_with(frame, m, cfg, |_, _| Ok(()));
-    }
     let bounds: Vec<usize> = (0..=t).map(|i| i * k / t).collect();
+    let none = |_: usize, _: &Frame| Ok(());
+    if let Some(v) = fast_views(frame, m, cfg)? {
+        if t == 1 {
+            return Ok(finish_planar(run_fast(
+                &v,
+                frame,
+                m,
+                cfg,
+                0..k,
+                false,
+                none,
+            )?));
+        }
+        let v = &v;
+        let parts: Vec<Result<PlanarChoice>> = std::thread::scope(|sc| {
+            let hs: Vec<_> = bounds
+                .windows(2)
+                .map(|b| {
+                    let r = b[0]..b[1];
+                    sc.spawn(move || run_fast(v, frame, m, cfg, r, false, none))
+                })
+                .collect();
+            hs.into_iter()
+                .map(|h| h.join().expect("a stack thread panicked"))
+                .collect()
+        });
+        let mut parts = parts.into_iter();
+        let mut acc = parts.next().expect("at least one part")?;
+        for p in parts {
+            acc.merge(p?);
+        }
+        return Ok(finish_planar(acc));
+    }
+    if t == 1 {
+        return all_in_focus_with(frame, m, cfg, none);
+    }
     let parts: Vec<Result<Choice>> = std::thread::scope(|sc| {
         let hs: Vec<_> = bounds
             .windows(2)

@@ -1,26 +1,31 @@
 //! The slices of a nearest-neighbour focal stack, fast and bit-exact to
-//! [`super::refocus`] (`exact` and `lut`; `tests/stack.rs` and the unit test
+//! [`super::refocus`] (`exact` and `lut`; `tests/stack.rs` and the unit tests
 //! below compare them).
 //!
 //! What is shared between the slices, and why it is faster than `K` refocus calls:
 //!
 //! - Output column `k = L·m + p` (lens `L`, phase `p`) of the horizontal pass sums
 //!   view `m−1−i` at lens `L + d_i(p)`, `d_i(p) = ⌊(p + i·a')/m⌋` (SPEC §2 away
-//!   from the clamp). So each input row is split once, for all slices, into its
-//!   `m` view rows, padded with the edge lens on both sides (that is the clamp);
-//!   a slice's horizontal pass is then, per phase, a sum of `m` shifted view rows:
-//!   contiguous, vectorisable adds instead of a serial sliding sum. The `lut`
-//!   model's input table `L[x]` is applied in that split, once.
-//! - The rows stay phase-major (`p`, then `L`, then channel) through the vertical
-//!   pass (whole-row adds, layout-free) and the final division / LUT stage, done
-//!   in arithmetic (checked against the table for every reachable sum when the
-//!   slicer is made), and are interleaved back to sensor order once, as bytes.
-//! - All buffers are made once per stack, none per slice.
+//!   from the clamp). So each input row is split once, for all slices (and all
+//!   threads: [`Views`]), into its `m` view rows per channel, padded with the edge
+//!   lens on both sides (that is the clamp); a slice's horizontal pass is then,
+//!   per phase, a sum of `m` shifted view rows: contiguous, vectorisable adds.
+//!   The `lut` model's input table `L[x]` is applied in that split, once.
+//! - From phase `p − 1` to `p` only the views whose `d_i` steps change (on
+//!   average one of the `m`), so phase `p` is phase `p − 1` plus, per changed
+//!   view, one row in and one out: about 2 adds a sample instead of `m`. The
+//!   vertical pass does the same from output row `q − 1` to `q` of a lens row.
+//! - Rows stay phase-major and channel-planar (`p`, channel, `L`) through both
+//!   passes, the division and the focus measure ([`super::stack_select`]); only a
+//!   slice somebody wants to see is interleaved back to sensor order.
+//! - The horizontal pass is streamed through a ring of the few lens rows the
+//!   vertical pass of one output lens row reads, so it stays in cache; all
+//!   buffers are made once per stack, none per slice.
 
 use super::frame::Frame;
 use super::lut::{lut_stage, lut_table, rdiv};
 use super::model::Model;
-use super::shift::{floor_div, src_table};
+use super::shift::floor_div;
 
 /// How a sum becomes an output byte: `⌊x·inv + bias⌋` with `x = mul·s + add`,
 /// then clamped to `max` (verified against the exact rule for every reachable `s`).
@@ -74,8 +79,8 @@ enum Kind {
     Lut { mid: Div, frac_bits: u32 },
 }
 
-/// Computes the nearest-neighbour slices of one frame at any shift in a range.
-pub struct NearestSlicer {
+/// Every input row split into its view rows (shared by all slices and threads).
+pub struct Views {
     m: usize,
     c: usize,
     ns: usize,
@@ -83,27 +88,32 @@ pub struct NearestSlicer {
     /// Lenses of edge padding on each side of a view row.
     pad: usize,
     kind: Kind,
-    /// Row `y`, view `u`: `(ns + 2·pad)·c` samples (exact: the sample; lut: `L[x]`).
-    views: Vec<u16>,
-    /// The horizontal pass, phase-major, `h` rows of `w·c`.
-    hs: Vec<u16>,
-    acc: Vec<u16>,
-    bytes: Vec<u8>,
+    /// Row `y`, view `u`, channel `ch`: `ns + 2·pad` samples (exact: the
+    /// sample; lut: `L[x]`), lens `q − pad` clamped to the sensor.
+    data: Vec<u16>,
 }
 
 /// Largest `|⌊(p + i·a)/m⌋|` over phases and views: the padding a shift needs.
 fn reach(m: usize, shift: i64) -> usize {
-    let mut r = 0;
-    for p in 0..m as i64 {
-        for i in 0..m as i64 {
-            r = r.max(floor_div(p + i * shift, m as i64).unsigned_abs() as usize);
-        }
-    }
-    r
+    let (lo, hi) = span(m, shift);
+    lo.unsigned_abs().max(hi.unsigned_abs()) as usize
 }
 
-impl NearestSlicer {
-    /// A slicer for `frame` and every shift in `shifts`; `None` where the fast
+/// Smallest and largest `⌊(p + i·a)/m⌋` over phases `p` and views `i`.
+fn span(m: usize, shift: i64) -> (i64, i64) {
+    let (mut lo, mut hi) = (0, 0);
+    for p in 0..m as i64 {
+        for i in 0..m as i64 {
+            let d = floor_div(p + i * shift, m as i64);
+            lo = lo.min(d);
+            hi = hi.max(d);
+        }
+    }
+    (lo, hi)
+}
+
+impl Views {
+    /// The split of `frame` for every shift in `shifts`; `None` where the fast
     /// path does not apply (another model, sums beyond `u16`, a shift far beyond
     /// the frame), and the caller uses [`super::refocus`].
     pub fn new(frame: &Frame, m: usize, shifts: &[i64], model: Model) -> Option<Self> {
@@ -111,6 +121,8 @@ impl NearestSlicer {
         if !(2..=16).contains(&m)
             || w % m != 0
             || h % m != 0
+            || w == 0
+            || h == 0
             || c == 0
             || frame.data.len() != w * h * c
         {
@@ -118,7 +130,7 @@ impl NearestSlicer {
         }
         let (ns, nt) = (w / m, h / m);
         let pad = shifts.iter().map(|&a| reach(m, a)).max()?;
-        if pad > 4 * ns + 16 {
+        if pad > 4 * ns.max(nt) + 16 {
             return None;
         }
         let d = (m * m) as u32;
@@ -130,16 +142,14 @@ impl NearestSlicer {
             }
             Model::Lut { frac_bits } => {
                 let lut = lut_table(m, frac_bits);
-                let hmax = m as u64 * lut[255] as u64;
-                if hmax > u16::MAX as u64 || frac_bits > 16 {
+                // Either pass sums m table entries: they must fit u16.
+                if m as u64 * lut[255] as u64 > u16::MAX as u64 || frac_bits > 16 {
                     return None;
                 }
                 // L[stage(h)] = rdiv(stage(h)·2^F, m) for every reachable h.
                 let f = frac_bits;
                 let (mul, den) = (2u32 << f, 2 * m as u32);
-                let stage_max = 255;
-                let mid = Div::find(mul, m as u32, den, u32::MAX, stage_max, |v| lut[v as usize])?;
-                let _ = hmax;
+                let mid = Div::find(mul, m as u32, den, u32::MAX, 255, |v| lut[v as usize])?;
                 (
                     Kind::Lut { mid, frac_bits: f },
                     lut.iter().map(|&v| v as u16).collect(),
@@ -147,159 +157,264 @@ impl NearestSlicer {
             }
             Model::Float => return None,
         };
-        let vw = (ns + 2 * pad) * c;
-        let mut views = vec![0u16; h * m * vw];
+        let vw = ns + 2 * pad;
+        let mut data = vec![0u16; h * m * c * vw];
         for (row, out) in frame
             .data
             .chunks_exact(w * c)
-            .zip(views.chunks_exact_mut(m * vw))
+            .zip(data.chunks_exact_mut(m * c * vw))
         {
-            for (u, v) in out.chunks_exact_mut(vw).enumerate() {
-                for q in 0..ns + 2 * pad {
+            for (uc, v) in out.chunks_exact_mut(vw).enumerate() {
+                let (u, ch) = (uc / c, uc % c);
+                for (q, o) in v.iter_mut().enumerate() {
                     let lens = q.saturating_sub(pad).min(ns - 1);
-                    let src = &row[(lens * m + u) * c..(lens * m + u + 1) * c];
-                    for (o, &x) in v[q * c..(q + 1) * c].iter_mut().zip(src) {
-                        *o = map[x as usize];
-                    }
+                    *o = map[row[(lens * m + u) * c + ch] as usize];
                 }
             }
         }
-        Some(NearestSlicer {
+        Some(Views {
             m,
             c,
             ns,
             nt,
             pad,
             kind,
-            views,
-            hs: vec![0; w * h * c],
-            acc: vec![0; w * c],
-            bytes: vec![0; w * c],
+            data,
         })
     }
 
-    /// Slice `a'` into `out` (resized to the frame), equal to `refocus(frame, m, a', model)`.
-    /// Panics if `a'` needs more padding than the shifts the slicer was made for.
-    pub fn slice(&mut self, shift: i64, out: &mut Frame) {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked just above); the code is the
-            // same safe Rust, only compiled for 256-bit vectors.
-            return unsafe { self.slice_avx2(shift, out) };
+    /// Samples in one planar output row: `m` phases × `c` channels × `n_s` lenses.
+    pub fn row_len(&self) -> usize {
+        self.m * self.c * self.ns
+    }
+}
+
+/// Per phase (or output row) `p ≥ 1`, the terms that change from `p − 1`:
+/// `(view, old lens offset, new lens offset)`; phase 0's full list apart.
+struct Steps {
+    first: Vec<(usize, i64)>,
+    changes: Vec<Vec<(usize, i64, i64)>>,
+}
+
+impl Steps {
+    fn new(m: usize, shift: i64) -> Self {
+        let d = |p: usize, i: usize| floor_div(p as i64 + i as i64 * shift, m as i64);
+        Steps {
+            first: (0..m).map(|i| (m - 1 - i, d(0, i))).collect(),
+            changes: (1..m)
+                .map(|p| {
+                    (0..m)
+                        .filter(|&i| d(p, i) != d(p - 1, i))
+                        .map(|i| (m - 1 - i, d(p - 1, i), d(p, i)))
+                        .collect()
+                })
+                .collect(),
         }
-        self.slice_body(shift, out)
+    }
+}
+
+/// `o = a + Σ (in − out)` over the changed terms, wrapping (the result is a true
+/// sum of samples, so it fits even when a partial sum does not).
+#[inline(always)]
+fn step_row(o: &mut [u16], prev: &[u16], ins: &[&[u16]], outs: &[&[u16]]) {
+    o.copy_from_slice(prev);
+    for (a, b) in ins.iter().zip(outs) {
+        for ((x, &i), &j) in o.iter_mut().zip(*a).zip(*b) {
+            *x = x.wrapping_add(i).wrapping_sub(j);
+        }
+    }
+}
+
+#[inline(always)]
+fn sum_rows(o: &mut [u16], rows: &[&[u16]]) {
+    o.copy_from_slice(rows[0]);
+    for r in &rows[1..] {
+        for (x, &v) in o.iter_mut().zip(*r) {
+            *x = x.wrapping_add(v);
+        }
+    }
+}
+
+/// One thread's buffers for slicing from shared [`Views`].
+pub struct RowSlicer<'a> {
+    v: &'a Views,
+    /// Lens rows the ring of horizontal-pass rows holds.
+    ring_lens: usize,
+    ring: Vec<u16>,
+    acc: Vec<u16>,
+    bytes: Vec<u8>,
+}
+
+impl<'a> RowSlicer<'a> {
+    /// Buffers for slicing at any of `shifts` (each within the views' padding).
+    pub fn new(v: &'a Views, shifts: &[i64]) -> Self {
+        let span = shifts
+            .iter()
+            .map(|&a| {
+                let (lo, hi) = span(v.m, a);
+                (hi - lo + 1) as usize
+            })
+            .max()
+            .unwrap_or(1)
+            .min(v.nt);
+        let n = v.row_len();
+        RowSlicer {
+            v,
+            ring_lens: span,
+            ring: vec![0; span * v.m * n],
+            acc: vec![0; n],
+            bytes: vec![0; n],
+        }
     }
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn slice_avx2(&mut self, shift: i64, out: &mut Frame) {
-        self.slice_body(shift, out)
-    }
-
+    /// Slice `a'`, one output row at a time: `sink(y, row)` for `y = 0..H`, the
+    /// row phase-major and channel-planar (`(p·C + ch)·n_s + L`), equal to
+    /// `refocus(frame, m, a', model)` at `(L·m + p, y, ch)`.
+    /// Panics if `a'` needs more padding or ring than it was made for.
     #[inline(always)]
-    fn slice_body(&mut self, shift: i64, out: &mut Frame) {
-        let (m, c, ns, nt) = (self.m, self.c, self.ns, self.nt);
-        let (w, h) = (m * ns, m * nt);
-        let n = w * c;
-        let lw = ns * c;
-        let vw = (ns + 2 * self.pad) * c;
+    pub fn slice_rows(&mut self, shift: i64, mut sink: impl FnMut(usize, &[u8])) {
+        let v = self.v;
+        let (m, c, ns, nt) = (v.m, v.c, v.ns, v.nt);
+        let (lo, hi) = span(m, shift);
         assert!(
-            reach(m, shift) <= self.pad,
+            reach(m, shift) <= v.pad && ((hi - lo + 1) as usize).min(nt) <= self.ring_lens,
             "shift {shift} beyond the slicer's padding"
         );
-        // Per phase: the view and start (in samples) of each of the m terms.
-        let terms: Vec<Vec<(usize, usize)>> = (0..m as i64)
-            .map(|p| {
-                (0..m as i64)
-                    .map(|i| {
-                        let dl = floor_div(p + i * shift, m as i64) + self.pad as i64;
-                        ((m - 1) - i as usize, dl as usize * c)
-                    })
-                    .collect()
-            })
-            .collect();
-        let mid = match self.kind {
-            Kind::Lut { mid, frac_bits } => Some((mid, frac_bits)),
-            Kind::Exact(_) => None,
-        };
-        for (vrow, hrow) in self
-            .views
-            .chunks_exact(m * vw)
-            .zip(self.hs.chunks_exact_mut(n))
-        {
-            for (t, o) in terms.iter().zip(hrow.chunks_exact_mut(lw)) {
-                let (u, s) = t[0];
-                o.copy_from_slice(&vrow[u * vw + s..u * vw + s + lw]);
-                for &(u, s) in &t[1..] {
-                    for (a, &b) in o.iter_mut().zip(&vrow[u * vw + s..u * vw + s + lw]) {
-                        *a += b;
+        let n = v.row_len();
+        let vw = ns + 2 * v.pad;
+        let pad = v.pad as i64;
+        let steps = Steps::new(m, shift);
+        let ring_lens = self.ring_lens;
+        let slot = |y: usize| ((y / m) % ring_lens) * m + y % m;
+        let mut done = 0usize; // lens rows in the ring so far
+        for t in 0..nt {
+            let need = (t as i64 + hi).clamp(0, nt as i64 - 1) as usize;
+            while done <= need {
+                for y in done * m..(done + 1) * m {
+                    let vrow = &v.data[y * m * c * vw..(y + 1) * m * c * vw];
+                    let s = slot(y);
+                    let hrow = &mut self.ring[s * n..(s + 1) * n];
+                    hpass(hrow, vrow, &steps, m, c, ns, vw, pad);
+                    if let Kind::Lut { mid, frac_bits } = v.kind {
+                        for a in hrow.iter_mut() {
+                            *a = mid.apply(lut_stage(*a as u32, frac_bits) as u32) as u16;
+                        }
                     }
                 }
+                done += 1;
             }
-            if let Some((d, f)) = mid {
-                for a in hrow.iter_mut() {
-                    *a = d.apply(lut_stage(*a as u32, f) as u32) as u16;
-                }
-            }
-        }
-        out.width = w;
-        out.height = h;
-        out.channels = c;
-        out.data.resize(n * h, 0);
-        let vsrc = src_table(m, shift, nt);
-        for (orow, srcs) in out.data.chunks_exact_mut(n).zip(vsrc.chunks_exact(m)) {
-            self.acc
-                .copy_from_slice(&self.hs[srcs[0] * n..(srcs[0] + 1) * n]);
-            for &s in &srcs[1..] {
-                for (a, &b) in self.acc.iter_mut().zip(&self.hs[s * n..(s + 1) * n]) {
-                    *a += b;
-                }
-            }
-            match self.kind {
-                Kind::Exact(d) => {
-                    for (o, &a) in self.bytes.iter_mut().zip(&self.acc) {
-                        *o = d.apply(a as u32) as u8;
+            // Output rows t·m + q: view row m−1−g of lens row t + d_g(q), clamped.
+            let src = |g: usize, d: i64| {
+                let lens = (t as i64 + d).clamp(0, nt as i64 - 1) as usize;
+                slot(lens * m + m - 1 - g) * n
+            };
+            for q in 0..m {
+                if q == 0 {
+                    let mut rows: [&[u16]; 16] = [&[]; 16];
+                    for (r, &(u, d)) in rows.iter_mut().zip(&steps.first) {
+                        let s = src(m - 1 - u, d);
+                        *r = &self.ring[s..s + n];
+                    }
+                    sum_rows(&mut self.acc, &rows[..m]);
+                } else {
+                    for &(u, old, new) in &steps.changes[q - 1] {
+                        let (a, b) = (src(m - 1 - u, new), src(m - 1 - u, old));
+                        if a != b {
+                            let (i, o) = (&self.ring[a..a + n], &self.ring[b..b + n]);
+                            for ((x, &p), &r) in self.acc.iter_mut().zip(i).zip(o) {
+                                *x = x.wrapping_add(p).wrapping_sub(r);
+                            }
+                        }
                     }
                 }
-                Kind::Lut { frac_bits, .. } => {
-                    for (o, &a) in self.bytes.iter_mut().zip(&self.acc) {
-                        *o = lut_stage(a as u32, frac_bits);
+                match v.kind {
+                    Kind::Exact(d) => {
+                        for (o, &a) in self.bytes.iter_mut().zip(&self.acc) {
+                            *o = d.apply(a as u32) as u8;
+                        }
+                    }
+                    Kind::Lut { frac_bits, .. } => {
+                        for (o, &a) in self.bytes.iter_mut().zip(&self.acc) {
+                            *o = lut_stage(a as u32, frac_bits);
+                        }
                     }
                 }
-            }
-            interleave(&self.bytes, m, ns, c, orow);
-        }
-    }
-}
-
-/// Phase-major `(p, L, ch)` → sensor order `((L·m + p), ch)`.
-#[inline(always)]
-fn interleave(pm: &[u8], m: usize, ns: usize, c: usize, out: &mut [u8]) {
-    match c {
-        3 => interleave_c::<3>(pm, m, ns, out),
-        1 => interleave_c::<1>(pm, m, ns, out),
-        _ => {
-            let lw = ns * c;
-            for (p, src) in pm.chunks_exact(lw).enumerate() {
-                for (l, px) in src.chunks_exact(c).enumerate() {
-                    let o = (l * m + p) * c;
-                    out[o..o + c].copy_from_slice(px);
-                }
+                sink(t * m + q, &self.bytes);
             }
         }
     }
 }
 
-/// One lens at a time: its `m` pixels gathered from the `m` phase rows.
+/// The horizontal pass of one input row (`vrow`: its views, `[u][ch][q]`) into
+/// `hrow` (`[p][ch][L]`): phase 0 in full, each later phase from the one before.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn interleave_c<const C: usize>(pm: &[u8], m: usize, ns: usize, out: &mut [u8]) {
-    let lw = ns * C;
-    let rows: Vec<&[u8]> = pm.chunks_exact(lw).collect();
-    for (l, lens) in out.chunks_exact_mut(m * C).enumerate() {
-        for (px, row) in lens.chunks_exact_mut(C).zip(&rows) {
-            px.copy_from_slice(&row[l * C..l * C + C]);
+fn hpass(
+    hrow: &mut [u16],
+    vrow: &[u16],
+    steps: &Steps,
+    m: usize,
+    c: usize,
+    ns: usize,
+    vw: usize,
+    pad: i64,
+) {
+    let at = |u: usize, ch: usize, d: i64| {
+        let s = (u * c + ch) * vw + (pad + d) as usize;
+        &vrow[s..s + ns]
+    };
+    for ch in 0..c {
+        let mut rows: [&[u16]; 16] = [&[]; 16];
+        for (r, &(u, d)) in rows.iter_mut().zip(&steps.first) {
+            *r = at(u, ch, d);
+        }
+        sum_rows(&mut hrow[ch * ns..(ch + 1) * ns], &rows[..m]);
+    }
+    for p in 1..m {
+        let (before, rest) = hrow.split_at_mut(p * c * ns);
+        let prev = &before[(p - 1) * c * ns..];
+        let ch_terms = &steps.changes[p - 1];
+        let k = ch_terms.len();
+        for ch in 0..c {
+            let (mut ins, mut outs): ([&[u16]; 16], [&[u16]; 16]) = ([&[]; 16], [&[]; 16]);
+            for ((i, o), &(u, old, new)) in ins.iter_mut().zip(outs.iter_mut()).zip(ch_terms) {
+                *i = at(u, ch, new);
+                *o = at(u, ch, old);
+            }
+            step_row(
+                &mut rest[ch * ns..(ch + 1) * ns],
+                &prev[ch * ns..(ch + 1) * ns],
+                &ins[..k],
+                &outs[..k],
+            );
         }
     }
+}
+
+/// Phase-major planar `(p, ch, L)` → sensor order `((L·m + p), ch)`.
+#[inline(always)]
+pub fn interleave(pm: &[u8], m: usize, ns: usize, c: usize, out: &mut [u8]) {
+    for p in 0..m {
+        for ch in 0..c {
+            let src = &pm[(p * c + ch) * ns..(p * c + ch + 1) * ns];
+            for (l, &x) in src.iter().enumerate() {
+                out[(l * m + p) * c + ch] = x;
+            }
+        }
+    }
+}
+
+/// Slice `a'` of the views as a frame in sensor order (what `refocus` returns).
+pub fn slice_frame(s: &mut RowSlicer, shift: i64, out: &mut Frame) {
+    let (m, c, ns, nt) = (s.v.m, s.v.c, s.v.ns, s.v.nt);
+    let n = m * c * ns;
+    out.width = m * ns;
+    out.height = m * nt;
+    out.channels = c;
+    out.data.resize(n * m * nt, 0);
+    s.slice_rows(shift, |y, row| {
+        interleave(row, m, ns, c, &mut out.data[y * n..(y + 1) * n])
+    });
 }
 
 #[cfg(test)]
@@ -326,10 +441,11 @@ mod tests {
                 Model::Lut { frac_bits: 4 },
                 Model::Lut { frac_bits: 0 },
             ] {
-                let mut s = NearestSlicer::new(&f, m, &shifts, model).unwrap();
+                let v = Views::new(&f, m, &shifts, model).unwrap();
+                let mut s = RowSlicer::new(&v, &shifts);
                 let mut out = Frame::filled(1, 1, 1, 0);
                 for &a in &shifts {
-                    s.slice(a, &mut out);
+                    slice_frame(&mut s, a, &mut out);
                     let want = super::super::refocus(&f, m, a, model).unwrap();
                     assert_eq!(out, want, "m = {m}, c = {c}, a' = {a}, {model}");
                 }
