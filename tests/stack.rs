@@ -116,6 +116,65 @@ fn matches_the_brute_force_model() {
     }
 }
 
+/// The fused nearest path (`stack_slices` + `stack_select`, radius ≤ 5) and the
+/// plain one (radius 6) against the brute-force model, every emitted slice
+/// against `refocus`: m not a power of 2, both shift signs beyond a lens, one-lens
+/// frames, all-255 frames, one and two threads.
+#[test]
+fn fused_nearest_path_matches_the_brute_force_model() {
+    let seed = 0xfa57_u32;
+    println!("seed {seed:#x}");
+    let mut r = Lfsr(seed);
+    let models = [
+        Model::Exact,
+        Model::Lut { frac_bits: 4 },
+        Model::Lut { frac_bits: 0 },
+        Model::Lut { frac_bits: 7 },
+    ];
+    for case in 0..12 {
+        let m = [3usize, 5, 6, 7, 2, 6][case % 6];
+        let c = [3usize, 1, 3, 2][case % 4];
+        let (ns, nt) = (1 + r.next() as usize % 5, 1 + r.next() as usize % 4);
+        let frame = if case % 5 == 4 {
+            Frame::filled(ns * m, nt * m, c, 255)
+        } else {
+            random_frame(ns * m, nt * m, c, r.next())
+        };
+        let a0 = -(r.next() as i64 % (3 * m as i64));
+        let k = 2 + r.next() as usize % 6;
+        let step = 1 + r.next() as i64 % m as i64;
+        let cfg = StackConfig {
+            shifts: (0..k as i64).map(|j| a0 + j * step).collect(),
+            model: models[case % 4],
+            interp: Interp::Nearest,
+            radius: [0, 1, 2, 3, 5, 6][r.next() as usize % 6],
+        };
+        let what = format!("case {case}: m={m} C={c} {ns}x{nt} lenses {cfg:?}");
+        let want = brute_stack(&frame, m, &cfg);
+        for threads in [1, 2] {
+            assert_eq!(
+                all_in_focus(&frame, m, &cfg, threads).unwrap(),
+                want,
+                "{what} threads={threads}"
+            );
+        }
+        let mut seen = vec![];
+        let got = all_in_focus_with(&frame, m, &cfg, |j, s| {
+            let a = cfg.shifts[j];
+            assert_eq!(
+                *s,
+                refocus_interp(&frame, m, a, cfg.model, cfg.interp).unwrap(),
+                "{what} slice {j}"
+            );
+            seen.push(j);
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(got, want, "{what} with slices");
+        assert_eq!(seen, (0..k).collect::<Vec<_>>(), "{what}: slices in order");
+    }
+}
+
 #[test]
 fn ties_go_to_the_lower_index() {
     // Hand-made: slice 0 and slice 2 are the same shift, so their measures tie

@@ -332,3 +332,97 @@ fn window(col: &[u16], m: usize, ns: usize, r: usize, pl: usize, f: &mut [u16]) 
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::focus::focus_measure;
+
+    /// Sensor order → the planar rows `stack_slices` streams.
+    fn planar_row(f: &Frame, m: usize, y: usize) -> Vec<u8> {
+        let (ns, c) = (f.width / m, f.channels);
+        let mut out = vec![0; f.width * c];
+        for p in 0..m {
+            for ch in 0..c {
+                for l in 0..ns {
+                    out[(p * c + ch) * ns + l] = f.get(l * m + p, y, ch);
+                }
+            }
+        }
+        out
+    }
+
+    /// Against the plain measure (`focus_measure`, itself checked against the
+    /// definition) and a first-maximum scan; also split in two and merged.
+    #[test]
+    fn equals_the_plain_measure_and_argmax() {
+        let seed = 0x51ec_7u32;
+        println!("seed {seed:#x}");
+        let mut st = seed;
+        let mut next = move || {
+            st ^= st << 13;
+            st ^= st >> 17;
+            st ^= st << 5;
+            st
+        };
+        let cases = [
+            (2, 1, 1, 3, 0),
+            (3, 3, 5, 2, 1),
+            (5, 1, 2, 4, 2),
+            (7, 3, 3, 2, 3),
+            (6, 2, 4, 3, 4),
+            (3, 3, 1, 5, 5),
+            (2, 3, 9, 6, 5),
+            (6, 3, 7, 4, 3),
+        ];
+        for (case, &(m, c, ns, nt, r)) in cases.iter().enumerate() {
+            let k = 2 + next() as usize % 5;
+            let (w, h) = (m * ns, m * nt);
+            let slices: Vec<Frame> = (0..k)
+                .map(|j| {
+                    let mode = next() % 4;
+                    let v: Vec<u8> = (0..w * h * c).map(|_| (next() >> 24) as u8).collect();
+                    Frame::from_fn(w, h, c, |x, y, ch| match (mode, j % 2) {
+                        // All-255 and a slice equal to another (ties).
+                        (0, _) => 255,
+                        (1, 1) => 0,
+                        _ => v[((y / 2 * 2) * w + x) * c + ch],
+                    })
+                })
+                .collect();
+            let fs: Vec<Vec<u32>> = slices.iter().map(|s| focus_measure(s, r)).collect();
+            let mut depth = Frame::new(w, h, 1);
+            let mut image = Frame::new(w, h, c);
+            for px in 0..w * h {
+                let max = fs.iter().map(|f| f[px]).max().unwrap();
+                let j = fs.iter().position(|f| f[px] == max).unwrap();
+                depth.data[px] = j as u8;
+                image.data[px * c..(px + 1) * c]
+                    .copy_from_slice(&slices[j].data[px * c..(px + 1) * c]);
+            }
+            let run = |range: std::ops::Range<usize>| {
+                let mut ch = PlanarChoice::new(m, c, ns, nt);
+                let mut ms = PlanarMeasure::new(m, c, ns, nt, r);
+                for j in range {
+                    let first = ch.empty;
+                    for y in 0..h {
+                        ms.push(&mut ch, first, j as u8, y, &planar_row(&slices[j], m, y));
+                    }
+                    ms.finish(&mut ch, first, j as u8);
+                    ch.empty = false;
+                }
+                ch
+            };
+            let want = (depth, image);
+            assert_eq!(
+                run(0..k).into_frames(),
+                want,
+                "case {case}: m={m} c={c} ns={ns} nt={nt} r={r} k={k}"
+            );
+            let cut = 1 + next() as usize % (k - 1);
+            let mut a = run(0..cut);
+            a.merge(run(cut..k));
+            assert_eq!(a.into_frames(), want, "case {case} merged at {cut}");
+        }
+    }
+}

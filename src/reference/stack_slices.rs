@@ -422,14 +422,25 @@ mod tests {
     use super::*;
 
     #[test]
-    fn equals_refocus_for_both_models_signs_channels_and_odd_m() {
+    fn equals_refocus_for_both_models_signs_channels_odd_m_edges_and_255() {
         let mut st = 7u32;
-        for (m, c, ns, nt) in [(6, 3, 7, 5), (5, 1, 6, 4), (3, 3, 5, 6), (2, 2, 4, 3)] {
+        println!("seed 7");
+        let cases = [
+            (6, 3, 7, 5, false),
+            (5, 1, 6, 4, false),
+            (3, 3, 5, 6, false),
+            (2, 2, 4, 3, false),
+            (7, 3, 3, 2, false),
+            (4, 1, 1, 1, false),
+            (6, 3, 3, 4, true),
+            (5, 3, 2, 3, true),
+        ];
+        for (m, c, ns, nt, all_255) in cases {
             let f = Frame::from_fn(m * ns, m * nt, c, |_, _, _| {
                 st ^= st << 13;
                 st ^= st >> 17;
                 st ^= st << 5;
-                if st.is_multiple_of(7) {
+                if all_255 || st.is_multiple_of(7) {
                     255
                 } else {
                     (st >> 24) as u8
