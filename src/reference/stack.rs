@@ -22,7 +22,7 @@ use super::frame::Frame;
 use super::interp::Interp;
 use super::model::Model;
 use super::stack_select::{PlanarChoice, PlanarMeasure, MAX_FAST_RADIUS};
-use super::stack_slices::{interleave, RowSlicer, Views};
+use super::stack_slices::{interleave, RowSink, RowSlicer, Views};
 use crate::error::{Error, Result};
 
 /// Most slices a depth map can index in 8 bits.
@@ -300,15 +300,17 @@ fn run_fast_body(
     } else {
         Frame::new(0, 0, c)
     };
-    let n = w * c;
     for j in range {
         let first = choice.empty;
-        slicer.slice_rows(cfg.shifts[j], |y, row| {
-            if emit {
-                interleave(row, m, ns, c, &mut buf.data[y * n..(y + 1) * n]);
-            }
-            measure.push(&mut choice, first, j as u8, y, row);
-        });
+        let mut sink = Fold {
+            measure: &mut measure,
+            choice: &mut choice,
+            first,
+            index: j as u8,
+            emit: emit.then_some(&mut buf),
+            m,
+        };
+        slicer.slice_rows(cfg.shifts[j], &mut sink);
         measure.finish(&mut choice, first, j as u8);
         choice.empty = false;
         if emit {
@@ -316,6 +318,35 @@ fn run_fast_body(
         }
     }
     Ok(choice)
+}
+
+/// Each row of a slice measured and folded in as it is made (and, when the
+/// slice is wanted, interleaved into a frame).
+struct Fold<'a> {
+    measure: &'a mut PlanarMeasure,
+    choice: &'a mut PlanarChoice,
+    first: bool,
+    index: u8,
+    emit: Option<&'a mut Frame>,
+    m: usize,
+}
+
+impl RowSink for Fold<'_> {
+    #[inline(always)]
+    fn slot(&mut self, y: usize) -> &mut [u8] {
+        self.measure.slot(y)
+    }
+
+    #[inline(always)]
+    fn done(&mut self, y: usize) {
+        if let Some(f) = self.emit.as_mut() {
+            let (c, m) = (f.channels, self.m);
+            let n = f.width * c;
+            let row = self.measure.slot(y);
+            interleave(row, m, f.width / m, c, &mut f.data[y * n..(y + 1) * n]);
+        }
+        self.measure.push(self.choice, self.first, self.index, y);
+    }
 }
 
 fn finish_planar(choice: PlanarChoice) -> AllInFocus {

@@ -204,13 +204,26 @@ impl PlanarMeasure {
         }
     }
 
-    /// Row `y` of slice `index` (rows in order `0..H`, then [`Self::finish`]).
+    /// Where row `y` of a slice is to be written before [`Self::push`].
     #[inline(always)]
-    pub fn push(&mut self, ch: &mut PlanarChoice, first: bool, index: u8, y: usize, row: &[u8]) {
-        let n = row.len();
+    pub fn slot(&mut self, y: usize) -> &mut [u8] {
+        let n = self.m * self.ns * self.c;
         let s = y % (self.r + 2);
-        self.rows[s * n..(s + 1) * n].copy_from_slice(row);
-        luma(row, self.c, self.ns, &mut self.ynew);
+        &mut self.rows[s * n..(s + 1) * n]
+    }
+
+    /// Row `y` of slice `index`, written into [`Self::slot`] (rows in order
+    /// `0..H`, then [`Self::finish`]).
+    #[inline(always)]
+    pub fn push(&mut self, ch: &mut PlanarChoice, first: bool, index: u8, y: usize) {
+        let n = self.m * self.ns * self.c;
+        let s = y % (self.r + 2);
+        luma(
+            &self.rows[s * n..(s + 1) * n],
+            self.c,
+            self.ns,
+            &mut self.ynew,
+        );
         if y == 0 {
             self.col.fill(0);
         } else {
@@ -356,7 +369,7 @@ mod tests {
     /// definition) and a first-maximum scan; also split in two and merged.
     #[test]
     fn equals_the_plain_measure_and_argmax() {
-        let seed = 0x51ec_7u32;
+        let seed = 0x51ec7_u32;
         println!("seed {seed:#x}");
         let mut st = seed;
         let mut next = move || {
@@ -406,7 +419,8 @@ mod tests {
                 for j in range {
                     let first = ch.empty;
                     for y in 0..h {
-                        ms.push(&mut ch, first, j as u8, y, &planar_row(&slices[j], m, y));
+                        ms.slot(y).copy_from_slice(&planar_row(&slices[j], m, y));
+                        ms.push(&mut ch, first, j as u8, y);
                     }
                     ms.finish(&mut ch, first, j as u8);
                     ch.empty = false;

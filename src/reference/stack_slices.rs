@@ -70,13 +70,55 @@ impl Div {
     }
 }
 
+/// `⌊(x + add)/d⌋` as a 16-bit multiply-high and a shift, `((x + add)·mul >> 16) >> sh`
+/// (one `vpmulhuw` for 16 lanes), verified for every reachable `x`.
+#[derive(Clone, Copy, Debug)]
+struct Quot {
+    add: u16,
+    mul: u16,
+    sh: u32,
+}
+
+impl Quot {
+    /// `rdiv(n, d) = ⌊(n + ⌊d/2⌋)/d⌋` for integer `n` (the half is never what
+    /// crosses a multiple of `d`), for `n = base(x)`, `x` in `0..=xmax`; `None`
+    /// if no 16-bit multiplier is right for all of them.
+    fn find(d: u32, xmax: u32, base: impl Fn(u32) -> u32) -> Option<Quot> {
+        let add = d / 2;
+        if base(xmax) + add > u16::MAX as u32 {
+            return None;
+        }
+        (0..16).find_map(|sh| {
+            let mul = (1u64 << (16 + sh)).div_ceil(d as u64);
+            let q = Quot {
+                add: add as u16,
+                mul: u16::try_from(mul).ok()?,
+                sh,
+            };
+            (0..=xmax)
+                .all(|x| q.apply(base(x) as u16) as u64 == rdiv(base(x) as u64, d as u64))
+                .then_some(q)
+        })
+    }
+
+    #[inline(always)]
+    fn apply(self, x: u16) -> u16 {
+        (((x + self.add) as u32 * self.mul as u32) >> 16) as u16 >> self.sh
+    }
+}
+
 /// What the slicer computes.
 #[derive(Clone, Copy, Debug)]
 enum Kind {
     /// `rdiv(S, m²)` of the exact double sum.
-    Exact(Div),
-    /// The `lut` model: `L[stage(h)]` between the passes, `stage(v)` at the end.
-    Lut { mid: Div, frac_bits: u32 },
+    Exact(Quot),
+    /// The `lut` model: `L[stage(h)]` between the passes (in integers when
+    /// `255·2^F` fits 16 bits, else in `f32`), `stage(v)` at the end.
+    Lut {
+        mid: Div,
+        midq: Option<Quot>,
+        frac_bits: u32,
+    },
 }
 
 /// Every input row split into its view rows (shared by all slices and threads).
@@ -136,9 +178,8 @@ impl Views {
         let d = (m * m) as u32;
         let (kind, map): (Kind, Vec<u16>) = match model {
             Model::Exact => {
-                let smax = 255 * d;
-                let div = Div::find(2, d, 2 * d, 255, smax, |s| rdiv(s as u64, d as u64) as u32)?;
-                (Kind::Exact(div), (0..=255u16).collect())
+                let q = Quot::find(d, 255 * d, |s| s)?;
+                (Kind::Exact(q), (0..=255u16).collect())
             }
             Model::Lut { frac_bits } => {
                 let lut = lut_table(m, frac_bits);
@@ -150,8 +191,13 @@ impl Views {
                 let f = frac_bits;
                 let (mul, den) = (2u32 << f, 2 * m as u32);
                 let mid = Div::find(mul, m as u32, den, u32::MAX, 255, |v| lut[v as usize])?;
+                let midq = Quot::find(m as u32, 255, |v| v << f);
                 (
-                    Kind::Lut { mid, frac_bits: f },
+                    Kind::Lut {
+                        mid,
+                        midq,
+                        frac_bits: f,
+                    },
                     lut.iter().map(|&v| v as u16).collect(),
                 )
             }
@@ -166,10 +212,14 @@ impl Views {
         {
             for (uc, v) in out.chunks_exact_mut(vw).enumerate() {
                 let (u, ch) = (uc / c, uc % c);
-                for (q, o) in v.iter_mut().enumerate() {
-                    let lens = q.saturating_sub(pad).min(ns - 1);
-                    *o = map[row[(lens * m + u) * c + ch] as usize];
+                let src = row[u * c + ch..].iter().step_by(m * c);
+                for (o, &x) in v[pad..pad + ns].iter_mut().zip(src) {
+                    *o = map[x as usize];
                 }
+                // The clamp: edge lenses replicated into the padding.
+                let (first, last) = (v[pad], v[pad + ns - 1]);
+                v[..pad].fill(first);
+                v[pad + ns..].fill(last);
             }
         }
         Some(Views {
@@ -217,8 +267,15 @@ impl Steps {
 /// sum of samples, so it fits even when a partial sum does not).
 #[inline(always)]
 fn step_row(o: &mut [u16], prev: &[u16], ins: &[&[u16]], outs: &[&[u16]]) {
-    o.copy_from_slice(prev);
-    for (a, b) in ins.iter().zip(outs) {
+    if ins.is_empty() {
+        o.copy_from_slice(prev);
+        return;
+    }
+    // The first change in the same pass as the copy.
+    for (((x, &p), &i), &j) in o.iter_mut().zip(prev).zip(ins[0]).zip(outs[0]) {
+        *x = p.wrapping_add(i).wrapping_sub(j);
+    }
+    for (a, b) in ins[1..].iter().zip(&outs[1..]) {
         for ((x, &i), &j) in o.iter_mut().zip(*a).zip(*b) {
             *x = x.wrapping_add(i).wrapping_sub(j);
         }
@@ -227,12 +284,26 @@ fn step_row(o: &mut [u16], prev: &[u16], ins: &[&[u16]], outs: &[&[u16]]) {
 
 #[inline(always)]
 fn sum_rows(o: &mut [u16], rows: &[&[u16]]) {
-    o.copy_from_slice(rows[0]);
-    for r in &rows[1..] {
+    if rows.len() == 1 {
+        o.copy_from_slice(rows[0]);
+        return;
+    }
+    for ((x, &a), &b) in o.iter_mut().zip(rows[0]).zip(rows[1]) {
+        *x = a.wrapping_add(b);
+    }
+    for r in &rows[2..] {
         for (x, &v) in o.iter_mut().zip(*r) {
             *x = x.wrapping_add(v);
         }
     }
+}
+
+/// Where a slicer's output rows go: it writes row `y` into `slot(y)`, then
+/// calls `done(y)` (a trait, not a closure, so that it inlines into the
+/// AVX2-compiled caller and the row is written where it is used, not copied).
+pub trait RowSink {
+    fn slot(&mut self, y: usize) -> &mut [u8];
+    fn done(&mut self, y: usize);
 }
 
 /// One thread's buffers for slicing from shared [`Views`].
@@ -242,7 +313,6 @@ pub struct RowSlicer<'a> {
     ring_lens: usize,
     ring: Vec<u16>,
     acc: Vec<u16>,
-    bytes: Vec<u8>,
 }
 
 impl<'a> RowSlicer<'a> {
@@ -263,16 +333,15 @@ impl<'a> RowSlicer<'a> {
             ring_lens: span,
             ring: vec![0; span * v.m * n],
             acc: vec![0; n],
-            bytes: vec![0; n],
         }
     }
 
-    /// Slice `a'`, one output row at a time: `sink(y, row)` for `y = 0..H`, the
+    /// Slice `a'`, one output row at a time into `sink` for `y = 0..H`, the
     /// row phase-major and channel-planar (`(p·C + ch)·n_s + L`), equal to
     /// `refocus(frame, m, a', model)` at `(L·m + p, y, ch)`.
     /// Panics if `a'` needs more padding or ring than it was made for.
     #[inline(always)]
-    pub fn slice_rows(&mut self, shift: i64, mut sink: impl FnMut(usize, &[u8])) {
+    pub fn slice_rows(&mut self, shift: i64, sink: &mut impl RowSink) {
         let v = self.v;
         let (m, c, ns, nt) = (v.m, v.c, v.ns, v.nt);
         let (lo, hi) = span(m, shift);
@@ -295,10 +364,22 @@ impl<'a> RowSlicer<'a> {
                     let s = slot(y);
                     let hrow = &mut self.ring[s * n..(s + 1) * n];
                     hpass(hrow, vrow, &steps, m, c, ns, vw, pad);
-                    if let Kind::Lut { mid, frac_bits } = v.kind {
-                        for a in hrow.iter_mut() {
-                            *a = mid.apply(lut_stage(*a as u32, frac_bits) as u32) as u16;
+                    match v.kind {
+                        Kind::Lut {
+                            midq: Some(q),
+                            frac_bits,
+                            ..
+                        } => {
+                            for a in hrow.iter_mut() {
+                                *a = q.apply((lut_stage(*a as u32, frac_bits) as u16) << frac_bits);
+                            }
                         }
+                        Kind::Lut { mid, frac_bits, .. } => {
+                            for a in hrow.iter_mut() {
+                                *a = mid.apply(lut_stage(*a as u32, frac_bits) as u32) as u16;
+                            }
+                        }
+                        Kind::Exact(_) => {}
                     }
                 }
                 done += 1;
@@ -327,19 +408,21 @@ impl<'a> RowSlicer<'a> {
                         }
                     }
                 }
+                let y = t * m + q;
+                let bytes = sink.slot(y);
                 match v.kind {
                     Kind::Exact(d) => {
-                        for (o, &a) in self.bytes.iter_mut().zip(&self.acc) {
-                            *o = d.apply(a as u32) as u8;
+                        for (o, &a) in bytes.iter_mut().zip(&self.acc) {
+                            *o = d.apply(a) as u8;
                         }
                     }
                     Kind::Lut { frac_bits, .. } => {
-                        for (o, &a) in self.bytes.iter_mut().zip(&self.acc) {
+                        for (o, &a) in bytes.iter_mut().zip(&self.acc) {
                             *o = lut_stage(a as u32, frac_bits);
                         }
                     }
                 }
-                sink(t * m + q, &self.bytes);
+                sink.done(y);
             }
         }
     }
@@ -412,9 +495,36 @@ pub fn slice_frame(s: &mut RowSlicer, shift: i64, out: &mut Frame) {
     out.height = m * nt;
     out.channels = c;
     out.data.resize(n * m * nt, 0);
-    s.slice_rows(shift, |y, row| {
-        interleave(row, m, ns, c, &mut out.data[y * n..(y + 1) * n])
-    });
+    struct ToFrame<'a> {
+        row: Vec<u8>,
+        out: &'a mut [u8],
+        m: usize,
+        ns: usize,
+        c: usize,
+    }
+    impl RowSink for ToFrame<'_> {
+        fn slot(&mut self, _: usize) -> &mut [u8] {
+            &mut self.row
+        }
+        fn done(&mut self, y: usize) {
+            let n = self.row.len();
+            interleave(
+                &self.row,
+                self.m,
+                self.ns,
+                self.c,
+                &mut self.out[y * n..(y + 1) * n],
+            );
+        }
+    }
+    let mut sink = ToFrame {
+        row: vec![0; n],
+        out: &mut out.data,
+        m,
+        ns,
+        c,
+    };
+    s.slice_rows(shift, &mut sink);
 }
 
 #[cfg(test)]
