@@ -16,21 +16,45 @@ fn thread_cpu_ms() -> Option<f64> {
     Some(s.split_whitespace().next()?.parse::<f64>().ok()? / 1e6)
 }
 
-/// Median wall time, min, max, and the median CPU time of this thread (ms).
-fn median(runs: usize, mut f: impl FnMut()) -> (f64, f64, f64, f64) {
+/// CPU time of the whole process in ms (`getrusage`, user + system, µs
+/// resolution; includes threads that have ended), for the multi-thread runs.
+fn process_cpu_ms() -> f64 {
+    // SAFETY: getrusage only writes the struct it is given.
+    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
+    if unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut u) } != 0 {
+        return f64::NAN;
+    }
+    let ms = |t: libc::timeval| t.tv_sec as f64 * 1e3 + t.tv_usec as f64 / 1e3;
+    ms(u.ru_utime) + ms(u.ru_stime)
+}
+
+/// Median wall time, min, max, the median CPU time of this thread and of the
+/// process (ms).
+fn median(runs: usize, mut f: impl FnMut()) -> (f64, f64, f64, f64, f64) {
     f();
     let mut t = vec![];
     let mut cpu = vec![];
+    let mut pcpu = vec![];
     for _ in 0..runs {
         let c0 = thread_cpu_ms();
+        let p0 = process_cpu_ms();
         let t0 = Instant::now();
         f();
         t.push(t0.elapsed().as_secs_f64() * 1e3);
         cpu.push(thread_cpu_ms().zip(c0).map_or(f64::NAN, |(a, b)| a - b));
+        pcpu.push(process_cpu_ms() - p0);
     }
-    t.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    cpu.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    (t[runs / 2], t[0], t[runs - 1], cpu[runs / 2])
+    let sort = |v: &mut Vec<f64>| v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+    sort(&mut t);
+    sort(&mut cpu);
+    sort(&mut pcpu);
+    (
+        t[runs / 2],
+        t[0],
+        t[runs - 1],
+        cpu[runs / 2],
+        pcpu[runs / 2],
+    )
 }
 
 fn main() {
@@ -73,13 +97,13 @@ fn main() {
                 if !wanted(&format!("{model} {interp} {threads} stack")) {
                     continue;
                 }
-                let (med, lo, hi, cpu) = median(runs, || {
+                let (med, lo, hi, cpu, pcpu) = median(runs, || {
                     std::hint::black_box(all_in_focus(&frame, m, &cfg, threads).unwrap());
                 });
                 let cpu = if threads == 1 {
                     format!(", CPU {cpu:.1} ms")
                 } else {
-                    String::new()
+                    format!(", CPU of all threads {pcpu:.1} ms")
                 };
                 println!(
                     "{:>10} {interp:>7}, {threads} thread(s): {med:7.1} ms wall (min {lo:.1}, max {hi:.1}){cpu}",
@@ -90,7 +114,7 @@ fn main() {
         if !wanted(&format!("{model} refocus")) {
             continue;
         }
-        let (med, .., cpu) = median(runs, || {
+        let (med, _, _, cpu, _) = median(runs, || {
             for &a in &shifts {
                 std::hint::black_box(refocus(&frame, m, a, model).unwrap());
             }
@@ -106,7 +130,7 @@ fn main() {
     let slice = refocus(&frame, m, 3, Model::Exact).unwrap();
     let mut focus = Focus::new(DEFAULT_RADIUS);
     let mut out = vec![];
-    let (med, .., cpu) = median(runs, || {
+    let (med, _, _, cpu, _) = median(runs, || {
         for _ in 0..13 {
             focus.measure(std::hint::black_box(&slice), &mut out);
         }

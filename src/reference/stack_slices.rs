@@ -107,6 +107,14 @@ impl Quot {
     }
 }
 
+/// [`lut_stage`] in 16 bits (so that it vectorises 16 lanes wide): the views
+/// are only made when every sum plus the rounding half fits.
+#[inline(always)]
+fn stage16(a: u16, frac_bits: u32) -> u16 {
+    let half = (1u16 << frac_bits) >> 1;
+    ((a + half) >> frac_bits).min(255)
+}
+
 /// What the slicer computes.
 #[derive(Clone, Copy, Debug)]
 enum Kind {
@@ -183,8 +191,10 @@ impl Views {
             }
             Model::Lut { frac_bits } => {
                 let lut = lut_table(m, frac_bits);
-                // Either pass sums m table entries: they must fit u16.
-                if m as u64 * lut[255] as u64 > u16::MAX as u64 || frac_bits > 16 {
+                // Either pass sums m table entries: they and the stage's
+                // rounding half must fit u16.
+                let half = (1u64 << frac_bits) >> 1;
+                if frac_bits > 15 || m as u64 * lut[255] as u64 + half > u16::MAX as u64 {
                     return None;
                 }
                 // L[stage(h)] = rdiv(stage(h)·2^F, m) for every reachable h.
@@ -371,7 +381,7 @@ impl<'a> RowSlicer<'a> {
                             ..
                         } => {
                             for a in hrow.iter_mut() {
-                                *a = q.apply((lut_stage(*a as u32, frac_bits) as u16) << frac_bits);
+                                *a = q.apply(stage16(*a, frac_bits) << frac_bits);
                             }
                         }
                         Kind::Lut { mid, frac_bits, .. } => {
@@ -418,7 +428,7 @@ impl<'a> RowSlicer<'a> {
                     }
                     Kind::Lut { frac_bits, .. } => {
                         for (o, &a) in bytes.iter_mut().zip(&self.acc) {
-                            *o = lut_stage(a as u32, frac_bits);
+                            *o = stage16(a, frac_bits) as u8;
                         }
                     }
                 }
