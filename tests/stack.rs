@@ -131,7 +131,7 @@ fn fused_nearest_path_matches_the_brute_force_model() {
         Model::Lut { frac_bits: 0 },
         Model::Lut { frac_bits: 7 },
     ];
-    for case in 0..12 {
+    for case in 0..36 {
         let m = [3usize, 5, 6, 7, 2, 6][case % 6];
         let c = [3usize, 1, 3, 2][case % 4];
         let (ns, nt) = (1 + r.next() as usize % 5, 1 + r.next() as usize % 4);
