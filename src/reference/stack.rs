@@ -16,6 +16,13 @@
 //! memory is a few frames whatever `K`. With `threads > 1` the list is cut into
 //! contiguous runs, one per thread, and the runs are merged in index order with
 //! the same strict comparison (so the result is identical).
+//!
+//! Nearest stacks with a window radius up to `stack_select::MAX_FAST_RADIUS`
+//! take the fused path: the slices made from one shared view split of the input
+//! (`stack_slices`), each row measured and folded in as it is made, in the
+//! slices' planar row layout (`stack_select`); the rest (linear, larger windows)
+//! refocuses each slice with the reference and measures it with [`Focus`].
+//! Both are checked against a brute-force model in `tests/stack.rs`.
 
 use super::focus::{Focus, MAX_RADIUS};
 use super::frame::Frame;
@@ -236,13 +243,19 @@ fn run_body(
 }
 
 /// The shared view split when the fused nearest path applies (`None`: the plain path).
-fn fast_views(frame: &Frame, m: usize, cfg: &StackConfig) -> Result<Option<Views>> {
+fn fast_views(frame: &Frame, m: usize, cfg: &StackConfig, threads: usize) -> Result<Option<Views>> {
     if cfg.interp != Interp::Nearest || cfg.radius > MAX_FAST_RADIUS {
         return Ok(None);
     }
     super::refocus::check_geometry(frame.width, frame.height, m)?;
     super::refocus::check_model(cfg.model)?;
-    Ok(Views::new(frame, m, &cfg.shifts, cfg.model))
+    Ok(Views::new_threads(
+        frame,
+        m,
+        &cfg.shifts,
+        cfg.model,
+        threads,
+    ))
 }
 
 /// Slices `range` of the stack from the shared views, each row measured and
@@ -349,8 +362,8 @@ impl RowSink for Fold<'_> {
     }
 }
 
-fn finish_planar(choice: PlanarChoice) -> AllInFocus {
-    let (depth, image) = choice.into_frames();
+fn finish_planar(choice: PlanarChoice, threads: usize) -> AllInFocus {
+    let (depth, image) = choice.into_frames(threads);
     AllInFocus { depth, image }
 }
 
@@ -382,10 +395,11 @@ pub fn all_in_focus_with(
 ) -> Result<AllInFocus> {
     cfg.check()?;
     let all = 0..cfg.shifts.len();
-    if let Some(v) = fast_views(frame, m, cfg)? {
-        return Ok(finish_planar(run_fast(
-            &v, frame, m, cfg, all, true, on_slice,
-        )?));
+    if let Some(v) = fast_views(frame, m, cfg, 1)? {
+        return Ok(finish_planar(
+            run_fast(&v, frame, m, cfg, all, true, on_slice)?,
+            1,
+        ));
     }
     let choice = run(frame, m, cfg, all, on_slice)?;
     Ok(finish(frame, choice))
@@ -404,17 +418,12 @@ pub fn all_in_focus(
     let t = threads.clamp(1, k);
     let bounds: Vec<usize> = (0..=t).map(|i| i * k / t).collect();
     let none = |_: usize, _: &Frame| Ok(());
-    if let Some(v) = fast_views(frame, m, cfg)? {
+    if let Some(v) = fast_views(frame, m, cfg, t)? {
         if t == 1 {
-            return Ok(finish_planar(run_fast(
-                &v,
-                frame,
-                m,
-                cfg,
-                0..k,
-                false,
-                none,
-            )?));
+            return Ok(finish_planar(
+                run_fast(&v, frame, m, cfg, 0..k, false, none)?,
+                1,
+            ));
         }
         let v = &v;
         let parts: Vec<Result<PlanarChoice>> = std::thread::scope(|sc| {
@@ -434,7 +443,7 @@ pub fn all_in_focus(
         for p in parts {
             acc.merge(p?);
         }
-        return Ok(finish_planar(acc));
+        return Ok(finish_planar(acc, t));
     }
     if t == 1 {
         return all_in_focus_with(frame, m, cfg, none);

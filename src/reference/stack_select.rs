@@ -104,29 +104,43 @@ impl PlanarChoice {
         }
     }
 
-    /// Depth (one channel) and composite in sensor order.
-    pub fn into_frames(self) -> (Frame, Frame) {
+    /// Depth (one channel) and composite in sensor order, the rows shared
+    /// among `threads` threads.
+    pub fn into_frames(self, threads: usize) -> (Frame, Frame) {
         let (m, c, ns) = (self.m, self.c, self.ns);
-        let (w, n1) = (m * ns, m * ns);
+        let n1 = m * ns;
         let h = self.best.len() / n1;
-        let mut depth = Frame::new(w, h, 1);
-        let mut image = Frame::new(w, h, c);
-        for y in 0..h {
-            interleave(
-                &self.depth[y * n1..(y + 1) * n1],
-                m,
-                ns,
-                1,
-                &mut depth.data[y * n1..(y + 1) * n1],
-            );
-            interleave(
-                &self.image[y * n1 * c..(y + 1) * n1 * c],
-                m,
-                ns,
-                c,
-                &mut image.data[y * n1 * c..(y + 1) * n1 * c],
-            );
-        }
+        let mut depth = Frame::new(n1, h, 1);
+        let mut image = Frame::new(n1, h, c);
+        let per = h.div_ceil(threads.clamp(1, h.max(1))).max(1);
+        let work = |d: &[u8], i: &[u8], od: &mut [u8], oi: &mut [u8]| {
+            let rows = d.chunks_exact(n1).zip(i.chunks_exact(n1 * c));
+            let outs = od.chunks_exact_mut(n1).zip(oi.chunks_exact_mut(n1 * c));
+            for ((d, i), (od, oi)) in rows.zip(outs) {
+                interleave(d, m, ns, 1, od);
+                interleave(i, m, ns, c, oi);
+            }
+        };
+        std::thread::scope(|sc| {
+            let ins = self
+                .depth
+                .chunks(per * n1)
+                .zip(self.image.chunks(per * n1 * c));
+            let outs = depth
+                .data
+                .chunks_mut(per * n1)
+                .zip(image.data.chunks_mut(per * n1 * c));
+            let mut parts = ins.zip(outs);
+            // The first run on this thread, the others on their own.
+            let first = parts.next();
+            for ((d, i), (od, oi)) in parts {
+                let work = &work;
+                sc.spawn(move || work(d, i, od, oi));
+            }
+            if let Some(((d, i), (od, oi))) = first {
+                work(d, i, od, oi);
+            }
+        });
         (depth, image)
     }
 }
@@ -429,14 +443,14 @@ mod tests {
             };
             let want = (depth, image);
             assert_eq!(
-                run(0..k).into_frames(),
+                run(0..k).into_frames(1),
                 want,
                 "case {case}: m={m} c={c} ns={ns} nt={nt} r={r} k={k}"
             );
             let cut = 1 + next() as usize % (k - 1);
             let mut a = run(0..cut);
             a.merge(run(cut..k));
-            assert_eq!(a.into_frames(), want, "case {case} merged at {cut}");
+            assert_eq!(a.into_frames(3), want, "case {case} merged at {cut}");
         }
     }
 }

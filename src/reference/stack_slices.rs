@@ -167,6 +167,17 @@ impl Views {
     /// path does not apply (another model, sums beyond `u16`, a shift far beyond
     /// the frame), and the caller uses [`super::refocus`].
     pub fn new(frame: &Frame, m: usize, shifts: &[i64], model: Model) -> Option<Self> {
+        Self::new_threads(frame, m, shifts, model, 1)
+    }
+
+    /// [`Self::new`] with the split shared among `threads` threads.
+    pub fn new_threads(
+        frame: &Frame,
+        m: usize,
+        shifts: &[i64],
+        model: Model,
+        threads: usize,
+    ) -> Option<Self> {
         let (w, h, c) = (frame.width, frame.height, frame.channels);
         if !(2..=16).contains(&m)
             || w % m != 0
@@ -215,22 +226,39 @@ impl Views {
         };
         let vw = ns + 2 * pad;
         let mut data = vec![0u16; h * m * c * vw];
-        for (row, out) in frame
-            .data
-            .chunks_exact(w * c)
-            .zip(data.chunks_exact_mut(m * c * vw))
-        {
-            for (uc, v) in out.chunks_exact_mut(vw).enumerate() {
-                let (u, ch) = (uc / c, uc % c);
-                let src = row[u * c + ch..].iter().step_by(m * c);
-                for (o, &x) in v[pad..pad + ns].iter_mut().zip(src) {
-                    *o = map[x as usize];
+        let split = |rows: &[u8], out: &mut [u16]| {
+            for (row, out) in rows
+                .chunks_exact(w * c)
+                .zip(out.chunks_exact_mut(m * c * vw))
+            {
+                for (uc, v) in out.chunks_exact_mut(vw).enumerate() {
+                    let (u, ch) = (uc / c, uc % c);
+                    let src = row[u * c + ch..].iter().step_by(m * c);
+                    for (o, &x) in v[pad..pad + ns].iter_mut().zip(src) {
+                        *o = map[x as usize];
+                    }
+                    // The clamp: edge lenses replicated into the padding.
+                    let (first, last) = (v[pad], v[pad + ns - 1]);
+                    v[..pad].fill(first);
+                    v[pad + ns..].fill(last);
                 }
-                // The clamp: edge lenses replicated into the padding.
-                let (first, last) = (v[pad], v[pad + ns - 1]);
-                v[..pad].fill(first);
-                v[pad + ns..].fill(last);
             }
+        };
+        // Rows are independent: `threads` contiguous runs of them.
+        let per = h.div_ceil(threads.clamp(1, h));
+        if per == h {
+            split(&frame.data, &mut data);
+        } else {
+            std::thread::scope(|sc| {
+                let it = frame
+                    .data
+                    .chunks(per * w * c)
+                    .zip(data.chunks_mut(per * m * c * vw));
+                for (rows, out) in it {
+                    let split = &split;
+                    sc.spawn(move || split(rows, out));
+                }
+            });
         }
         Some(Views {
             m,
