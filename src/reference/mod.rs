@@ -13,6 +13,7 @@ pub mod model;
 pub mod refocus;
 pub mod shift;
 pub mod stack;
+pub mod stack_arith;
 pub mod stack_select;
 pub mod stack_slices;
 pub mod test_source;

@@ -23,97 +23,10 @@
 //!   buffers are made once per stack, none per slice.
 
 use super::frame::Frame;
-use super::lut::{lut_stage, lut_table, rdiv};
+use super::lut::{lut_stage, lut_table};
 use super::model::Model;
 use super::shift::floor_div;
-
-/// How a sum becomes an output byte: `⌊x·inv + bias⌋` with `x = mul·s + add`,
-/// then clamped to `max` (verified against the exact rule for every reachable `s`).
-#[derive(Clone, Copy, Debug)]
-struct Div {
-    mul: f32,
-    add: f32,
-    inv: f32,
-    max: u32,
-}
-
-impl Div {
-    /// `⌊(mul·s + add)/den⌋` for `s` in `0..=smax`, clamped to `max`, if f32 gets
-    /// every one of them right against `want`.
-    fn find(
-        mul: u32,
-        add: u32,
-        den: u32,
-        max: u32,
-        smax: u32,
-        want: impl Fn(u32) -> u32,
-    ) -> Option<Div> {
-        // Exact quotients have a fractional part that is a multiple of 1/den:
-        // adding half of that keeps floor away from every rounding error.
-        let inv = 1.0 / den as f32;
-        let d = Div {
-            mul: mul as f32,
-            add: add as f32 + 0.5,
-            inv,
-            max,
-        };
-        (0..=smax).all(|s| d.apply(s) == want(s)).then_some(d)
-    }
-
-    /// Adding 2^23 makes the f32 round to an integer in its low mantissa bits
-    /// (no float → int conversion, so this vectorises); the −½ turns that
-    /// rounding into the floor, as the quotient is never within ½/den of a tie.
-    #[inline(always)]
-    fn apply(self, s: u32) -> u32 {
-        let y = (s as f32 * self.mul + self.add) * self.inv - 0.5 + 8_388_608.0;
-        (y.to_bits() & 0x007f_ffff).min(self.max)
-    }
-}
-
-/// `⌊(x + add)/d⌋` as a 16-bit multiply-high and a shift, `((x + add)·mul >> 16) >> sh`
-/// (one `vpmulhuw` for 16 lanes), verified for every reachable `x`.
-#[derive(Clone, Copy, Debug)]
-struct Quot {
-    add: u16,
-    mul: u16,
-    sh: u32,
-}
-
-impl Quot {
-    /// `rdiv(n, d) = ⌊(n + ⌊d/2⌋)/d⌋` for integer `n` (the half is never what
-    /// crosses a multiple of `d`), for `n = base(x)`, `x` in `0..=xmax`; `None`
-    /// if no 16-bit multiplier is right for all of them.
-    fn find(d: u32, xmax: u32, base: impl Fn(u32) -> u32) -> Option<Quot> {
-        let add = d / 2;
-        if base(xmax) + add > u16::MAX as u32 {
-            return None;
-        }
-        (0..16).find_map(|sh| {
-            let mul = (1u64 << (16 + sh)).div_ceil(d as u64);
-            let q = Quot {
-                add: add as u16,
-                mul: u16::try_from(mul).ok()?,
-                sh,
-            };
-            (0..=xmax)
-                .all(|x| q.apply(base(x) as u16) as u64 == rdiv(base(x) as u64, d as u64))
-                .then_some(q)
-        })
-    }
-
-    #[inline(always)]
-    fn apply(self, x: u16) -> u16 {
-        (((x + self.add) as u32 * self.mul as u32) >> 16) as u16 >> self.sh
-    }
-}
-
-/// [`lut_stage`] in 16 bits (so that it vectorises 16 lanes wide): the views
-/// are only made when every sum plus the rounding half fits.
-#[inline(always)]
-fn stage16(a: u16, frac_bits: u32) -> u16 {
-    let half = (1u16 << frac_bits) >> 1;
-    ((a + half) >> frac_bits).min(255)
-}
+use super::stack_arith::{stage16, Div, Quot};
 
 /// What the slicer computes.
 #[derive(Clone, Copy, Debug)]
