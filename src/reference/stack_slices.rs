@@ -1,81 +1,49 @@
 //! The slices of a nearest-neighbour focal stack, fast and bit-exact to
-//! [`super::refocus`] (`exact` and `lut`; `tests/stack.rs` and the unit test
+//! [`super::refocus`] (`exact` and `lut`; `tests/stack.rs` and the unit tests
 //! below compare them).
 //!
 //! What is shared between the slices, and why it is faster than `K` refocus calls:
 //!
 //! - Output column `k = L·m + p` (lens `L`, phase `p`) of the horizontal pass sums
 //!   view `m−1−i` at lens `L + d_i(p)`, `d_i(p) = ⌊(p + i·a')/m⌋` (SPEC §2 away
-//!   from the clamp). So each input row is split once, for all slices, into its
-//!   `m` view rows, padded with the edge lens on both sides (that is the clamp);
-//!   a slice's horizontal pass is then, per phase, a sum of `m` shifted view rows:
-//!   contiguous, vectorisable adds instead of a serial sliding sum. The `lut`
-//!   model's input table `L[x]` is applied in that split, once.
-//! - The rows stay phase-major (`p`, then `L`, then channel) through the vertical
-//!   pass (whole-row adds, layout-free) and the final division / LUT stage, done
-//!   in arithmetic (checked against the table for every reachable sum when the
-//!   slicer is made), and are interleaved back to sensor order once, as bytes.
-//! - All buffers are made once per stack, none per slice.
+//!   from the clamp). So each input row is split once, for all slices (and all
+//!   threads: [`Views`]), into its `m` view rows per channel, padded with the edge
+//!   lens on both sides (that is the clamp); a slice's horizontal pass is then,
+//!   per phase, a sum of `m` shifted view rows: contiguous, vectorisable adds.
+//!   The `lut` model's input table `L[x]` is applied in that split, once.
+//! - From phase `p − 1` to `p` only the views whose `d_i` steps change (on
+//!   average one of the `m`), so phase `p` is phase `p − 1` plus, per changed
+//!   view, one row in and one out: about 2 adds a sample instead of `m`. The
+//!   vertical pass does the same from output row `q − 1` to `q` of a lens row.
+//! - Rows stay phase-major and channel-planar (`p`, channel, `L`) through both
+//!   passes, the division and the focus measure ([`super::stack_select`]); only a
+//!   slice somebody wants to see is interleaved back to sensor order.
+//! - The horizontal pass is streamed through a ring of the few lens rows the
+//!   vertical pass of one output lens row reads, so it stays in cache; all
+//!   buffers are made once per stack, none per slice.
 
 use super::frame::Frame;
-use super::lut::{lut_stage, lut_table, rdiv};
+use super::lut::{lut_stage, lut_table};
 use super::model::Model;
-use super::shift::{floor_div, src_table};
-
-/// How a sum becomes an output byte: `⌊x·inv + bias⌋` with `x = mul·s + add`,
-/// then clamped to `max` (verified against the exact rule for every reachable `s`).
-#[derive(Clone, Copy, Debug)]
-struct Div {
-    mul: f32,
-    add: f32,
-    inv: f32,
-    max: u32,
-}
-
-impl Div {
-    /// `⌊(mul·s + add)/den⌋` for `s` in `0..=smax`, clamped to `max`, if f32 gets
-    /// every one of them right against `want`.
-    fn find(
-        mul: u32,
-        add: u32,
-        den: u32,
-        max: u32,
-        smax: u32,
-        want: impl Fn(u32) -> u32,
-    ) -> Option<Div> {
-        // Exact quotients have a fractional part that is a multiple of 1/den:
-        // adding half of that keeps floor away from every rounding error.
-        let inv = 1.0 / den as f32;
-        let d = Div {
-            mul: mul as f32,
-            add: add as f32 + 0.5,
-            inv,
-            max,
-        };
-        (0..=smax).all(|s| d.apply(s) == want(s)).then_some(d)
-    }
-
-    /// Adding 2^23 makes the f32 round to an integer in its low mantissa bits
-    /// (no float → int conversion, so this vectorises); the −½ turns that
-    /// rounding into the floor, as the quotient is never within ½/den of a tie.
-    #[inline(always)]
-    fn apply(self, s: u32) -> u32 {
-        let y = (s as f32 * self.mul + self.add) * self.inv - 0.5 + 8_388_608.0;
-        (y.to_bits() & 0x007f_ffff).min(self.max)
-    }
-}
+use super::shift::floor_div;
+use super::stack_arith::{stage16, Div, Quot};
 
 /// What the slicer computes.
 #[derive(Clone, Copy, Debug)]
 enum Kind {
     /// `rdiv(S, m²)` of the exact double sum.
-    Exact(Div),
-    /// The `lut` model: `L[stage(h)]` between the passes, `stage(v)` at the end.
-    Lut { mid: Div, frac_bits: u32 },
+    Exact(Quot),
+    /// The `lut` model: `L[stage(h)]` between the passes (in integers when
+    /// `255·2^F` fits 16 bits, else in `f32`), `stage(v)` at the end.
+    Lut {
+        mid: Div,
+        midq: Option<Quot>,
+        frac_bits: u32,
+    },
 }
 
-/// Computes the nearest-neighbour slices of one frame at any shift in a range.
-pub struct NearestSlicer {
+/// Every input row split into its view rows (shared by all slices and threads).
+pub struct Views {
     m: usize,
     c: usize,
     ns: usize,
@@ -83,34 +51,52 @@ pub struct NearestSlicer {
     /// Lenses of edge padding on each side of a view row.
     pad: usize,
     kind: Kind,
-    /// Row `y`, view `u`: `(ns + 2·pad)·c` samples (exact: the sample; lut: `L[x]`).
-    views: Vec<u16>,
-    /// The horizontal pass, phase-major, `h` rows of `w·c`.
-    hs: Vec<u16>,
-    acc: Vec<u16>,
-    bytes: Vec<u8>,
+    /// Row `y`, view `u`, channel `ch`: `ns + 2·pad` samples (exact: the
+    /// sample; lut: `L[x]`), lens `q − pad` clamped to the sensor.
+    data: Vec<u16>,
 }
 
 /// Largest `|⌊(p + i·a)/m⌋|` over phases and views: the padding a shift needs.
 fn reach(m: usize, shift: i64) -> usize {
-    let mut r = 0;
-    for p in 0..m as i64 {
-        for i in 0..m as i64 {
-            r = r.max(floor_div(p + i * shift, m as i64).unsigned_abs() as usize);
-        }
-    }
-    r
+    let (lo, hi) = span(m, shift);
+    lo.unsigned_abs().max(hi.unsigned_abs()) as usize
 }
 
-impl NearestSlicer {
-    /// A slicer for `frame` and every shift in `shifts`; `None` where the fast
+/// Smallest and largest `⌊(p + i·a)/m⌋` over phases `p` and views `i`.
+fn span(m: usize, shift: i64) -> (i64, i64) {
+    let (mut lo, mut hi) = (0, 0);
+    for p in 0..m as i64 {
+        for i in 0..m as i64 {
+            let d = floor_div(p + i * shift, m as i64);
+            lo = lo.min(d);
+            hi = hi.max(d);
+        }
+    }
+    (lo, hi)
+}
+
+impl Views {
+    /// The split of `frame` for every shift in `shifts`; `None` where the fast
     /// path does not apply (another model, sums beyond `u16`, a shift far beyond
     /// the frame), and the caller uses [`super::refocus`].
     pub fn new(frame: &Frame, m: usize, shifts: &[i64], model: Model) -> Option<Self> {
+        Self::new_threads(frame, m, shifts, model, 1)
+    }
+
+    /// [`Self::new`] with the split shared among `threads` threads.
+    pub fn new_threads(
+        frame: &Frame,
+        m: usize,
+        shifts: &[i64],
+        model: Model,
+        threads: usize,
+    ) -> Option<Self> {
         let (w, h, c) = (frame.width, frame.height, frame.channels);
         if !(2..=16).contains(&m)
             || w % m != 0
             || h % m != 0
+            || w == 0
+            || h == 0
             || c == 0
             || frame.data.len() != w * h * c
         {
@@ -118,188 +104,378 @@ impl NearestSlicer {
         }
         let (ns, nt) = (w / m, h / m);
         let pad = shifts.iter().map(|&a| reach(m, a)).max()?;
-        if pad > 4 * ns + 16 {
+        if pad > 4 * ns.max(nt) + 16 {
             return None;
         }
         let d = (m * m) as u32;
         let (kind, map): (Kind, Vec<u16>) = match model {
             Model::Exact => {
-                let smax = 255 * d;
-                let div = Div::find(2, d, 2 * d, 255, smax, |s| rdiv(s as u64, d as u64) as u32)?;
-                (Kind::Exact(div), (0..=255u16).collect())
+                let q = Quot::find(d, 255 * d, |s| s)?;
+                (Kind::Exact(q), (0..=255u16).collect())
             }
             Model::Lut { frac_bits } => {
                 let lut = lut_table(m, frac_bits);
-                let hmax = m as u64 * lut[255] as u64;
-                if hmax > u16::MAX as u64 || frac_bits > 16 {
+                // Either pass sums m table entries: they and the stage's
+                // rounding half must fit u16.
+                let half = (1u64 << frac_bits) >> 1;
+                if frac_bits > 15 || m as u64 * lut[255] as u64 + half > u16::MAX as u64 {
                     return None;
                 }
                 // L[stage(h)] = rdiv(stage(h)·2^F, m) for every reachable h.
                 let f = frac_bits;
                 let (mul, den) = (2u32 << f, 2 * m as u32);
-                let stage_max = 255;
-                let mid = Div::find(mul, m as u32, den, u32::MAX, stage_max, |v| lut[v as usize])?;
-                let _ = hmax;
+                let mid = Div::find(mul, m as u32, den, u32::MAX, 255, |v| lut[v as usize])?;
+                let midq = Quot::find(m as u32, 255, |v| v << f);
                 (
-                    Kind::Lut { mid, frac_bits: f },
+                    Kind::Lut {
+                        mid,
+                        midq,
+                        frac_bits: f,
+                    },
                     lut.iter().map(|&v| v as u16).collect(),
                 )
             }
             Model::Float => return None,
         };
-        let vw = (ns + 2 * pad) * c;
-        let mut views = vec![0u16; h * m * vw];
-        for (row, out) in frame
-            .data
-            .chunks_exact(w * c)
-            .zip(views.chunks_exact_mut(m * vw))
-        {
-            for (u, v) in out.chunks_exact_mut(vw).enumerate() {
-                for q in 0..ns + 2 * pad {
-                    let lens = q.saturating_sub(pad).min(ns - 1);
-                    let src = &row[(lens * m + u) * c..(lens * m + u + 1) * c];
-                    for (o, &x) in v[q * c..(q + 1) * c].iter_mut().zip(src) {
+        let vw = ns + 2 * pad;
+        let mut data = vec![0u16; h * m * c * vw];
+        let split = |rows: &[u8], out: &mut [u16]| {
+            for (row, out) in rows
+                .chunks_exact(w * c)
+                .zip(out.chunks_exact_mut(m * c * vw))
+            {
+                for (uc, v) in out.chunks_exact_mut(vw).enumerate() {
+                    let (u, ch) = (uc / c, uc % c);
+                    let src = row[u * c + ch..].iter().step_by(m * c);
+                    for (o, &x) in v[pad..pad + ns].iter_mut().zip(src) {
                         *o = map[x as usize];
                     }
+                    // The clamp: edge lenses replicated into the padding.
+                    let (first, last) = (v[pad], v[pad + ns - 1]);
+                    v[..pad].fill(first);
+                    v[pad + ns..].fill(last);
                 }
             }
+        };
+        // Rows are independent: `threads` contiguous runs of them.
+        let per = h.div_ceil(threads.clamp(1, h));
+        if per == h {
+            split(&frame.data, &mut data);
+        } else {
+            std::thread::scope(|sc| {
+                let it = frame
+                    .data
+                    .chunks(per * w * c)
+                    .zip(data.chunks_mut(per * m * c * vw));
+                for (rows, out) in it {
+                    let split = &split;
+                    sc.spawn(move || split(rows, out));
+                }
+            });
         }
-        Some(NearestSlicer {
+        Some(Views {
             m,
             c,
             ns,
             nt,
             pad,
             kind,
-            views,
-            hs: vec![0; w * h * c],
-            acc: vec![0; w * c],
-            bytes: vec![0; w * c],
+            data,
         })
     }
 
-    /// Slice `a'` into `out` (resized to the frame), equal to `refocus(frame, m, a', model)`.
-    /// Panics if `a'` needs more padding than the shifts the slicer was made for.
-    pub fn slice(&mut self, shift: i64, out: &mut Frame) {
-        #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU has AVX2 (checked just above); the code is the
-            // same safe Rust, only compiled for 256-bit vectors.
-            return unsafe { self.slice_avx2(shift, out) };
+    /// Samples in one planar output row: `m` phases × `c` channels × `n_s` lenses.
+    pub fn row_len(&self) -> usize {
+        self.m * self.c * self.ns
+    }
+}
+
+/// Per phase (or output row) `p ≥ 1`, the terms that change from `p − 1`:
+/// `(view, old lens offset, new lens offset)`; phase 0's full list apart.
+struct Steps {
+    first: Vec<(usize, i64)>,
+    changes: Vec<Vec<(usize, i64, i64)>>,
+}
+
+impl Steps {
+    fn new(m: usize, shift: i64) -> Self {
+        let d = |p: usize, i: usize| floor_div(p as i64 + i as i64 * shift, m as i64);
+        Steps {
+            first: (0..m).map(|i| (m - 1 - i, d(0, i))).collect(),
+            changes: (1..m)
+                .map(|p| {
+                    (0..m)
+                        .filter(|&i| d(p, i) != d(p - 1, i))
+                        .map(|i| (m - 1 - i, d(p - 1, i), d(p, i)))
+                        .collect()
+                })
+                .collect(),
         }
-        self.slice_body(shift, out)
+    }
+}
+
+/// `o = a + Σ (in − out)` over the changed terms, wrapping (the result is a true
+/// sum of samples, so it fits even when a partial sum does not).
+#[inline(always)]
+fn step_row(o: &mut [u16], prev: &[u16], ins: &[&[u16]], outs: &[&[u16]]) {
+    if ins.is_empty() {
+        o.copy_from_slice(prev);
+        return;
+    }
+    // The first change in the same pass as the copy.
+    for (((x, &p), &i), &j) in o.iter_mut().zip(prev).zip(ins[0]).zip(outs[0]) {
+        *x = p.wrapping_add(i).wrapping_sub(j);
+    }
+    for (a, b) in ins[1..].iter().zip(&outs[1..]) {
+        for ((x, &i), &j) in o.iter_mut().zip(*a).zip(*b) {
+            *x = x.wrapping_add(i).wrapping_sub(j);
+        }
+    }
+}
+
+#[inline(always)]
+fn sum_rows(o: &mut [u16], rows: &[&[u16]]) {
+    if rows.len() == 1 {
+        o.copy_from_slice(rows[0]);
+        return;
+    }
+    for ((x, &a), &b) in o.iter_mut().zip(rows[0]).zip(rows[1]) {
+        *x = a.wrapping_add(b);
+    }
+    for r in &rows[2..] {
+        for (x, &v) in o.iter_mut().zip(*r) {
+            *x = x.wrapping_add(v);
+        }
+    }
+}
+
+/// Where a slicer's output rows go: it writes row `y` into `slot(y)`, then
+/// calls `done(y)` (a trait, not a closure, so that it inlines into the
+/// AVX2-compiled caller and the row is written where it is used, not copied).
+pub trait RowSink {
+    fn slot(&mut self, y: usize) -> &mut [u8];
+    fn done(&mut self, y: usize);
+}
+
+/// One thread's buffers for slicing from shared [`Views`].
+pub struct RowSlicer<'a> {
+    v: &'a Views,
+    /// Lens rows the ring of horizontal-pass rows holds.
+    ring_lens: usize,
+    ring: Vec<u16>,
+    acc: Vec<u16>,
+}
+
+impl<'a> RowSlicer<'a> {
+    /// Buffers for slicing at any of `shifts` (each within the views' padding).
+    pub fn new(v: &'a Views, shifts: &[i64]) -> Self {
+        let span = shifts
+            .iter()
+            .map(|&a| {
+                let (lo, hi) = span(v.m, a);
+                (hi - lo + 1) as usize
+            })
+            .max()
+            .unwrap_or(1)
+            .min(v.nt);
+        let n = v.row_len();
+        RowSlicer {
+            v,
+            ring_lens: span,
+            ring: vec![0; span * v.m * n],
+            acc: vec![0; n],
+        }
     }
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn slice_avx2(&mut self, shift: i64, out: &mut Frame) {
-        self.slice_body(shift, out)
-    }
-
+    /// Slice `a'`, one output row at a time into `sink` for `y = 0..H`, the
+    /// row phase-major and channel-planar (`(p·C + ch)·n_s + L`), equal to
+    /// `refocus(frame, m, a', model)` at `(L·m + p, y, ch)`.
+    /// Panics if `a'` needs more padding or ring than it was made for.
     #[inline(always)]
-    fn slice_body(&mut self, shift: i64, out: &mut Frame) {
-        let (m, c, ns, nt) = (self.m, self.c, self.ns, self.nt);
-        let (w, h) = (m * ns, m * nt);
-        let n = w * c;
-        let lw = ns * c;
-        let vw = (ns + 2 * self.pad) * c;
+    pub fn slice_rows(&mut self, shift: i64, sink: &mut impl RowSink) {
+        let v = self.v;
+        let (m, c, ns, nt) = (v.m, v.c, v.ns, v.nt);
+        let (lo, hi) = span(m, shift);
         assert!(
-            reach(m, shift) <= self.pad,
+            reach(m, shift) <= v.pad && ((hi - lo + 1) as usize).min(nt) <= self.ring_lens,
             "shift {shift} beyond the slicer's padding"
         );
-        // Per phase: the view and start (in samples) of each of the m terms.
-        let terms: Vec<Vec<(usize, usize)>> = (0..m as i64)
-            .map(|p| {
-                (0..m as i64)
-                    .map(|i| {
-                        let dl = floor_div(p + i * shift, m as i64) + self.pad as i64;
-                        ((m - 1) - i as usize, dl as usize * c)
-                    })
-                    .collect()
-            })
-            .collect();
-        let mid = match self.kind {
-            Kind::Lut { mid, frac_bits } => Some((mid, frac_bits)),
-            Kind::Exact(_) => None,
-        };
-        for (vrow, hrow) in self
-            .views
-            .chunks_exact(m * vw)
-            .zip(self.hs.chunks_exact_mut(n))
-        {
-            for (t, o) in terms.iter().zip(hrow.chunks_exact_mut(lw)) {
-                let (u, s) = t[0];
-                o.copy_from_slice(&vrow[u * vw + s..u * vw + s + lw]);
-                for &(u, s) in &t[1..] {
-                    for (a, &b) in o.iter_mut().zip(&vrow[u * vw + s..u * vw + s + lw]) {
-                        *a += b;
+        let n = v.row_len();
+        let vw = ns + 2 * v.pad;
+        let pad = v.pad as i64;
+        let steps = Steps::new(m, shift);
+        let ring_lens = self.ring_lens;
+        let slot = |y: usize| ((y / m) % ring_lens) * m + y % m;
+        let mut done = 0usize; // lens rows in the ring so far
+        for t in 0..nt {
+            let need = (t as i64 + hi).clamp(0, nt as i64 - 1) as usize;
+            while done <= need {
+                for y in done * m..(done + 1) * m {
+                    let vrow = &v.data[y * m * c * vw..(y + 1) * m * c * vw];
+                    let s = slot(y);
+                    let hrow = &mut self.ring[s * n..(s + 1) * n];
+                    hpass(hrow, vrow, &steps, m, c, ns, vw, pad);
+                    match v.kind {
+                        Kind::Lut {
+                            midq: Some(q),
+                            frac_bits,
+                            ..
+                        } => {
+                            for a in hrow.iter_mut() {
+                                *a = q.apply(stage16(*a, frac_bits) << frac_bits);
+                            }
+                        }
+                        Kind::Lut { mid, frac_bits, .. } => {
+                            for a in hrow.iter_mut() {
+                                *a = mid.apply(lut_stage(*a as u32, frac_bits) as u32) as u16;
+                            }
+                        }
+                        Kind::Exact(_) => {}
                     }
                 }
+                done += 1;
             }
-            if let Some((d, f)) = mid {
-                for a in hrow.iter_mut() {
-                    *a = d.apply(lut_stage(*a as u32, f) as u32) as u16;
-                }
-            }
-        }
-        out.width = w;
-        out.height = h;
-        out.channels = c;
-        out.data.resize(n * h, 0);
-        let vsrc = src_table(m, shift, nt);
-        for (orow, srcs) in out.data.chunks_exact_mut(n).zip(vsrc.chunks_exact(m)) {
-            self.acc
-                .copy_from_slice(&self.hs[srcs[0] * n..(srcs[0] + 1) * n]);
-            for &s in &srcs[1..] {
-                for (a, &b) in self.acc.iter_mut().zip(&self.hs[s * n..(s + 1) * n]) {
-                    *a += b;
-                }
-            }
-            match self.kind {
-                Kind::Exact(d) => {
-                    for (o, &a) in self.bytes.iter_mut().zip(&self.acc) {
-                        *o = d.apply(a as u32) as u8;
+            // Output rows t·m + q: view row m−1−g of lens row t + d_g(q), clamped.
+            let src = |g: usize, d: i64| {
+                let lens = (t as i64 + d).clamp(0, nt as i64 - 1) as usize;
+                slot(lens * m + m - 1 - g) * n
+            };
+            for q in 0..m {
+                if q == 0 {
+                    let mut rows: [&[u16]; 16] = [&[]; 16];
+                    for (r, &(u, d)) in rows.iter_mut().zip(&steps.first) {
+                        let s = src(m - 1 - u, d);
+                        *r = &self.ring[s..s + n];
+                    }
+                    sum_rows(&mut self.acc, &rows[..m]);
+                } else {
+                    for &(u, old, new) in &steps.changes[q - 1] {
+                        let (a, b) = (src(m - 1 - u, new), src(m - 1 - u, old));
+                        if a != b {
+                            let (i, o) = (&self.ring[a..a + n], &self.ring[b..b + n]);
+                            for ((x, &p), &r) in self.acc.iter_mut().zip(i).zip(o) {
+                                *x = x.wrapping_add(p).wrapping_sub(r);
+                            }
+                        }
                     }
                 }
-                Kind::Lut { frac_bits, .. } => {
-                    for (o, &a) in self.bytes.iter_mut().zip(&self.acc) {
-                        *o = lut_stage(a as u32, frac_bits);
+                let y = t * m + q;
+                let bytes = sink.slot(y);
+                match v.kind {
+                    Kind::Exact(d) => {
+                        for (o, &a) in bytes.iter_mut().zip(&self.acc) {
+                            *o = d.apply(a) as u8;
+                        }
+                    }
+                    Kind::Lut { frac_bits, .. } => {
+                        for (o, &a) in bytes.iter_mut().zip(&self.acc) {
+                            *o = stage16(a, frac_bits) as u8;
+                        }
                     }
                 }
-            }
-            interleave(&self.bytes, m, ns, c, orow);
-        }
-    }
-}
-
-/// Phase-major `(p, L, ch)` → sensor order `((L·m + p), ch)`.
-#[inline(always)]
-fn interleave(pm: &[u8], m: usize, ns: usize, c: usize, out: &mut [u8]) {
-    match c {
-        3 => interleave_c::<3>(pm, m, ns, out),
-        1 => interleave_c::<1>(pm, m, ns, out),
-        _ => {
-            let lw = ns * c;
-            for (p, src) in pm.chunks_exact(lw).enumerate() {
-                for (l, px) in src.chunks_exact(c).enumerate() {
-                    let o = (l * m + p) * c;
-                    out[o..o + c].copy_from_slice(px);
-                }
+                sink.done(y);
             }
         }
     }
 }
 
-/// One lens at a time: its `m` pixels gathered from the `m` phase rows.
+/// The horizontal pass of one input row (`vrow`: its views, `[u][ch][q]`) into
+/// `hrow` (`[p][ch][L]`): phase 0 in full, each later phase from the one before.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn interleave_c<const C: usize>(pm: &[u8], m: usize, ns: usize, out: &mut [u8]) {
-    let lw = ns * C;
-    let rows: Vec<&[u8]> = pm.chunks_exact(lw).collect();
-    for (l, lens) in out.chunks_exact_mut(m * C).enumerate() {
-        for (px, row) in lens.chunks_exact_mut(C).zip(&rows) {
-            px.copy_from_slice(&row[l * C..l * C + C]);
+fn hpass(
+    hrow: &mut [u16],
+    vrow: &[u16],
+    steps: &Steps,
+    m: usize,
+    c: usize,
+    ns: usize,
+    vw: usize,
+    pad: i64,
+) {
+    let at = |u: usize, ch: usize, d: i64| {
+        let s = (u * c + ch) * vw + (pad + d) as usize;
+        &vrow[s..s + ns]
+    };
+    for ch in 0..c {
+        let mut rows: [&[u16]; 16] = [&[]; 16];
+        for (r, &(u, d)) in rows.iter_mut().zip(&steps.first) {
+            *r = at(u, ch, d);
+        }
+        sum_rows(&mut hrow[ch * ns..(ch + 1) * ns], &rows[..m]);
+    }
+    for p in 1..m {
+        let (before, rest) = hrow.split_at_mut(p * c * ns);
+        let prev = &before[(p - 1) * c * ns..];
+        let ch_terms = &steps.changes[p - 1];
+        let k = ch_terms.len();
+        for ch in 0..c {
+            let (mut ins, mut outs): ([&[u16]; 16], [&[u16]; 16]) = ([&[]; 16], [&[]; 16]);
+            for ((i, o), &(u, old, new)) in ins.iter_mut().zip(outs.iter_mut()).zip(ch_terms) {
+                *i = at(u, ch, new);
+                *o = at(u, ch, old);
+            }
+            step_row(
+                &mut rest[ch * ns..(ch + 1) * ns],
+                &prev[ch * ns..(ch + 1) * ns],
+                &ins[..k],
+                &outs[..k],
+            );
         }
     }
+}
+
+/// Phase-major planar `(p, ch, L)` → sensor order `((L·m + p), ch)`.
+#[inline(always)]
+pub fn interleave(pm: &[u8], m: usize, ns: usize, c: usize, out: &mut [u8]) {
+    for p in 0..m {
+        for ch in 0..c {
+            let src = &pm[(p * c + ch) * ns..(p * c + ch + 1) * ns];
+            for (l, &x) in src.iter().enumerate() {
+                out[(l * m + p) * c + ch] = x;
+            }
+        }
+    }
+}
+
+/// Slice `a'` of the views as a frame in sensor order (what `refocus` returns).
+pub fn slice_frame(s: &mut RowSlicer, shift: i64, out: &mut Frame) {
+    let (m, c, ns, nt) = (s.v.m, s.v.c, s.v.ns, s.v.nt);
+    let n = m * c * ns;
+    out.width = m * ns;
+    out.height = m * nt;
+    out.channels = c;
+    out.data.resize(n * m * nt, 0);
+    struct ToFrame<'a> {
+        row: Vec<u8>,
+        out: &'a mut [u8],
+        m: usize,
+        ns: usize,
+        c: usize,
+    }
+    impl RowSink for ToFrame<'_> {
+        fn slot(&mut self, _: usize) -> &mut [u8] {
+            &mut self.row
+        }
+        fn done(&mut self, y: usize) {
+            let n = self.row.len();
+            interleave(
+                &self.row,
+                self.m,
+                self.ns,
+                self.c,
+                &mut self.out[y * n..(y + 1) * n],
+            );
+        }
+    }
+    let mut sink = ToFrame {
+        row: vec![0; n],
+        out: &mut out.data,
+        m,
+        ns,
+        c,
+    };
+    s.slice_rows(shift, &mut sink);
 }
 
 #[cfg(test)]
@@ -307,14 +483,25 @@ mod tests {
     use super::*;
 
     #[test]
-    fn equals_refocus_for_both_models_signs_channels_and_odd_m() {
+    fn equals_refocus_for_both_models_signs_channels_odd_m_edges_and_255() {
         let mut st = 7u32;
-        for (m, c, ns, nt) in [(6, 3, 7, 5), (5, 1, 6, 4), (3, 3, 5, 6), (2, 2, 4, 3)] {
+        println!("seed 7");
+        let cases = [
+            (6, 3, 7, 5, false),
+            (5, 1, 6, 4, false),
+            (3, 3, 5, 6, false),
+            (2, 2, 4, 3, false),
+            (7, 3, 3, 2, false),
+            (4, 1, 1, 1, false),
+            (6, 3, 3, 4, true),
+            (5, 3, 2, 3, true),
+        ];
+        for (m, c, ns, nt, all_255) in cases {
             let f = Frame::from_fn(m * ns, m * nt, c, |_, _, _| {
                 st ^= st << 13;
                 st ^= st >> 17;
                 st ^= st << 5;
-                if st.is_multiple_of(7) {
+                if all_255 || st.is_multiple_of(7) {
                     255
                 } else {
                     (st >> 24) as u8
@@ -326,10 +513,11 @@ mod tests {
                 Model::Lut { frac_bits: 4 },
                 Model::Lut { frac_bits: 0 },
             ] {
-                let mut s = NearestSlicer::new(&f, m, &shifts, model).unwrap();
+                let v = Views::new(&f, m, &shifts, model).unwrap();
+                let mut s = RowSlicer::new(&v, &shifts);
                 let mut out = Frame::filled(1, 1, 1, 0);
                 for &a in &shifts {
-                    s.slice(a, &mut out);
+                    slice_frame(&mut s, a, &mut out);
                     let want = super::super::refocus(&f, m, a, model).unwrap();
                     assert_eq!(out, want, "m = {m}, c = {c}, a' = {a}, {model}");
                 }
