@@ -550,8 +550,9 @@ fn cli_writes_the_stack_all_or_nothing() {
     assert!(leftovers.is_empty(), "{leftovers:?}");
 }
 
-/// `[simulate] all_in_focus = true` scores the depth per layer; hardware
-/// engines are refused by name (no hardware stack yet).
+/// `[simulate] all_in_focus = true` scores the depth per layer; a 13-slice RGB
+/// stack over a hardware engine does not fit the XC6SLX45 and is refused at
+/// the `all_in_focus` key (tests/simulate_stack.rs runs the hardware engines).
 #[test]
 fn simulate_scores_the_depth() {
     let mut text = String::from("[camera]\nm = 6\nlenses = [30, 24]\nchannels = 3\n");
@@ -602,6 +603,7 @@ fn simulate_scores_the_depth() {
     .unwrap();
     let e = refocus_hdl::analysis::simulate::simulate_scene(&sc, &opt).unwrap_err();
     assert!(e.to_string().contains("all_in_focus"), "{e}");
+    assert!(e.to_string().contains("does not fit"), "{e}");
     // Off by default.
     let sc = scene::parse_scene(&text, "s", Path::new(".")).unwrap();
     assert!(!sc.simulate.all_in_focus);
