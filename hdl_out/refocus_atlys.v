@@ -792,7 +792,7 @@ module refocus_atlys__video(clock,reset,sw,tmds0,tmds1,tmds2,sync_error,shift_in
         .din(to_bus__din),
         .dout(to_bus__dout)
     );
-    refocus_atlys__core core(
+    refocus_atlys__core_2 core(
         .clock(core__clock),
         .reset(core__reset),
         .in_valid(core__in_valid),
@@ -927,6 +927,58 @@ module refocus_atlys__video(clock,reset,sw,tmds0,tmds1,tmds2,sync_error,shift_in
     end
 
 endmodule // refocus_atlys__video
+
+module refocus_atlys__core_2(clock,reset,in_valid,in_sof,in_data,shift_sel,out_valid,out_sof,out_data);
+
+    // Module arguments
+    input wire  clock;
+    input wire  reset;
+    input wire  in_valid;
+    input wire  in_sof;
+    input wire  [23:0] in_data;
+    input wire  [3:0] shift_sel;
+    output reg  out_valid;
+    output reg  out_sof;
+    output reg  [23:0] out_data;
+
+    // Stub signals
+    reg  core__0__clock;
+    reg  core__0__reset;
+    reg  core__0__in_valid;
+    reg  core__0__in_sof;
+    reg  [23:0] core__0__in_data;
+    reg  [3:0] core__0__shift_sel;
+    wire  core__0__out_valid;
+    wire  core__0__out_sof;
+    wire  [23:0] core__0__out_data;
+
+    // Sub module instances
+    refocus_atlys__core core__0(
+        .clock(core__0__clock),
+        .reset(core__0__reset),
+        .in_valid(core__0__in_valid),
+        .in_sof(core__0__in_sof),
+        .in_data(core__0__in_data),
+        .shift_sel(core__0__shift_sel),
+        .out_valid(core__0__out_valid),
+        .out_sof(core__0__out_sof),
+        .out_data(core__0__out_data)
+    );
+
+    // Update code
+    always @(*) begin
+        core__0__clock = clock;
+        core__0__reset = reset;
+        core__0__in_valid = in_valid;
+        core__0__in_sof = in_sof;
+        core__0__in_data = in_data;
+        core__0__shift_sel = shift_sel;
+        out_valid = core__0__out_valid;
+        out_sof = core__0__out_sof;
+        out_data = core__0__out_data;
+    end
+
+endmodule // refocus_atlys__core_2
 
 module refocus_atlys__core(clock,reset,in_valid,in_sof,in_data,shift_sel,out_valid,out_sof,out_data);
 

@@ -11,6 +11,7 @@ pub mod atlys;
 use crate::device::Device;
 use crate::error::{Error, Result};
 use crate::hdl::core::{self, CoreConfig};
+use crate::hdl::stack::{self, StackHwConfig};
 use crate::reference::clock_plan::{self, ClockPlan};
 use crate::reference::test_source::TestSourceConfig;
 use crate::reference::video_timing::{default_format, VideoFormat};
@@ -91,6 +92,20 @@ impl Input {
     }
 }
 
+/// `generate --stack` on a board: the focal-stack core's slices and focus
+/// window; the switches then choose its views (0 all-in-focus, 1 depth,
+/// `2 + j` slice `j`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoardStack {
+    pub shifts: Vec<i64>,
+    pub radius: usize,
+}
+
+/// Block RAM of a board top's own logic (test source, receiver, EDID,
+/// transmitter), RAMB16 equivalents: none (Yosys `synth_xilinx -family xc6s`
+/// of the pattern and HDMI-input tops maps exactly the core's estimate).
+pub const BOARD_OWN_RAMB16: f64 = 0.0;
+
 /// One top level for a board: what `generate --board ...` builds it from.
 #[derive(Clone, Debug)]
 pub struct BoardConfig {
@@ -104,6 +119,8 @@ pub struct BoardConfig {
     pub clock: ClockPlan,
     /// `--input`: the test pattern or HDMI in.
     pub input: Input,
+    /// `--stack`: the focal-stack core in place of the refocusing core.
+    pub stack: Option<BoardStack>,
 }
 
 impl BoardConfig {
@@ -118,6 +135,7 @@ impl BoardConfig {
             core,
             clock,
             input: Input::Pattern,
+            stack: None,
         })
     }
     /// The Atlys at 720p60 with the paper's core (m = 6, 190 × 120, RGB, lut
@@ -158,16 +176,54 @@ impl BoardConfig {
     }
 
     /// The design refusals name: `refocus_atlys (720p60)`, with
-    /// `, --input hdmi` for the HDMI-input top.
+    /// `, --input hdmi` for the HDMI-input top and `, --stack` for the stack top.
     pub fn design(&self) -> String {
         let input = match self.input {
             Input::Pattern => "",
             Input::Hdmi => ", --input hdmi",
         };
+        let stack = if self.stack.is_some() {
+            ", --stack"
+        } else {
+            ""
+        };
         format!(
-            "the {} top refocus_{} ({}{input})",
+            "the {} top refocus_{} ({}{input}{stack})",
             self.board.title, self.board.name, self.video.name
         )
+    }
+
+    /// This config with the focal-stack core for `shifts` (the core's other
+    /// options kept; its shift list becomes the stack's).
+    pub fn with_stack(mut self, shifts: &[i64], radius: usize) -> Self {
+        self.core.shifts = shifts.to_vec();
+        self.stack = Some(BoardStack {
+            shifts: shifts.to_vec(),
+            radius,
+        });
+        self
+    }
+
+    /// The stack core's configuration (`None` without `--stack`).
+    pub fn stack_config(&self) -> Option<StackHwConfig> {
+        self.stack.as_ref().map(|s| StackHwConfig {
+            m: self.core.m,
+            lenses: self.core.lenses,
+            channels: self.core.channels,
+            shifts: s.shifts.clone(),
+            model: self.core.model,
+            interp: self.core.interp,
+            radius: s.radius,
+        })
+    }
+
+    /// How many settings the switches choose among: the shifts, or the stack's
+    /// views (all-in-focus, depth, each slice).
+    pub fn selections(&self) -> usize {
+        match &self.stack {
+            Some(s) => s.shifts.len() + 2,
+            None => self.core.shifts.len(),
+        }
     }
 
     /// This config with HDMI input (the board's pins and asynchronous inputs
@@ -215,6 +271,9 @@ impl BoardConfig {
                 self.core.m, self.core.lenses.0, self.core.lenses.1, mode.h_active, mode.v_active
             )));
         }
+        if let Some(sc) = self.stack_config() {
+            return self.validate_stack(&sc);
+        }
         if self.core.shifts.is_empty() || self.core.shifts.len() > 16 {
             return Err(Error::usage(format!(
                 "{d}: the 4 slide switches select among 1 to 16 shifts; --board-shifts gives {}",
@@ -252,6 +311,54 @@ impl BoardConfig {
                     ),
                     None => "No shift of this sign fits: change --board-shifts or --lenses.".into(),
                 }
+            )));
+        }
+        Ok(())
+    }
+
+    /// [`Self::validate`]'s checks of a stack top: the stack's plan (block RAM,
+    /// LUT estimate, options it refuses) plus the board's own block RAM, and
+    /// the idle time its control needs against the raster.
+    fn validate_stack(&self, sc: &StackHwConfig) -> Result<()> {
+        let d = self.design();
+        let mode = &self.video.mode;
+        let (w, h) = (self.core.width(), self.core.height());
+        let p = stack::plan(sc).map_err(|e| match e {
+            Error::DoesNotFit(m) => Error::DoesNotFit(format!("{d}: {m}")),
+            Error::Usage(m) => Error::Usage(format!("{d}: {m}")),
+            other => other,
+        })?;
+        let cap = self.board.device.capacity.ramb16 as f64;
+        let total = p.bram.total + BOARD_OWN_RAMB16;
+        if total > cap {
+            return Err(Error::DoesNotFit(format!(
+                "{d}: its {} slices need about {:.1} RAMB16 and the board's own logic {BOARD_OWN_RAMB16:.1}: \
+                 {total:.1} of the {}'s {cap}; change --stack (fewer or smaller shifts), --channels, \
+                 --focus-radius or --lenses",
+                sc.shifts.len(),
+                p.bram.total,
+                self.board.device.name
+            )));
+        }
+        let t = &p.timing;
+        let line_idle = mode.h_total() as usize - w;
+        let blank = mode.v_total() as usize - h;
+        if t.min_line_idle > line_idle {
+            return Err(Error::DoesNotFit(format!(
+                "{d}: its stack needs {} idle cycles after each line; the {} raster leaves {line_idle}; \
+                 change --lenses or --m",
+                t.min_line_idle,
+                self.video.raster()
+            )));
+        }
+        if t.min_frame_idle_lines > blank {
+            return Err(Error::DoesNotFit(format!(
+                "{d}: its stack for --stack {} needs {} idle lines per frame; the {} raster gives \
+                 {blank} ({} - {h} input lines); change --stack (smaller shifts), --focus-radius or --lenses",
+                join(&sc.shifts),
+                t.min_frame_idle_lines,
+                self.video.raster(),
+                mode.v_total()
             )));
         }
         Ok(())

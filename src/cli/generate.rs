@@ -8,7 +8,7 @@ use crate::gen::core::{core_verilog, regenerate_command, CORE_TOP};
 use crate::gen::header::{regenerate_line, GenerateOptions};
 use crate::gen::testbench::{core_testbench, write_tb_data};
 use crate::hdl::core::{plan, CoreConfig};
-use crate::hdl::stack::STACK_TOP;
+use crate::hdl::stack::{StackHwConfig, STACK_TOP};
 use crate::hdl::tmds::{tmds_header, TmdsEncoder};
 use crate::outln;
 use crate::reference::video_timing::video_format;
@@ -64,9 +64,10 @@ pub struct Args {
     /// Board top level to generate as well.
     #[arg(long, value_enum, default_value = "atlys")]
     pub board: Board,
-    /// Shifts the board's slide switches choose among (index = switch value).
-    #[arg(long, default_value = "0,2,4,6", allow_hyphen_values = true)]
-    pub board_shifts: String,
+    /// Shifts the board's slide switches choose among (index = switch value;
+    /// default 0,2,4,6; not with --stack, whose views the switches choose).
+    #[arg(long, allow_hyphen_values = true)]
+    pub board_shifts: Option<String>,
     /// Video mode of the board top: 720p60 or 1080p30 (both 74.25 MHz), or tiny
     /// (a 24 x 12 raster for simulation).
     #[arg(long, default_value = "720p60")]
@@ -86,7 +87,9 @@ pub struct Args {
     pub tb_data: Option<PathBuf>,
     /// Also write the focal-stack core `hdl_out/refocus_stack.v` for these
     /// slices: `A0..=A1[:STEP]` or a list `A,B,C` (from --m, --lenses,
-    /// --channels, --model, --frac-bits, --interp, --focus-radius).
+    /// --channels, --model, --frac-bits, --interp, --focus-radius); with
+    /// --board atlys the board top carries the stack, its switches choosing
+    /// the view (0 all-in-focus, 1 depth, 2 + j slice j).
     #[arg(long, allow_hyphen_values = true)]
     pub stack: Option<String>,
     /// Focus window radius of the stack core (`(2r+1)²`; default 3; needs --stack).
@@ -95,6 +98,9 @@ pub struct Args {
 }
 
 use super::args::parse_lenses;
+
+/// `--board-shifts` when not given.
+pub const DEFAULT_BOARD_SHIFTS: &str = "0,2,4,6";
 
 /// `--input`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -124,11 +130,41 @@ impl Args {
         Ok(cfg)
     }
 
-    /// The board top's configuration: the core's options with `--board-shifts`,
-    /// at `--video`.
+    /// `--board-shifts` as given, or its default.
+    pub fn board_shifts(&self) -> &str {
+        self.board_shifts.as_deref().unwrap_or(DEFAULT_BOARD_SHIFTS)
+    }
+
+    /// `--stack` and `--focus-radius` as the stack core's configuration (the
+    /// core's other options), `None` without `--stack`.
+    pub fn stack_config(&self) -> Result<Option<StackHwConfig>> {
+        let Some(spec) = &self.stack else {
+            return Ok(None);
+        };
+        let core = self.core_config()?;
+        Ok(Some(StackHwConfig {
+            m: core.m,
+            lenses: core.lenses,
+            channels: core.channels,
+            shifts: crate::gen::stack::parse_stack(spec)?,
+            model: core.model,
+            interp: core.interp,
+            radius: self
+                .focus_radius
+                .unwrap_or(crate::reference::focus::DEFAULT_RADIUS),
+        }))
+    }
+
+    /// The board top's configuration: the core's options with `--board-shifts`
+    /// (or, with `--stack`, the stack core), at `--video`.
     pub fn board_config(&self) -> Result<BoardConfig> {
+        let stack = self.stack_config()?;
+        let shifts = match &stack {
+            Some(s) => s.shifts.clone(),
+            None => parse_shift_list(self.board_shifts())?,
+        };
         let core = CoreConfig {
-            shifts: parse_shift_list(&self.board_shifts)?,
+            shifts,
             ..self.core_config()?
         };
         let b = match self.board {
@@ -136,8 +172,18 @@ impl Args {
             Board::None => return Err(Error::usage("--board none has no top level")),
         };
         let mut cfg = BoardConfig::new(b, video_format(&self.video)?, core)?;
+        if let Some(s) = &stack {
+            cfg = cfg.with_stack(&s.shifts, s.radius);
+        }
         if self.input == InputKind::Hdmi {
             cfg = cfg.with_hdmi_input();
+        }
+        if stack.is_some() && self.board_shifts.is_some() {
+            return Err(Error::usage(format!(
+                "{}: its switches choose the stack's views (0 all-in-focus, 1 depth, 2 + j slice j); \
+                 --board-shifts does not apply with --stack: drop it",
+                cfg.design()
+            )));
         }
         cfg.validate()?;
         Ok(cfg)
@@ -154,9 +200,10 @@ impl Args {
             model: cfg.model,
             interp: cfg.interp,
             board: (self.board == Board::Atlys).then(|| "atlys".to_string()),
-            board_shifts: parse_shift_list(&self.board_shifts)?,
+            board_shifts: parse_shift_list(self.board_shifts())?,
             video: self.video.clone(),
             input: format!("{:?}", self.input).to_lowercase(),
+            stack: self.stack_config()?.map(|s| (s.shifts, s.radius)),
         })
     }
 }
@@ -194,7 +241,13 @@ pub fn generate_files(args: &Args) -> Result<Vec<Generated>> {
             text: core_testbench(&cfg, &t, &regen)?,
         },
     ];
-    if let Some(st) = crate::gen::stack::stack_file(args)? {
+    if let Some(mut st) = crate::gen::stack::stack_file(args)? {
+        // as the core's: its header's command carries every option
+        if let Some(sc) = args.stack_config()? {
+            st.text = st
+                .text
+                .replacen(&crate::gen::stack::regenerate_command(&sc), &regen, 1);
+        }
         files.push(st);
     }
     let mut enc = TmdsEncoder::default();
@@ -240,7 +293,7 @@ pub fn run(args: Args) -> Result<()> {
     let cfg = args.core_config()?;
     // Checked even when no board uses them: a bad value is never ignored.
     super::args::shifts(
-        &args.board_shifts,
+        args.board_shifts(),
         "--board-shifts",
         super::args::MAX_CORE_SHIFTS,
     )?;
@@ -301,6 +354,8 @@ pub fn run(args: Args) -> Result<()> {
                         "the stack core refocus_stack (change --stack, --channels or --focus-radius)"
                     } else if top == CORE_TOP {
                         "the core refocus_core (change --shifts, --lenses or --model)"
+                    } else if args.stack.is_some() {
+                        "the board top refocus_atlys with the stack (change --stack, --channels or --focus-radius)"
                     } else {
                         "the board top refocus_atlys (change --board-shifts, --lenses or --model)"
                     };

@@ -24,6 +24,9 @@ pub struct GenerateOptions {
     pub video: String,
     /// The board top's source: `pattern` or `hdmi` (`--input`).
     pub input: String,
+    /// `--stack` (the slices' shifts) and its `--focus-radius`; a board top
+    /// then carries the stack and takes no `--board-shifts`.
+    pub stack: Option<(Vec<i64>, usize)>,
 }
 
 impl GenerateOptions {
@@ -50,7 +53,17 @@ impl GenerateOptions {
         if self.interp != Interp::Nearest {
             s.push_str(&format!(" --interp {}", self.interp));
         }
+        if let Some((shifts, radius)) = &self.stack {
+            s.push_str(&format!(
+                " --stack={} --focus-radius {radius}",
+                list(shifts)
+            ));
+        }
         match &self.board {
+            Some(b) if self.stack.is_some() => s.push_str(&format!(
+                " --board {b} --video {} --input {}",
+                self.video, self.input
+            )),
             Some(b) => s.push_str(&format!(
                 " --board {b} --board-shifts={} --video {} --input {}",
                 list(&self.board_shifts),
@@ -80,11 +93,21 @@ mod tests {
             board_shifts: vec![-2, 2],
             video: "1080p30".into(),
             input: "hdmi".into(),
+            stack: None,
         };
         assert_eq!(
             o.command(),
             "refocus-hdl generate --m 4 --lenses 20,12 --channels 1 --shifts=0,2 --model exact \
              --board atlys --board-shifts=-2,2 --video 1080p30 --input hdmi"
+        );
+        let s = GenerateOptions {
+            stack: Some((vec![-2, 0, 2], 1)),
+            ..o
+        };
+        assert_eq!(
+            s.command(),
+            "refocus-hdl generate --m 4 --lenses 20,12 --channels 1 --shifts=0,2 --model exact \
+             --stack=-2,0,2 --focus-radius 1 --board atlys --video 1080p30 --input hdmi"
         );
     }
 }

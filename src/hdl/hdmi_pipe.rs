@@ -25,10 +25,10 @@
 //! the display frame of the first live input frame.
 
 use crate::boards::BoardConfig;
-use crate::hdl::core::RefocusCore;
 use crate::hdl::dvi_rx::core::DviRxCore;
 use crate::hdl::dvi_tx::{DviTx, SINK_PIXEL_DELAY, SINK_TMDS_DELAY};
 use crate::hdl::input_raster::InputRaster;
+use crate::hdl::pipe_core::PipeCore;
 use crate::hdl::stream::{BusToRgb, Latency, RgbToBus};
 use crate::hdl::video_timing::TIMING_BITS;
 use rust_hdl::prelude::*;
@@ -58,7 +58,7 @@ pub struct HdmiPipe<const DW: usize> {
     pub rx: DviRxCore,
     pub raster: InputRaster,
     to_bus: RgbToBus<DW>,
-    pub core: RefocusCore<DW>,
+    pub core: PipeCore<DW>,
     to_rgb: BusToRgb<DW>,
     pub sink: DviTx,
     sw1: DFF<Bits<4>>,
@@ -92,7 +92,8 @@ impl<const DW: usize> HdmiPipe<DW> {
         assert_eq!(DW, 8 * cfg.core.channels, "bus width must be 8 x channels");
         cfg.validate()?;
         let mode = cfg.video.mode;
-        let core = RefocusCore::<DW>::new(&cfg.core)?;
+        let core = PipeCore::<DW>::new(cfg)?;
+        let last_sel = core.selections() - 1;
         let line = mode.h_total() as usize;
         let lead = (HDMI_SOURCE_LATENCY + Latency::latency_cycles(&core, line))
             .checked_sub(SINK_PIXEL_DELAY)
@@ -151,7 +152,7 @@ impl<const DW: usize> HdmiPipe<DW> {
             y_last: c(mode.v_total() as usize - 1),
             x_sync: c(sx as usize),
             y_sync: c(sy as usize),
-            last_sel: Constant::new(((cfg.core.shifts.len() - 1) as u64).into()),
+            last_sel: Constant::new((last_sel as u64).into()),
             black: Constant::new(0.into()),
             _lead: lead,
         })

@@ -18,6 +18,7 @@ pub mod hlin;
 pub mod i2c_slave;
 pub mod input_raster;
 pub mod lut_rom;
+pub mod pipe_core;
 pub mod plan;
 pub mod resize;
 pub mod row_ram;

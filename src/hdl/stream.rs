@@ -70,6 +70,14 @@ impl<const DW: usize> Latency for crate::hdl::core::RefocusCore<DW> {
     }
 }
 
+impl<const DW: usize> Latency for crate::hdl::stack::top::StackCore<DW> {
+    /// As the refocusing core's: `StackTiming::latency_cycles` counts edge to
+    /// edge, one more cycle on input presence.
+    fn latency_cycles(&self, line_period: usize) -> usize {
+        self.plan().timing.latency_cycles(line_period) + 1
+    }
+}
+
 /// 24-bit RGB to a `DW`-bit bus: RGB unchanged (`DW` = 24), mono the green byte
 /// (`DW` = 8). Combinational.
 #[derive(LogicBlock, Default)]

@@ -18,8 +18,8 @@
 //! cycle; a mismatch sets the sticky `sync_error` (LED 1 on the Atlys).
 
 use crate::boards::BoardConfig;
-use crate::hdl::core::RefocusCore;
 use crate::hdl::dvi_tx::{DviTx, SINK_PIXEL_DELAY, SINK_TMDS_DELAY};
+use crate::hdl::pipe_core::PipeCore;
 use crate::hdl::stream::{BusToRgb, Latency, RgbToBus};
 use crate::hdl::test_source::TestSource;
 use crate::hdl::video_timing::{VideoTiming, TIMING_BITS};
@@ -42,7 +42,7 @@ pub struct VideoPipe<const DW: usize> {
     src_timing: VideoTiming,
     pub source: TestSource,
     to_bus: RgbToBus<DW>,
-    pub core: RefocusCore<DW>,
+    pub core: PipeCore<DW>,
     to_rgb: BusToRgb<DW>,
     pub sink: DviTx,
     sw1: DFF<Bits<4>>,
@@ -71,7 +71,8 @@ impl<const DW: usize> VideoPipe<DW> {
         cfg.validate()?;
         let mode = cfg.video.mode;
         let source = TestSource::new(&cfg.source)?;
-        let core = RefocusCore::<DW>::new(&cfg.core)?;
+        let core = PipeCore::<DW>::new(cfg)?;
+        let last_sel = core.selections() - 1;
         let line = mode.h_total() as usize;
         let lead = (source.latency_cycles(line) + Latency::latency_cycles(&core, line))
             .checked_sub(SINK_PIXEL_DELAY)
@@ -116,7 +117,7 @@ impl<const DW: usize> VideoPipe<DW> {
             zero_t: c(0),
             x_last: c(mode.h_total() as usize - 1),
             y_last: c(mode.v_total() as usize - 1),
-            last_sel: Constant::new(((cfg.core.shifts.len() - 1) as u64).into()),
+            last_sel: Constant::new((last_sel as u64).into()),
             black: Constant::new(0.into()),
             _lead: lead,
         })

@@ -186,13 +186,8 @@ pub fn describe(cfg: &BoardConfig) -> Vec<String> {
             cfg.video.name
         ),
     };
-    vec![
-        format!(
-            "{TOP}: {} ({}) top level: {source},",
-            cfg.board.title,
-            cfg.board.device.part_name().to_uppercase()
-        ),
-        format!(
+    let core = match &cfg.stack {
+        None => format!(
             "refocusing core (m = {}, {} x {} lenses, {} channel(s), {}; shifts [{}] by slide switches sw[3:0]),",
             c.m,
             c.lenses.0,
@@ -201,6 +196,26 @@ pub fn describe(cfg: &BoardConfig) -> Vec<String> {
             c.model,
             join(&c.shifts).replace(',', ", ")
         ),
+        Some(s) => format!(
+            "focal-stack core (m = {}, {} x {} lenses, {} channel(s), {}; slices a' = [{}], focus radius {}; \
+             views by slide switches sw[3:0], shown on LD2-5: 0 = all-in-focus, 1 = depth as grey \
+             floor(255 j / (K - 1)) for slice j of K, 2 + j = slice j; larger settings show the last),",
+            c.m,
+            c.lenses.0,
+            c.lenses.1,
+            c.channels,
+            c.model,
+            join(&s.shifts).replace(',', ", "),
+            s.radius
+        ),
+    };
+    vec![
+        format!(
+            "{TOP}: {} ({}) top level: {source},",
+            cfg.board.title,
+            cfg.board.device.part_name().to_uppercase()
+        ),
+        core,
         format!(
             "{} x {} input at ({x0}, {y0}) in {} ({}), HDMI out on J2.",
             c.width(),
@@ -316,6 +331,7 @@ pub fn regenerate_command(cfg: &BoardConfig) -> String {
         board_shifts: c.shifts.clone(),
         video: cfg.video.name.to_string(),
         input: cfg.input.name().to_string(),
+        stack: cfg.stack.as_ref().map(|s| (s.shifts.clone(), s.radius)),
     }
     .command()
 }
