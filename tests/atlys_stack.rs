@@ -693,7 +693,6 @@ fn word_ok(cfg: &BoardConfig, out: &Frame, words: &[[u16; 3]], s: usize, n: usiz
 /// (tiny raster): after lock every output word is the reference's, at one
 /// display alignment for all frames.
 #[test]
-#[ignore] // sync_error at lock with the stack's longer lead: being fixed
 fn rusthdl_tiny_hdmi_input_stack_top() {
     let cfg = tiny_stack(&SHIFTS, 1);
     let sc = cfg.stack_config().unwrap();

@@ -69,10 +69,13 @@ pub struct HdmiPipe<const DW: usize> {
     in_rgb: DFF<Bits<24>>,
     live_r: DFF<Bit>,
     live_disp: DFF<Bit>,
+    /// The sink raster has been aligned to the live input (at the sync position).
+    aligned: DFF<Bit>,
     win_d: DFF<Bit>,
     sof_d: DFF<Bit>,
     err: DFF<Bit>,
     in_ok: Signal<Local, Bit>,
+    sync_pos: Signal<Local, Bit>,
     win_in: Signal<Local, Bit>,
     x_lo: Constant<Bits<TIMING_BITS>>,
     x_hi: Constant<Bits<TIMING_BITS>>,
@@ -139,10 +142,12 @@ impl<const DW: usize> HdmiPipe<DW> {
             in_rgb: Default::default(),
             live_r: Default::default(),
             live_disp: Default::default(),
+            aligned: Default::default(),
             win_d: Default::default(),
             sof_d: Default::default(),
             err: Default::default(),
             in_ok: Default::default(),
+            sync_pos: Default::default(),
             win_in: Default::default(),
             x_lo: c(x0),
             x_hi: c(x0 + cfg.core.width()),
@@ -172,8 +177,8 @@ impl<const DW: usize> Logic for HdmiPipe<DW> {
     #[hdl_gen]
     fn update(&mut self) {
         dff_setup!(
-            self, clock, sw1, sw2, sel, in_valid, in_sof, in_rgb, live_r, live_disp, win_d, sof_d,
-            err
+            self, clock, sw1, sw2, sel, in_valid, in_sof, in_rgb, live_r, live_disp, aligned,
+            win_d, sof_d, err
         );
         clock!(self, clock, rx, raster, core, sink);
         // switches: two-flop synchroniser, clamp to the generated list
@@ -232,12 +237,19 @@ impl<const DW: usize> Logic for HdmiPipe<DW> {
         self.core.in_data.next = self.to_bus.dout.val();
         self.core.shift_sel.next = self.sel.q.val();
         // the sink raster follows the received one, `lead` cycles behind
+        self.sync_pos.next = self.live_r.q.val()
+            & (self.raster.x.val() == self.x_sync.val())
+            & (self.raster.y.val() == self.y_sync.val());
         self.sink.reset.next = self.reset.val()
-            | (self.live_r.q.val()
-                & (self.raster.x.val() == self.x_sync.val())
-                & (self.raster.y.val() == self.y_sync.val())
+            | (self.sync_pos.val()
                 & !((self.sink.raster.x.val() == self.x_last.val())
                     & (self.sink.raster.y.val() == self.y_last.val())));
+        if self.sync_pos.val() {
+            self.aligned.d.next = true;
+        }
+        if !self.live_r.q.val() | self.reset.val() {
+            self.aligned.d.next = false;
+        }
         // display window, registered with the sink's pixel delay
         self.win_d.d.next = (self.sink.raster.x.val() >= self.x_lo.val())
             & (self.sink.raster.x.val() < self.x_hi.val())
@@ -245,14 +257,22 @@ impl<const DW: usize> Logic for HdmiPipe<DW> {
             & (self.sink.raster.y.val() < self.y_hi.val());
         self.sof_d.d.next = (self.sink.raster.x.val() == self.x_lo.val())
             & (self.sink.raster.y.val() == self.y_lo.val());
+        // at a re-alignment the registered window belongs to the old raster
+        if self.sink.reset.val() {
+            self.win_d.d.next = false;
+            self.sof_d.d.next = false;
+        }
         // the display frame shows the input only if it was live at its start
-        // (or at the re-alignment, which starts the display frame of the first
-        // live input frame)
+        // and the sink raster already aligned to it (or at the re-alignment,
+        // which starts the display frame of the first live input frame): a
+        // display frame starting between live and the re-alignment stays black
         if ((self.sink.raster.x.val() == self.x_last.val())
             & (self.sink.raster.y.val() == self.y_last.val()))
             | self.sink.reset.val()
         {
-            self.live_disp.d.next = self.live_r.q.val() & !self.reset.val();
+            self.live_disp.d.next = self.live_r.q.val()
+                & !self.reset.val()
+                & (self.aligned.q.val() | self.sync_pos.val());
         }
         if !self.live_r.q.val() | self.reset.val() {
             self.live_disp.d.next = false;
