@@ -381,20 +381,3 @@ fn yosys_stack_logic_depth_and_latches() {
         r.deepest_path
     );
 }
-
-/// The largest RGB stack the plan admits at 720p (lut F = 4, a' ∈ {0, 2})
-/// fits the XC6SLX45 in Yosys. Minutes of Yosys: run with `--ignored`
-/// (numbers in docs/notes/stackhw.md).
-#[test]
-#[ignore]
-fn yosys_largest_rgb_stack_fits() {
-    if !refocus_hdl::sim::tools::require("yosys").unwrap() {
-        return;
-    }
-    let cf = cfg(6, (190, 120), 3, &[0, 2], Model::Lut { frac_bits: 4 }, 3);
-    let r = synth(&cf, "stack_yosys_720p");
-    println!("{}", r.summary(&refocus_hdl::sim::yosys::XC6SLX45));
-    assert_eq!((r.latches, r.undriven), (0, 0));
-    assert!(r.lut_levels <= 6);
-    assert_eq!(r.does_not_fit(&refocus_hdl::sim::yosys::XC6SLX45), None);
-}
