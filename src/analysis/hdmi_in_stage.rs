@@ -29,7 +29,7 @@ use crate::reference::video_timing::VideoMode;
 use crate::reference::Frame;
 use crate::scene::Stage;
 use crate::sim::engine::Engine;
-use crate::sim::tools::{self, run, scratch, verilator_command, CxxEffort};
+use crate::sim::tools::{run, scratch, verilator_command, CxxEffort};
 use rust_hdl::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -431,21 +431,11 @@ pub fn run_stage(
         received: vec![],
     };
     for &e in engines {
-        let mut r = EngineRun {
-            stage: Stage::HdmiIn,
-            engine: e.name(),
-            skipped: None,
-            time: Duration::ZERO,
-            cycles: if e == Engine::Reference { 0 } else { cycles },
-            exact: vec![false; n],
-            mismatch: None,
-        };
-        if let Some(tool) = e.tool() {
-            if !tools::require(tool)? {
-                r.skipped = Some(format!("{tool} not installed"));
-                so.runs.push(r);
-                continue;
-            }
+        let mut r = EngineRun::start(Stage::HdmiIn, e, cycles)?;
+        r.exact = vec![false; n];
+        if r.skipped.is_some() {
+            so.runs.push(r);
+            continue;
         }
         if progress {
             eprintln!("simulate: hdmi_in stage in {} ({cycles} cycles)", e.name());

@@ -14,10 +14,9 @@ use crate::reference::video_timing::VideoMode;
 use crate::reference::Frame;
 use crate::scene::Stage;
 use crate::sim::engine::Engine;
-use crate::sim::tools;
 use crate::sim::verilog_sim::Simulator;
 use std::path::Path;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 /// What the stage is fed.
 pub struct HdmiInput<'a> {
@@ -45,21 +44,10 @@ pub fn run_stage(
     let want = hdmi_stage::expected_symbols(expected, &mode, cycles);
     let mut out = StageRuns::default();
     for &e in engines {
-        let mut run = EngineRun {
-            stage: Stage::Hdmi,
-            engine: e.name(),
-            skipped: None,
-            time: Duration::ZERO,
-            cycles: if e == Engine::Reference { 0 } else { cycles },
-            exact: vec![],
-            mismatch: None,
-        };
-        if let Some(tool) = e.tool() {
-            if !tools::require(tool)? {
-                run.skipped = Some(format!("{tool} not installed"));
-                out.runs.push(run);
-                continue;
-            }
+        let mut run = EngineRun::start(Stage::Hdmi, e, cycles)?;
+        if run.skipped.is_some() {
+            out.runs.push(run);
+            continue;
         }
         // What this engine's frame buffer holds: its own core's output.
         let frames: Vec<Frame> = match input.produced {

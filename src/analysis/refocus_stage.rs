@@ -15,9 +15,8 @@ use crate::reference::Frame;
 use crate::scene::Stage;
 use crate::sim::engine::{run_hw, Engine, Job};
 use crate::sim::stimulus::{assemble, OutPixel, StreamTiming};
-use crate::sim::tools;
 use std::path::Path;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 /// The stage's runs, and per engine the frames its core produced (the input
 /// of its HDMI stage).
@@ -56,21 +55,10 @@ pub fn run_stage(
     let job = Job::new(cfg, &frames, &sels, &st)?;
     let cycles = job.stim.len() + job.drain;
     for &e in hw {
-        let mut run = EngineRun {
-            stage: Stage::Refocus,
-            engine: e.name(),
-            skipped: None,
-            time: Duration::ZERO,
-            cycles,
-            exact: vec![],
-            mismatch: None,
-        };
-        if let Some(tool) = e.tool() {
-            if !tools::require(tool)? {
-                run.skipped = Some(format!("{tool} not installed"));
-                st_runs.runs.push(run);
-                continue;
-            }
+        let mut run = EngineRun::start(Stage::Refocus, e, cycles)?;
+        if run.skipped.is_some() {
+            st_runs.runs.push(run);
+            continue;
         }
         say(
             progress,

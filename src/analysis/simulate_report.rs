@@ -7,6 +7,8 @@ use super::hdmi_stage::HDMI_TOP;
 use super::metrics::{fmt_psnr, ErrorStats};
 use crate::reference::Model;
 use crate::scene::Stage;
+use crate::sim::engine::Engine;
+use crate::sim::tools;
 use std::fmt::Write as _;
 use std::time::Duration;
 
@@ -63,6 +65,33 @@ pub struct EngineRun {
     /// Per output frame (shift; the stack: view): identical to the reference?
     pub exact: Vec<bool>,
     pub mismatch: Option<Mismatch>,
+}
+
+impl EngineRun {
+    /// A run of `stage` in `engine` over `cycles` clock cycles (0 for the
+    /// reference), marked skipped when the engine's simulator is not installed
+    /// (an error instead under `REFOCUS_REQUIRE_TOOLS=1`).
+    pub fn start(stage: Stage, engine: Engine, cycles: usize) -> crate::error::Result<Self> {
+        let mut run = EngineRun {
+            stage,
+            engine: engine.name(),
+            skipped: None,
+            time: Duration::ZERO,
+            cycles: if engine == Engine::Reference {
+                0
+            } else {
+                cycles
+            },
+            exact: vec![],
+            mismatch: None,
+        };
+        if let Some(tool) = engine.tool() {
+            if !tools::require(tool)? {
+                run.skipped = Some(format!("{tool} not installed"));
+            }
+        }
+        Ok(run)
+    }
 }
 
 /// Runs, built modules and times of one stage over the engines.

@@ -22,10 +22,10 @@ use crate::scene::{Scene, Stage};
 use crate::sim::engine::Engine;
 use crate::sim::stack::run_exported_stack;
 use crate::sim::stimulus::{assemble, build, InCycle, StreamTiming};
-use crate::sim::tools::{self, CxxEffort};
+use crate::sim::tools::CxxEffort;
 use crate::sim::verilog_sim::Simulator;
 use std::path::Path;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 /// The stack core a scene's `all_in_focus = true` builds.
 pub fn stack_config(sc: &Scene) -> StackHwConfig {
@@ -133,21 +133,10 @@ pub fn run_stage(
     out.modules = module_names(&v);
     let cycles = job.stim.len() + job.drain;
     for &e in hw {
-        let mut run = EngineRun {
-            stage: Stage::Stack,
-            engine: e.name(),
-            skipped: None,
-            time: Duration::ZERO,
-            cycles,
-            exact: vec![],
-            mismatch: None,
-        };
-        if let Some(tool) = e.tool() {
-            if !tools::require(tool)? {
-                run.skipped = Some(format!("{tool} not installed"));
-                out.runs.push(run);
-                continue;
-            }
+        let mut run = EngineRun::start(Stage::Stack, e, cycles)?;
+        if run.skipped.is_some() {
+            out.runs.push(run);
+            continue;
         }
         say(
             progress,
