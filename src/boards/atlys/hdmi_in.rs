@@ -7,7 +7,7 @@
 //! live — locked and in the generated mode).
 
 use super::hdmi_clocking::HdmiClocking;
-use super::PinTarget;
+use super::{bind_pins, periodic};
 use crate::boards::BoardConfig;
 use crate::hdl::dvi_phy::DviPhy;
 use crate::hdl::dvi_rx_phy::phy::DviRxPhy;
@@ -93,59 +93,45 @@ impl<const DW: usize> RefocusAtlysHdmi<DW> {
     }
 
     fn add_pins(&mut self, cfg: &BoardConfig) -> crate::Result<()> {
-        for p in cfg.board.pins {
-            let sig: &mut dyn PinTarget = match p.port {
-                "clk100" => &mut self.clk100,
-                "reset_n" => &mut self.reset_n,
-                "sw" => &mut self.sw,
-                "led_locked" => &mut self.led_locked,
-                "led_sync_error" => &mut self.led_sync_error,
-                "led_shift" => &mut self.led_shift,
-                "led_input" => &mut self.led_input,
-                "hdmi_clk_p" => &mut self.hdmi_clk_p,
-                "hdmi_clk_n" => &mut self.hdmi_clk_n,
-                "hdmi_d0_p" => &mut self.hdmi_d0_p,
-                "hdmi_d0_n" => &mut self.hdmi_d0_n,
-                "hdmi_d1_p" => &mut self.hdmi_d1_p,
-                "hdmi_d1_n" => &mut self.hdmi_d1_n,
-                "hdmi_d2_p" => &mut self.hdmi_d2_p,
-                "hdmi_d2_n" => &mut self.hdmi_d2_n,
-                "hdmi_in_clk_p" => &mut self.hdmi_in_clk_p,
-                "hdmi_in_clk_n" => &mut self.hdmi_in_clk_n,
-                "hdmi_in_d0_p" => &mut self.hdmi_in_d0_p,
-                "hdmi_in_d0_n" => &mut self.hdmi_in_d0_n,
-                "hdmi_in_d1_p" => &mut self.hdmi_in_d1_p,
-                "hdmi_in_d1_n" => &mut self.hdmi_in_d1_n,
-                "hdmi_in_d2_p" => &mut self.hdmi_in_d2_p,
-                "hdmi_in_d2_n" => &mut self.hdmi_in_d2_n,
-                "hdmi_in_scl" => &mut self.hdmi_in_scl,
-                "hdmi_in_sda" => &mut self.hdmi_in_sda,
-                other => {
-                    return Err(crate::Error::Tool(format!(
-                        "the {} pin table names a port the HDMI-input top does not have: {other}",
-                        cfg.board.title
-                    )))
-                }
-            };
-            sig.pin(p.bit, p.loc, p.iostandard);
-        }
-        self.clk100.add_constraint(PinConstraint {
-            index: 0,
-            constraint: Constraint::Timing(Timing::Periodic(PeriodicTiming {
-                net: cfg.board.clock_port.into(),
-                period_nanoseconds: 1000.0 / cfg.clock.input_mhz,
-                duty_cycle: 50.0,
-            })),
-        });
+        bind_pins!(
+            self,
+            cfg,
+            "the HDMI-input top",
+            [
+                clk100,
+                reset_n,
+                sw,
+                led_locked,
+                led_sync_error,
+                led_shift,
+                led_input,
+                hdmi_clk_p,
+                hdmi_clk_n,
+                hdmi_d0_p,
+                hdmi_d0_n,
+                hdmi_d1_p,
+                hdmi_d1_n,
+                hdmi_d2_p,
+                hdmi_d2_n,
+                hdmi_in_clk_p,
+                hdmi_in_clk_n,
+                hdmi_in_d0_p,
+                hdmi_in_d0_n,
+                hdmi_in_d1_p,
+                hdmi_in_d1_n,
+                hdmi_in_d2_p,
+                hdmi_in_d2_n,
+                hdmi_in_scl,
+                hdmi_in_sda
+            ]
+        );
+        periodic(&mut self.clk100, cfg.board.clock_port, cfg.clock.input_mhz);
         // the TMDS clock: a 720p60 or 1080p30 pixel clock
-        self.hdmi_in_clk_p.add_constraint(PinConstraint {
-            index: 0,
-            constraint: Constraint::Timing(Timing::Periodic(PeriodicTiming {
-                net: "hdmi_in_clk_p".into(),
-                period_nanoseconds: 1000.0 / cfg.video.pixel_mhz,
-                duty_cycle: 50.0,
-            })),
-        });
+        periodic(
+            &mut self.hdmi_in_clk_p,
+            "hdmi_in_clk_p",
+            cfg.video.pixel_mhz,
+        );
         Ok(())
     }
 }

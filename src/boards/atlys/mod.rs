@@ -92,41 +92,63 @@ impl<const DW: usize> RefocusAtlys<DW> {
     }
 
     fn add_pins(&mut self, cfg: &BoardConfig) -> crate::Result<()> {
-        for p in cfg.board.pins {
-            let sig: &mut dyn PinTarget = match p.port {
-                "clk100" => &mut self.clk100,
-                "reset_n" => &mut self.reset_n,
-                "sw" => &mut self.sw,
-                "led_locked" => &mut self.led_locked,
-                "led_sync_error" => &mut self.led_sync_error,
-                "led_shift" => &mut self.led_shift,
-                "hdmi_clk_p" => &mut self.hdmi_clk_p,
-                "hdmi_clk_n" => &mut self.hdmi_clk_n,
-                "hdmi_d0_p" => &mut self.hdmi_d0_p,
-                "hdmi_d0_n" => &mut self.hdmi_d0_n,
-                "hdmi_d1_p" => &mut self.hdmi_d1_p,
-                "hdmi_d1_n" => &mut self.hdmi_d1_n,
-                "hdmi_d2_p" => &mut self.hdmi_d2_p,
-                "hdmi_d2_n" => &mut self.hdmi_d2_n,
+        bind_pins!(
+            self,
+            cfg,
+            "refocus_atlys",
+            [
+                clk100,
+                reset_n,
+                sw,
+                led_locked,
+                led_sync_error,
+                led_shift,
+                hdmi_clk_p,
+                hdmi_clk_n,
+                hdmi_d0_p,
+                hdmi_d0_n,
+                hdmi_d1_p,
+                hdmi_d1_n,
+                hdmi_d2_p,
+                hdmi_d2_n
+            ]
+        );
+        periodic(&mut self.clk100, cfg.board.clock_port, cfg.clock.input_mhz);
+        Ok(())
+    }
+}
+
+/// Puts every pin of the board's table (LOC, IOSTANDARD) on the port of
+/// `$top` it names, one match arm a port; a pin on a port the top does not have
+/// is an error naming it.
+macro_rules! bind_pins {
+    ($top:ident, $cfg:expr, $what:expr, [$($port:ident),* $(,)?]) => {
+        for p in $cfg.board.pins {
+            let sig: &mut dyn $crate::boards::atlys::PinTarget = match p.port {
+                $(stringify!($port) => &mut $top.$port,)*
                 other => {
-                    return Err(crate::Error::Tool(format!(
-                        "the {} pin table names a port refocus_atlys does not have: {other}",
-                        cfg.board.title
+                    return Err($crate::Error::Tool(format!(
+                        "the {} pin table names a port {} does not have: {other}",
+                        $cfg.board.title, $what
                     )))
                 }
             };
             sig.pin(p.bit, p.loc, p.iostandard);
         }
-        self.clk100.add_constraint(PinConstraint {
-            index: 0,
-            constraint: Constraint::Timing(Timing::Periodic(PeriodicTiming {
-                net: cfg.board.clock_port.into(),
-                period_nanoseconds: 1000.0 / cfg.clock.input_mhz,
-                duty_cycle: 50.0,
-            })),
-        });
-        Ok(())
-    }
+    };
+}
+pub(crate) use bind_pins;
+
+/// A UCF `PERIOD` on input clock port `net` at `mhz`.
+pub(crate) fn periodic<D: Direction, T: Synth>(sig: &mut Signal<D, T>, net: &str, mhz: f64) {
+    sig.add_constraint(PinConstraint {
+        index: 0,
+        constraint: Constraint::Timing(Timing::Periodic(PeriodicTiming {
+            net: net.into(),
+            period_nanoseconds: 1000.0 / mhz,
+            duty_cycle: 50.0,
+        })),
+    });
 }
 
 /// Adds LOC and IOSTANDARD to one bit of a port.
