@@ -19,8 +19,10 @@
 
 pub mod effects;
 pub mod parse;
+pub mod position;
 pub mod raw_camera;
 pub mod render;
+pub mod schema;
 pub mod texture;
 pub mod truth;
 

@@ -29,155 +29,15 @@
 //!   `all_in_focus` is kept ([`super::SimulateAt`]) for `simulate`'s refusals.
 //! - `[raw]` (optional): the raw sensor, see [`super::raw_camera`] and `docs/notes/calib.md`.
 
+use super::position::Ctx;
+use super::schema::{RawNoise, RawScene, RawTexture};
 use super::texture::{Direction, Texture};
 use super::{Camera, Effects, Engine, Layer, Noise, Region, Scene, Simulate, Stage, Vignetting};
 use crate::error::{Error, Result};
 use crate::reference::{Interp, Model, ModelKind};
-use serde::Deserialize;
 use std::ops::Range;
 use std::path::Path;
 use toml::Spanned;
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawScene {
-    camera: Spanned<RawCamera>,
-    #[serde(default, rename = "layer")]
-    layers: Vec<Spanned<RawLayer>>,
-    #[serde(default)]
-    effects: Option<RawEffects>,
-    #[serde(default)]
-    simulate: Option<RawSimulate>,
-    #[serde(default)]
-    raw: Option<Spanned<super::raw_camera::RawSpec>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawCamera {
-    m: Spanned<i64>,
-    lenses: Spanned<Vec<i64>>,
-    #[serde(default)]
-    channels: Option<Spanned<i64>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawLayer {
-    shift: Spanned<f64>,
-    texture: Spanned<RawTexture>,
-    #[serde(default)]
-    region: Option<Spanned<Vec<i64>>>,
-}
-
-#[derive(Deserialize)]
-#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
-enum RawTexture {
-    Checker {
-        period: i64,
-        #[serde(default)]
-        colors: Option<Vec<Vec<i64>>>,
-    },
-    Stripes {
-        period: i64,
-        #[serde(default)]
-        direction: Option<Direction>,
-        #[serde(default)]
-        colors: Option<Vec<Vec<i64>>>,
-    },
-    Noise {
-        seed: u64,
-        #[serde(default)]
-        scale: Option<i64>,
-    },
-    Image {
-        path: String,
-    },
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawEffects {
-    #[serde(default)]
-    vignetting: Option<Spanned<RawVignetting>>,
-    #[serde(default)]
-    noise: Option<Spanned<RawNoise>>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawVignetting {
-    strength: f64,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawNoise {
-    sigma: f64,
-    seed: u64,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawSimulate {
-    #[serde(default)]
-    shifts: Option<Spanned<Vec<i64>>>,
-    #[serde(default)]
-    model: Option<Spanned<ModelKind>>,
-    #[serde(default)]
-    frac_bits: Option<Spanned<i64>>,
-    #[serde(default)]
-    interp: Option<Spanned<Interp>>,
-    #[serde(default)]
-    stages: Option<Spanned<Vec<Stage>>>,
-    #[serde(default)]
-    engines: Option<Spanned<Vec<Engine>>>,
-    #[serde(default)]
-    all_in_focus: Option<Spanned<bool>>,
-}
-
-/// 1-based line and column (in characters) of a byte offset.
-pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(text.len());
-    let before = &text[..text.floor_char_boundary_compat(offset)];
-    let line = before.matches('\n').count() + 1;
-    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, col)
-}
-
-trait FloorCharBoundary {
-    fn floor_char_boundary_compat(&self, i: usize) -> usize;
-}
-impl FloorCharBoundary for str {
-    fn floor_char_boundary_compat(&self, mut i: usize) -> usize {
-        while i > 0 && !self.is_char_boundary(i) {
-            i -= 1;
-        }
-        i
-    }
-}
-
-struct Ctx<'a> {
-    text: &'a str,
-    name: &'a str,
-}
-
-impl Ctx<'_> {
-    /// `file:line:col` of a span.
-    fn at(&self, span: Range<usize>) -> String {
-        let (l, c) = line_col(self.text, span.start);
-        format!("{}:{l}:{c}", self.name)
-    }
-    fn err(&self, span: Option<Range<usize>>, msg: impl std::fmt::Display) -> Error {
-        match span {
-            Some(s) => {
-                let (l, c) = line_col(self.text, s.start);
-                Error::input(format!("{}:{l}:{c}: {msg}", self.name))
-            }
-            None => Error::input(format!("{}: {msg}", self.name)),
-        }
-    }
-}
 
 /// Reads and parses a scene file; image textures are loaded relative to it.
 pub fn load_scene(path: &Path) -> Result<Scene> {
@@ -531,17 +391,4 @@ fn texture(cx: &Ctx, t: &Spanned<RawTexture>, channels: usize, base: &Path) -> R
             Texture::image(frame, channels, path)
         }
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn line_col_counts_from_one() {
-        let t = "ab\ncd\né x";
-        assert_eq!(line_col(t, 0), (1, 1));
-        assert_eq!(line_col(t, 4), (2, 2));
-        assert_eq!(line_col(t, 9), (3, 3));
-    }
 }
