@@ -7,6 +7,7 @@
 //! frames with the software decoder.
 
 use super::hdmi_stage::{self, stage_mode, HDMI_TOP};
+use super::hdmi_stage_check;
 use super::simulate::say;
 use super::simulate_report::{module_names, EngineRun, Mismatch, StageRuns};
 use crate::error::Result;
@@ -41,7 +42,7 @@ pub fn run_stage(
     let mode = stage_mode(w, h)?;
     let n = input.shifts.len();
     let cycles = hdmi_stage::run_cycles(&mode, n);
-    let want = hdmi_stage::expected_symbols(expected, &mode, cycles);
+    let want = hdmi_stage_check::expected_symbols(expected, &mode, cycles);
     let mut out = StageRuns::default();
     for &e in engines {
         let mut run = EngineRun::start(Stage::Hdmi, e, cycles)?;
@@ -131,14 +132,14 @@ fn check_hdmi(
         detail: String::new(),
     };
     run.exact = vec![false; expected.len()];
-    let symbol_error = hdmi_stage::first_symbol_mismatch(got, want, mode);
+    let symbol_error = hdmi_stage_check::first_symbol_mismatch(got, want, mode);
     for (fi, w) in expected.iter().enumerate() {
         let here = Mismatch {
             frame: fi,
             shift: shifts[fi],
             ..base.clone()
         };
-        match hdmi_stage::decode_frame(got, mode, fi, channels) {
+        match hdmi_stage_check::decode_frame(got, mode, fi, channels) {
             Err(msg) => {
                 if run.mismatch.is_none() {
                     run.mismatch = Some(Mismatch {

@@ -23,9 +23,11 @@
 pub mod cpu_time;
 pub mod depth_score;
 pub mod focus_sweep;
+pub mod hdmi_in_link;
 pub mod hdmi_in_stage;
 pub mod hdmi_out_stage;
 pub mod hdmi_stage;
+pub mod hdmi_stage_check;
 pub mod inject_fault;
 pub mod metrics;
 pub mod plot;
