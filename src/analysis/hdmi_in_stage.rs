@@ -29,11 +29,11 @@ use crate::reference::video_timing::VideoMode;
 use crate::reference::Frame;
 use crate::scene::Stage;
 use crate::sim::engine::Engine;
-use crate::sim::tools::{run, scratch, verilator_command, CxxEffort};
+use crate::sim::tools::{scratch, CxxEffort};
+use crate::sim::verilog_sim::{run_tb, Simulator};
 use rust_hdl::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
-use std::process::Command;
 use std::time::{Duration, Instant};
 
 /// Stimulus of a hardware run: reset, then the raw words.
@@ -129,36 +129,21 @@ endmodule
         n = stim.len()
     );
     write("tb.v", &tb)?;
-    let log = if sim == Engine::Verilator {
-        run(
-            verilator_command("rx_tb", CxxEffort::for_cycles(stim.len()))
-                .args(["tb.v", "dvi_rx_decoder.v"]),
-            &dir,
-        )?;
-        run(&mut Command::new("./obj/Vrx_tb"), &dir)?
-    } else {
-        run(
-            Command::new("iverilog").args([
-                "-g2005",
-                "-s",
-                "rx_tb",
-                "-o",
-                "sim.vvp",
-                "tb.v",
-                "dvi_rx_decoder.v",
-            ]),
-            &dir,
-        )?;
-        run(Command::new("vvp").args(["-n", "sim.vvp"]), &dir)?
+    let tool = match sim {
+        Engine::Verilator => Simulator::Verilator,
+        _ => Simulator::Icarus,
     };
-    if !log.contains("DONE") {
-        return Err(Error::Tool(format!(
-            "{} DVI receiver run did not finish:\n{log}",
-            sim.name()
-        )));
-    }
-    let p = dir.join("rx.txt");
-    let text = std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?;
+    let effort = CxxEffort::for_cycles(stim.len());
+    let files = ["dvi_rx_decoder.v"];
+    let text = run_tb(
+        tool,
+        &dir,
+        "rx_tb",
+        &files,
+        effort,
+        "rx.txt",
+        "DVI receiver run",
+    )?;
     text.lines()
         .enumerate()
         .map(|(i, l)| {

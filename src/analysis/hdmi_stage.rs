@@ -19,12 +19,11 @@ use crate::hdl::dvi_tx::{DviTx, SINK_TMDS_DELAY};
 use crate::hdl::video_timing::TIMING_BITS;
 use crate::reference::video_timing::VideoMode;
 use crate::reference::Frame;
-use crate::sim::tools::{run, scratch, verilator_command, CxxEffort};
-use crate::sim::verilog_sim::Simulator;
+use crate::sim::tools::{scratch, CxxEffort};
+use crate::sim::verilog_sim::{run_tb, Simulator};
 use rust_hdl::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
-use std::process::Command;
 
 /// Name of the exported stage's top module.
 pub const HDMI_TOP: &str = "hdmi_stage";
@@ -261,38 +260,15 @@ endmodule
         last = frames.len() - 1,
     );
     write("tb.v", &tb)?;
-    let log = match sim {
-        Simulator::Verilator => {
-            run(
-                verilator_command("hdmi_tb", CxxEffort::Long).args(["tb.v", "hdmi_stage.v"]),
-                &dir,
-            )?;
-            run(&mut Command::new("./obj/Vhdmi_tb"), &dir)?
-        }
-        Simulator::Icarus => {
-            run(
-                Command::new("iverilog").args([
-                    "-g2005",
-                    "-s",
-                    "hdmi_tb",
-                    "-o",
-                    "sim.vvp",
-                    "tb.v",
-                    "hdmi_stage.v",
-                ]),
-                &dir,
-            )?;
-            run(Command::new("vvp").args(["-n", "sim.vvp"]), &dir)?
-        }
-    };
-    if !log.contains("DONE") {
-        return Err(Error::Tool(format!(
-            "{} HDMI run did not finish:\n{log}",
-            sim.tool()
-        )));
-    }
-    let p = dir.join("tmds.txt");
-    let text = std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?;
+    let text = run_tb(
+        sim,
+        &dir,
+        "hdmi_tb",
+        &["hdmi_stage.v"],
+        CxxEffort::Long,
+        "tmds.txt",
+        "HDMI run",
+    )?;
     text.lines()
         .enumerate()
         .map(|(i, l)| {

@@ -97,39 +97,53 @@ pub fn run_stream_effort(
     .render()
     .map_err(|e| Error::Tool(format!("testbench template: {e}")))?;
     write("tb.v", &tb)?;
+    let text = run_tb(
+        sim,
+        &dir,
+        "stream_tb",
+        &["core.v"],
+        effort,
+        "out.txt",
+        "run",
+    )?;
+    parse_outputs(&text, sim.tool())
+}
+
+/// Builds the testbench `tb.v` (top module `top`) with the design `files` in
+/// `dir` under Verilator or Icarus, runs it, and returns what it wrote to `out`.
+/// The run must print `DONE` (else an error naming `sim` and `what`, with the log).
+pub fn run_tb(
+    sim: Simulator,
+    dir: &Path,
+    top: &str,
+    files: &[&str],
+    effort: CxxEffort,
+    out: &str,
+    what: &str,
+) -> Result<String> {
     let log = match sim {
         Simulator::Verilator => {
-            run(
-                verilator_command("stream_tb", effort).args(["tb.v", "core.v"]),
-                &dir,
-            )?;
-            run(&mut Command::new("./obj/Vstream_tb"), &dir)?
+            run(verilator_command(top, effort).arg("tb.v").args(files), dir)?;
+            run(&mut Command::new(format!("./obj/V{top}")), dir)?
         }
         Simulator::Icarus => {
             run(
-                Command::new("iverilog").args([
-                    "-g2005",
-                    "-s",
-                    "stream_tb",
-                    "-o",
-                    "sim.vvp",
-                    "tb.v",
-                    "core.v",
-                ]),
-                &dir,
+                Command::new("iverilog")
+                    .args(["-g2005", "-s", top, "-o", "sim.vvp", "tb.v"])
+                    .args(files),
+                dir,
             )?;
-            run(Command::new("vvp").args(["-n", "sim.vvp"]), &dir)?
+            run(Command::new("vvp").args(["-n", "sim.vvp"]), dir)?
         }
     };
     if !log.contains("DONE") {
         return Err(Error::Tool(format!(
-            "{} run did not finish:\n{log}",
+            "{} {what} did not finish:\n{log}",
             sim.tool()
         )));
     }
-    let p = dir.join("out.txt");
-    let text = std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))?;
-    parse_outputs(&text, sim.tool())
+    let p = dir.join(out);
+    std::fs::read_to_string(&p).map_err(|e| Error::io(&p, e))
 }
 
 fn parse_outputs(text: &str, who: &str) -> Result<Vec<OutPixel>> {
