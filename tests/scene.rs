@@ -288,6 +288,7 @@ fn simulate_defaults_and_values() {
     assert_eq!(s.simulate.model(), Model::Lut { frac_bits: 4 });
     assert_eq!(s.simulate.stages, vec![Stage::Refocus]);
     assert_eq!(s.simulate.engines, vec![Engine::Reference, Engine::Rusthdl]);
+    assert_eq!(s.simulate.focus_radius, 3);
     let r = render(&s);
     assert!(r.truth.is_empty());
     assert_eq!(r.report.no_truth, vec![0]);
@@ -295,10 +296,11 @@ fn simulate_defaults_and_values() {
     assert!(r.raw.data.iter().any(|&v| v != 20 && v != 235));
 
     let t = format!(
-        "{}\n[simulate]\nshifts = [0, -4]\nmodel = \"exact\"\nfrac_bits = 0\nstages = [\"refocus\", \"hdmi\"]\nengines = [\"verilator\", \"iverilog\"]\n",
+        "{}\n[simulate]\nshifts = [0, -4]\nmodel = \"exact\"\nfrac_bits = 0\nstages = [\"refocus\", \"hdmi\"]\nengines = [\"verilator\", \"iverilog\"]\nfocus_radius = 0\n",
         one_layer(6, 4, 4, 1, "1", r#"{ kind = "noise", seed = 1 }"#)
     );
     let s = parse(&t).unwrap();
+    assert_eq!(s.simulate.focus_radius, 0);
     assert_eq!(s.simulate.shifts, vec![0, -4]);
     assert_eq!(s.simulate.model(), Model::Exact);
     assert_eq!(s.simulate.stages, vec![Stage::Refocus, Stage::Hdmi]);
@@ -370,6 +372,16 @@ fn invalid_scenes_name_the_line() {
             format!("{ok}[simulate]\nfrac_bits = 13\n"),
             "t.toml:10:",
             "frac_bits",
+        ),
+        (
+            format!("{ok}[simulate]\nfocus_radius = 16\n"),
+            "t.toml:10:",
+            "focus_radius = 16 is out of range 0..=15",
+        ),
+        (
+            format!("{ok}[simulate]\nfocus_radius = -1\n"),
+            "t.toml:10:",
+            "focus_radius",
         ),
         (
             format!("{ok}[simulate]\nmodel = \"fast\"\n"),

@@ -8,7 +8,6 @@
 //! exactly and within one step.
 
 use crate::error::Result;
-use crate::reference::focus::DEFAULT_RADIUS;
 use crate::reference::stack::{all_in_focus, StackConfig};
 use crate::reference::{Frame, Interp, Model};
 use crate::scene::{truth, Scene};
@@ -42,7 +41,7 @@ pub fn score(
         shifts: sc.simulate.shifts.clone(),
         model,
         interp,
-        radius: DEFAULT_RADIUS,
+        radius: sc.simulate.focus_radius,
     };
     let a = all_in_focus(raw, sc.camera.m, &cfg, 1)?;
     let depth = truth::depth_layers(sc);

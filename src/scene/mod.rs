@@ -163,6 +163,8 @@ pub struct Simulate {
     /// Default false: also run the focal stack over `shifts` and score its depth
     /// map against the scene's (SPEC §11).
     pub all_in_focus: bool,
+    /// Default 3: the focus window radius of the stack, `(2r + 1)²` (SPEC §11).
+    pub focus_radius: usize,
     /// Where the file sets the keys a refusal points at.
     pub at: SimulateAt,
 }
@@ -175,6 +177,7 @@ pub struct SimulateAt {
     pub model: Option<String>,
     pub interp: Option<String>,
     pub all_in_focus: Option<String>,
+    pub focus_radius: Option<String>,
 }
 
 impl Simulate {

@@ -24,7 +24,8 @@
 //!   `["hdmi_in", "refocus", "hdmi"]`: it feeds the refocus stage), `engines` ⊆ {reference, rusthdl, verilator, iverilog}
 //!   (default `["reference", "rusthdl"]`), `all_in_focus` (default false: the
 //!   focal stack over `shifts`, SPEC §11: the reference's depth score, and
-//!   over the hardware engines the stack core `refocus_stack`); lists may not
+//!   over the hardware engines the stack core `refocus_stack`), `focus_radius`
+//!   0..=15 (default 3: its `(2r + 1)²` focus window); lists may not
 //!   repeat an entry. Where the file sets `shifts`, `model`, `interp` and
 //!   `all_in_focus` is kept ([`super::SimulateAt`]) for `simulate`'s refusals.
 //! - `[raw]` (optional): the raw sensor, see [`super::raw_camera`] and `docs/notes/calib.md`.
@@ -34,6 +35,7 @@ use super::schema::{RawNoise, RawScene, RawTexture};
 use super::texture::{Direction, Texture};
 use super::{Camera, Effects, Engine, Layer, Noise, Region, Scene, Simulate, Stage, Vignetting};
 use crate::error::{Error, Result};
+use crate::reference::focus::{DEFAULT_RADIUS, MAX_RADIUS};
 use crate::reference::{Interp, Model, ModelKind};
 use std::ops::Range;
 use std::path::Path;
@@ -170,6 +172,7 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         stages: vec![Stage::Refocus],
         engines: vec![Engine::Reference, Engine::Rusthdl],
         all_in_focus: false,
+        focus_radius: DEFAULT_RADIUS,
         at: Default::default(),
     };
     if let Some(s) = &raw.simulate {
@@ -221,6 +224,17 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         if let Some(a) = &s.all_in_focus {
             simulate.all_in_focus = *a.get_ref();
             simulate.at.all_in_focus = Some(cx.at(a.span()));
+        }
+        if let Some(r) = &s.focus_radius {
+            let v = *r.get_ref();
+            if !(0..=MAX_RADIUS as i64).contains(&v) {
+                return Err(cx.err(
+                    Some(r.span()),
+                    format!("focus_radius = {v} is out of range 0..={MAX_RADIUS}"),
+                ));
+            }
+            simulate.focus_radius = v as usize;
+            simulate.at.focus_radius = Some(cx.at(r.span()));
         }
     }
 

@@ -103,4 +103,6 @@ pub(super) struct RawSimulate {
     pub(super) engines: Option<Spanned<Vec<Engine>>>,
     #[serde(default)]
     pub(super) all_in_focus: Option<Spanned<bool>>,
+    #[serde(default)]
+    pub(super) focus_radius: Option<Spanned<i64>>,
 }
