@@ -19,6 +19,7 @@
 
 pub mod delay;
 pub mod focus;
+pub mod focus_ctl;
 pub mod hshare;
 pub mod run;
 pub mod select;
