@@ -7,7 +7,7 @@ use super::hlin::HLin;
 use super::lut_rom::WORD;
 use super::plan::{HPlan, VPlan};
 use super::vfir::VChan;
-use super::vlin::VLinChan;
+use super::vlin_chan::VLinChan;
 use crate::error::Result;
 use crate::reference::Model;
 use rust_hdl::prelude::*;

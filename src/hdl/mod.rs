@@ -32,4 +32,5 @@ pub mod vfir;
 pub mod video_pipe;
 pub mod video_timing;
 pub mod vlin;
+pub mod vlin_chan;
 pub mod xilinx;
