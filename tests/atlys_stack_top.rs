@@ -156,6 +156,32 @@ fn cli_generate_board_stack_writes_the_project() {
     );
 }
 
+/// `--interp linear`: the mono 720p stack top (a' ∈ {0, 2}) is written, its
+/// headers carry `--interp linear`, and its stack core is the linear one.
+#[test]
+fn cli_generate_board_linear_stack() {
+    let out = work_dir("cli_stack_linear");
+    let args = [
+        "--stack=0,2",
+        "--interp",
+        "linear",
+        "--channels",
+        "1",
+        "--board",
+        "atlys",
+    ];
+    let (code, err) = generate(&args, &out);
+    assert_eq!(code, Some(0), "{err}");
+    for f in ["hdl_out/refocus_atlys.v", "hdl_out/refocus_stack.v"] {
+        let t = std::fs::read_to_string(out.join(f)).unwrap();
+        let head: String = t.lines().take(8).collect::<Vec<_>>().join("\n");
+        assert!(head.contains("--interp linear --stack=0,2"), "{f}: {head}");
+    }
+    // linear slices: HLin's product delay line, no shared nearest ROM line
+    let v = std::fs::read_to_string(out.join("hdl_out/refocus_atlys.v")).unwrap();
+    assert!(v.contains("Linear horizontal stage"), "no linear slice");
+}
+
 /// Refusals, exit 2, nothing written: options that make no sense with a stack,
 /// a stack that does not fit the board (with the numbers), what the stack core
 /// cannot do.
@@ -177,8 +203,14 @@ fn cli_generate_board_stack_refusals() {
             ],
         ),
         (
+            // RGB linear slices at 720p: the banks do not fit (mono does, below).
             &["--stack=0,2", "--interp", "linear"],
-            &["refocus_atlys (720p60, --stack)", "linear"],
+            &[
+                "refocus_atlys (720p60, --stack)",
+                "136.0 RAMB16",
+                "116",
+                "--channels",
+            ],
         ),
         (
             &["--stack=0,2", "--input", "hdmi", "--video", "tiny"],

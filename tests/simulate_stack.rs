@@ -60,6 +60,19 @@ fn text(b: &[u8]) -> String {
 /// Every engine, every view, bit-exact; the report says so per view and engine.
 #[test]
 fn all_in_focus_over_every_engine_passes() {
+    passes("pass", true, &[-1, 0, 2], "");
+}
+
+/// The same with `interp = "linear"` (SPEC §9 slices): two slices.
+#[test]
+fn linear_all_in_focus_over_every_engine_passes() {
+    passes("pass_linear", false, &[-1, 2], "interp = \"linear\"\n");
+}
+
+/// `simulate` of the scene (third layer if `front`) with these stack
+/// `shifts` and `extra` `[simulate]` lines over every engine there are tools
+/// for: PASS, every view and stage bit-exact per engine, the depth scored.
+fn passes(name: &str, front: bool, shifts: &[i64], extra: &str) {
     let tools = ["verilator", "iverilog"]
         .iter()
         .all(|t| refocus_hdl::sim::tools::require(t).unwrap());
@@ -68,14 +81,17 @@ fn all_in_focus_over_every_engine_passes() {
     } else {
         "[\"reference\", \"rusthdl\"]"
     };
-    let d = dir("pass");
-    let shifts = [-1i64, 0, 2];
+    let d = dir(name);
+    let list: Vec<String> = shifts.iter().map(|a| a.to_string()).collect();
     let p = write(
         &d,
         &scene(
             1,
-            true,
-            &format!("shifts = [-1, 0, 2]\nall_in_focus = true\nengines = {engines}\n"),
+            front,
+            &format!(
+                "shifts = [{}]\n{extra}all_in_focus = true\nengines = {engines}\n",
+                list.join(", ")
+            ),
         ),
     );
     let opt = Options {
@@ -94,7 +110,7 @@ fn all_in_focus_over_every_engine_passes() {
     assert!(r.modules_built.iter().any(|m| m == "refocus_stack"));
     assert!(r.modules_built.iter().any(|m| m == "refocus_core"));
     let want_views: Vec<String> = (0..shifts.len() + 2)
-        .map(|v| view_name(v, &shifts))
+        .map(|v| view_name(v, shifts))
         .collect();
     assert_eq!(r.stack_views, want_views);
     let hw: &[&str] = if tools {
@@ -110,7 +126,7 @@ fn all_in_focus_over_every_engine_passes() {
                 .find(|x| x.stage == st && x.engine == *e)
                 .unwrap_or_else(|| panic!("no {st:?} run of {e}"));
             assert!(run.skipped.is_none() && run.cycles > 0, "{run:?}");
-            let n = if st == Stage::Stack { 5 } else { 3 };
+            let n = shifts.len() + if st == Stage::Stack { 2 } else { 0 };
             assert_eq!(run.exact, vec![true; n], "{st:?} {e}");
         }
         assert!(
@@ -122,12 +138,17 @@ fn all_in_focus_over_every_engine_passes() {
         assert!(txt.contains(&format!(", {v}:")), "view {v} not in: {txt}");
     }
     // The depth score against the scene's truth, both layers.
+    let layers: &[(usize, i64)] = if front {
+        &[(0, -1), (1, 2), (2, 0)]
+    } else {
+        &[(0, -1), (1, 2)]
+    };
     assert_eq!(
         r.depth
             .iter()
             .map(|d| (d.layer, d.shift))
             .collect::<Vec<_>>(),
-        vec![(0, -1), (1, 2), (2, 0)]
+        layers
     );
 }
 
@@ -218,7 +239,7 @@ fn refusals_point_at_the_scene() {
         "[camera]\nm = 6\nlenses = [190, 120]\nchannels = 1\n\n[[layer]]\nshift = 0\ntexture = {{ kind = \"noise\", seed = 1 }}\n\n\
          [simulate]\nshifts = [-4, -2, 0, 2, 4]\nall_in_focus = true\n{hw}"
     );
-    let cases: [(String, &str, &[&str]); 4] = [
+    let cases: [(String, &str, &[&str]); 3] = [
         (
             big,
             "all_in_focus",
@@ -228,11 +249,6 @@ fn refusals_point_at_the_scene() {
             scene(1, false, &format!("shifts = [15, 14, 13, 12, 11, 10, 9, 8, 7, 6, 5, 4, 3, 2, 1]\nall_in_focus = true\n{hw}")),
             "all_in_focus",
             &["refocus_stack takes 1..=14 slices"],
-        ),
-        (
-            scene(3, false, &format!("shifts = [-1, 2]\ninterp = \"linear\"\nall_in_focus = true\n{hw}")),
-            "interp",
-            &["the stack core refocus_stack does not support linear interpolation", "interp = \"nearest\""],
         ),
         (
             scene(3, false, &format!("shifts = [-1, 2]\nmodel = \"float\"\nall_in_focus = true\n{hw}")),

@@ -15,9 +15,9 @@ use super::simulate_report::{module_names, EngineRun, Mismatch, StageRuns};
 use crate::error::{Error, Result};
 use crate::gen::stack::stack_verilog;
 use crate::hdl::stack::run::{expected_view, reference_stack, run_stack_cfg, StackOut};
-use crate::hdl::stack::{plan, view_name, StackHwConfig, STACK_TOP};
+use crate::hdl::stack::{plan, view_name, StackHwConfig};
 use crate::reference::focus::DEFAULT_RADIUS;
-use crate::reference::{Frame, Interp};
+use crate::reference::Frame;
 use crate::scene::{Scene, Stage};
 use crate::sim::engine::Engine;
 use crate::sim::stack::run_exported_stack;
@@ -47,12 +47,6 @@ pub fn check(sc: &Scene, hw: &[Engine]) -> Result<()> {
     let names: Vec<&str> = hw.iter().map(|e| e.name()).collect();
     let names = names.join(", ");
     let at = |k: &Option<String>| k.clone().unwrap_or_else(|| sc.name.clone());
-    if cfg.interp == Interp::Linear {
-        return Err(Error::usage(format!(
-            "{}: interp = \"linear\" with all_in_focus = true over engines {names}: the stack core {STACK_TOP} does not support linear interpolation yet (its slices are the nearest FIR pair); use interp = \"nearest\" or engines = [\"reference\"]",
-            at(&sc.simulate.at.interp)
-        )));
-    }
     let here = at(&sc.simulate.at.all_in_focus);
     let say = |m: String| {
         format!(

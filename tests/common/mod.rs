@@ -4,6 +4,7 @@
 
 pub mod hdmi;
 pub mod linear_model;
+pub mod stack_case;
 
 use refocus_hdl::hdl::core::{plan, CoreConfig};
 use refocus_hdl::reference::{Frame, Model};

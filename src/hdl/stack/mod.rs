@@ -20,15 +20,14 @@
 pub mod delay;
 pub mod focus;
 pub mod hshare;
+pub mod lin;
 pub mod run;
 pub mod select;
 pub mod slice;
 pub mod top;
 
 use super::core::{bram_estimate, CoreConfig, XC6SLX45_RAMB16};
-use super::hfir::H_PIPE;
 use super::plan::{sub_src, HPlan, VPlan};
-use super::vfir::V_PIPE;
 use crate::error::{Error, Result};
 use crate::reference::focus::MAX_RADIUS;
 use crate::reference::{Interp, Model};
@@ -164,10 +163,29 @@ pub fn slice_vplan(shared: &VPlan, j: usize) -> VPlan {
             slots[g] = slots[g].max(need);
         }
     }
+    if shared.interp == Interp::Linear {
+        // `vlin`'s bank halves: an even slot count, as `VPlan` makes it.
+        for s in slots.iter_mut() {
+            *s = s.div_ceil(2).max(1) * 2;
+        }
+    }
     VPlan {
         shifts: vec![a],
         taps: vec![taps],
         slots,
+        ..shared.clone()
+    }
+}
+
+/// The horizontal plan of slice `j` alone: the shared plan's lead and delay
+/// line (so its positions and the shared control stay valid), shift `j`'s taps.
+/// A linear slice's [`super::hlin::HLin`] is built from it (shift select 0).
+pub fn slice_hplan(shared: &HPlan, j: usize) -> HPlan {
+    HPlan {
+        shifts: vec![shared.shifts[j]],
+        taps: vec![shared.taps[j].clone()],
+        pos_event: vec![shared.pos_event[j].clone()],
+        pos_start: vec![shared.pos_start[j].clone()],
         ..shared.clone()
     }
 }
@@ -180,6 +198,8 @@ pub struct StackPlan {
     pub vp: VPlan,
     /// One per slice.
     pub slices: Vec<VPlan>,
+    /// Pipelines `(horizontal, vertical)` of the slices' stages for the interp.
+    pub pipes: (usize, usize),
     pub timing: StackTiming,
     pub bram: StackBram,
     pub lut_estimate: usize,
@@ -206,11 +226,6 @@ pub const STACK_LUT_CHAN_EXACT: usize = 700;
 /// Plans a stack core; refusals name the stack core and the parameter to change.
 pub fn plan(cfg: &StackHwConfig) -> Result<StackPlan> {
     let name = "the stack core refocus_stack";
-    if cfg.interp == Interp::Linear {
-        return Err(Error::usage(format!(
-            "{name} does not support --interp linear yet (its slices are the nearest FIR pair); use --interp nearest"
-        )));
-    }
     if cfg.shifts.is_empty() || cfg.shifts.len() > MAX_STACK_SLICES {
         return Err(Error::usage(format!(
             "{name} takes 1..={MAX_STACK_SLICES} slices (a 4-bit view select: composite, depth, each slice), got {}; change --stack",
@@ -279,18 +294,20 @@ pub fn plan(cfg: &StackHwConfig) -> Result<StackPlan> {
         )));
     }
     let focus_rows = r + 1;
+    let pipes = crate::hdl::core::pipes(&core);
     let timing = StackTiming {
         dv: vp.dv,
         focus_rows,
         // The focus stage runs `r` steps past each line's last pixel.
         min_line_idle: hp.dh.max(r + 2),
         min_frame_idle_lines: vp.dv.max(focus_rows + 1),
-        pixel_latency: hp.dh + H_PIPE + V_PIPE + r + FOCUS_PIPE + k + 1,
+        pixel_latency: hp.dh + pipes.0 + pipes.1 + r + FOCUS_PIPE + k + 1,
     };
     Ok(StackPlan {
         hp,
         vp,
         slices,
+        pipes,
         timing,
         bram,
         lut_estimate: luts,
@@ -315,6 +332,44 @@ mod tests {
                     for (r, taps) in got.iter().enumerate() {
                         for (g, &row) in taps.iter().enumerate() {
                             assert_eq!(row, src_index(r, g, m, a, n), "m={m} n={n} a={a}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// SPEC §9's two source rows of output row `k`, view `i`: lenses `j` and
+    /// `j + 1` with `j = ⌊(2(k + i·a') − (m − 1)) / 2m⌋`, clamped.
+    fn spec9_rows(k: usize, i: usize, m: usize, a: i64, n: usize) -> [usize; 2] {
+        let (m_, i_) = (m as i64, i as i64);
+        let p = 2 * (k as i64 + i_ * a) - (m_ - 1);
+        let j = p.div_euclid(2 * m_);
+        let row = |l: i64| ((m_ - 1 - i_) + m_ * l.clamp(0, n as i64 - 1)) as usize;
+        [row(j), row(j + 1)]
+    }
+
+    /// Linear slices: banks no larger than the shared plan's, an even slot
+    /// count (vlin's halves), and the replayed schedule (which also checks
+    /// that a bank's two reads hit different halves or one slot) reads SPEC
+    /// §9's rows at the shared lead.
+    #[test]
+    fn linear_slice_banks_reproduce_spec9_rows_at_the_shared_lead() {
+        for m in [2usize, 3, 5, 6] {
+            for n in [1usize, 2, 4] {
+                let shifts: Vec<i64> = vec![-2 * m as i64, -3, -1, 0, 2, m as i64 + 1];
+                let vp = VPlan::with_interp(m, n, 4, &shifts, Interp::Linear).unwrap();
+                for (j, &a) in shifts.iter().enumerate() {
+                    let sp = slice_vplan(&vp, j);
+                    assert!(sp.slots.iter().zip(&vp.slots).all(|(a, b)| a <= b));
+                    assert!(sp.slots.iter().all(|s| s % 2 == 0), "{:?}", sp.slots);
+                    let got = sp.simulate_sources(0).unwrap();
+                    assert_eq!(got.len(), m * n);
+                    for (r, taps) in got.iter().enumerate() {
+                        assert_eq!(taps.len(), 2 * m);
+                        for i in 0..m {
+                            let want = spec9_rows(r, i, m, a, n);
+                            assert_eq!([taps[i], taps[m + i]], want, "m={m} n={n} a={a} r={r}");
                         }
                     }
                 }

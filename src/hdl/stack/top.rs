@@ -5,14 +5,17 @@
 
 use super::focus::{FCtl, FocusSlice};
 use super::hshare::HShared;
+use super::lin::LinSlice;
 use super::select::Select;
 use super::slice::VSlices;
-use super::{plan, StackHwConfig, StackPlan};
+use super::{plan, slice_hplan, StackHwConfig, StackPlan};
 use crate::error::Result;
-use crate::hdl::hfir::{HCtl, H_PIPE};
+use crate::hdl::hfir::HCtl;
 use crate::hdl::lut_rom::WORD;
+use crate::hdl::plan::HPlan;
 use crate::hdl::resize::Resize;
-use crate::hdl::vfir::{VCtl, V_PIPE};
+use crate::hdl::vfir::VCtl;
+use crate::reference::Interp;
 use rust_hdl::prelude::*;
 
 #[derive(LogicBlock)]
@@ -34,16 +37,23 @@ pub struct StackCore<const DW: usize> {
     outw: Resize<WORD, DW>,
     hctl: HCtl,
     vctl: VCtl,
-    /// Every slice's horizontal stage (one ROM and delay line per channel).
+    /// Every nearest slice's horizontal stage (one ROM and delay line per
+    /// channel); empty (no slices, no channels) for linear.
     hs: HShared,
-    /// Every slice's vertical stage.
+    /// Every nearest slice's vertical stage; empty for linear.
     vs: VSlices,
+    /// Linear: one per slice; nearest: none.
+    ls: Vec<LinSlice>,
     fctl: FCtl,
     fs: Vec<FocusSlice>,
     sel: Select,
     _k: usize,
     _c: usize,
+    /// Nearest slices × channels.
     _kc: usize,
+    /// Slices of the nearest (`_kn`) or linear (`_kl`) path: `K` and 0 or 0 and `K`.
+    _kn: usize,
+    _kl: usize,
     _plan: StackPlan,
 }
 
@@ -52,8 +62,29 @@ impl<const DW: usize> StackCore<DW> {
         assert_eq!(DW, 8 * cfg.channels, "bus width must be 8 x channels");
         let p = plan(cfg)?;
         let (k, c) = (cfg.shifts.len(), cfg.channels);
-        let hs = HShared::new(&p.hp, c, cfg.model);
-        let vs = VSlices::new(&p.slices, c, cfg.model)?;
+        let lin = cfg.interp == Interp::Linear;
+        let (kn, kl) = if lin { (0, k) } else { (k, 0) };
+        let (hs, vs) = if lin {
+            let none = HPlan {
+                shifts: vec![],
+                taps: vec![],
+                pos_event: vec![],
+                pos_start: vec![],
+                ..p.hp.clone()
+            };
+            (
+                HShared::new(&none, 0, cfg.model),
+                VSlices::new(&[], 0, cfg.model)?,
+            )
+        } else {
+            (
+                HShared::new(&p.hp, c, cfg.model),
+                VSlices::new(&p.slices, c, cfg.model)?,
+            )
+        };
+        let ls = (0..kl)
+            .map(|j| LinSlice::new(&slice_hplan(&p.hp, j), &p.slices[j], c, cfg.model))
+            .collect::<Result<_>>()?;
         Ok(StackCore {
             clock: Default::default(),
             reset: Default::default(),
@@ -70,10 +101,11 @@ impl<const DW: usize> StackCore<DW> {
             idata: Default::default(),
             inw: Default::default(),
             outw: Default::default(),
-            hctl: HCtl::new(&p.hp, H_PIPE),
-            vctl: VCtl::new(&p.vp, V_PIPE),
+            hctl: HCtl::new(&p.hp, p.pipes.0),
+            vctl: VCtl::new(&p.vp, p.pipes.1),
             hs,
             vs,
+            ls,
             fctl: FCtl::new(cfg.width(), cfg.height(), cfg.radius),
             fs: (0..k)
                 .map(|_| FocusSlice::new(cfg.width(), cfg.radius, c))
@@ -81,7 +113,9 @@ impl<const DW: usize> StackCore<DW> {
             sel: Select::new(k, c),
             _k: k,
             _c: c,
-            _kc: k * c,
+            _kc: kn * c,
+            _kn: kn,
+            _kl: kl,
             _plan: p,
         })
     }
@@ -131,14 +165,54 @@ impl<const DW: usize> Logic for StackCore<DW> {
         for q in 0..self._kc {
             self.vs.h[q].next = self.hs.data_out[q].val();
         }
+        for j in 0..self._kl {
+            self.ls[j].clock.next = self.clock.val();
+            self.ls[j].data_in.next = self.idata.q.val();
+            self.ls[j].h_step.next = self.hctl.step.val();
+            self.ls[j].h_first.next = self.hctl.first.val();
+            self.ls[j].h_u.next = self.hctl.u.val();
+            self.ls[j].h_s.next = self.hctl.s.val();
+            self.ls[j].v_step.next = self.vctl.step.val();
+            self.ls[j].v_we.next = self.vctl.we.val();
+            self.ls[j].v_kcol.next = self.vctl.kcol.val();
+            self.ls[j].v_wkcol.next = self.vctl.wkcol.val();
+            self.ls[j].v_vrow.next = self.vctl.vrow.val();
+            self.ls[j].v_row_done.next = self.vctl.row_done.val();
+            self.ls[j].v_advance.next = self.vctl.advance.val();
+            self.ls[j].v_nphase.next = self.vctl.nphase.val();
+            self.ls[j].v_nlens.next = self.vctl.nlens.val();
+            self.ls[j].v_phase.next = self.vctl.phase.val();
+            self.ls[j].v_frame_start.next = self.vctl.frame_start.val();
+            self.ls[j].v_rinit.next = self.vctl.rinit.val();
+            self.ls[j].v_frame_reset.next = self.vctl.frame_reset.val();
+        }
         self.fctl.clock.next = self.clock.val();
         self.fctl.reset.next = self.reset.val();
         self.fctl.sv.next = self.vctl.out_valid.val();
         self.fctl.ssof.next = self.vctl.out_sof.val();
         self.fctl.view_in.next = self.vctl.sel.val();
-        for j in 0..self._k {
+        for j in 0..self._kn {
             self.fs[j].clock.next = self.clock.val();
             self.fs[j].data_in.next = self.vs.pixel[j].val();
+            self.fs[j].y_raddr.next = self.fctl.y_raddr.val();
+            self.fs[j].fl1.next = self.fctl.fl1.val();
+            self.fs[j].fl2.next = self.fctl.fl2.val();
+            self.fs[j].fl3.next = self.fctl.fl3.val();
+            self.fs[j].fl4.next = self.fctl.fl4.val();
+            self.fs[j].flp.next = self.fctl.flp.val();
+            self.fs[j].y_waddr.next = self.fctl.y_waddr.val();
+            self.fs[j].c_raddr.next = self.fctl.c_raddr.val();
+            self.fs[j].c_waddr.next = self.fctl.c_waddr.val();
+            self.fs[j].g_raddr.next = self.fctl.g_raddr.val();
+            self.fs[j].g_waddr.next = self.fctl.g_waddr.val();
+            self.fs[j].p_addr.next = self.fctl.p_addr.val();
+            self.sel.f[j].next = self.fs[j].f.val();
+            self.sel.pix[j].next = self.fs[j].pix.val();
+        }
+        // The same wiring, the pixels from the linear slices.
+        for j in 0..self._kl {
+            self.fs[j].clock.next = self.clock.val();
+            self.fs[j].data_in.next = self.ls[j].pixel.val();
             self.fs[j].y_raddr.next = self.fctl.y_raddr.val();
             self.fs[j].fl1.next = self.fctl.fl1.val();
             self.fs[j].fl2.next = self.fctl.fl2.val();
