@@ -1,8 +1,10 @@
 //! The largest focal stack the XC6SLX45 takes at 720p (m = 6, 190 × 120
-//! lenses, shifts centred on 0 two apart: K = 5 is −4..=4), per channel count
-//! and model, from the stack core's plan (block RAM, LUT estimate); with
-//! `--synth`, Yosys `synth_xilinx -family xc6s` of the largest K of each row.
-//! Also the per-slice-bank versus shared-raw-row-buffer comparison.
+//! lenses, shifts centred on 0 two apart: K = 5 is −4..=4), per channel count,
+//! model and interpolation, from the stack core's plan (block RAM, LUT
+//! estimate); with `--synth`, Yosys `synth_xilinx -family xc6s` of the largest
+//! K of each row (`--only C,MODEL` for a nearest row, `--only C,MODEL,linear`
+//! for a linear one). Also the per-slice-bank versus shared-raw-row-buffer
+//! comparison.
 //!
 //!     cargo run --release --example stack_budget [-- --synth [--only 3,lut]]
 
@@ -17,50 +19,57 @@ fn main() -> refocus_hdl::error::Result<()> {
     // `--only 3,lut`: synthesise that row only (Yosys takes minutes a row).
     let only: Option<String> = std::env::args().skip_while(|a| a != "--only").nth(1);
     let radius = 3;
-    let base = |c: usize, model: Model| StackHwConfig {
+    let base = |c: usize, model: Model, interp: Interp| StackHwConfig {
         m: 6,
         lenses: (190, 120),
         channels: c,
         shifts: vec![0],
         model,
-        interp: Interp::Nearest,
+        interp,
         radius,
     };
     println!("## Largest K at 720p (m = 6, 190 x 120 lenses, shifts 2 apart centred on 0, focus radius {radius})\n");
-    println!("| channels | model | largest K | shifts | RAMB16 (plan) | LUT (estimate) | Yosys |");
-    println!("|---|---|---|---|---|---|---|");
-    for c in [1usize, 3] {
-        for model in [Model::Exact, Model::Lut { frac_bits: 4 }] {
-            let b = base(c, model);
-            let row = largest_k(&b, 2);
-            let (k, bram) = match row {
-                Some(r) => r,
-                None => {
-                    println!("| {c} | {model} | 0 | - | - | - | - |");
-                    continue;
-                }
-            };
-            let cfg = StackHwConfig {
-                shifts: centred_shifts(k, 2),
-                ..b.clone()
-            };
-            let p = plan(&cfg)?;
-            let want = only
-                .as_ref()
-                .is_none_or(|o| o == &format!("{c},{}", model.kind()));
-            let y = if synth && want {
-                let (v, _) = stack_verilog(&cfg)?;
-                let dir = std::env::temp_dir().join(format!("stack_budget_{c}_{}", model.kind()));
-                let r = refocus_hdl::sim::yosys::synth_xc6s(&v, STACK_TOP, &dir, &[])?;
-                r.summary(&refocus_hdl::sim::yosys::XC6SLX45)
-            } else {
-                "(--synth)".into()
-            };
-            println!(
-                "| {c} | {model} | {k} | {:?} | {bram:.1} | {} | {y} |",
-                cfg.shifts, p.lut_estimate
-            );
-        }
+    println!("| interp | channels | model | largest K | shifts | RAMB16 (plan) | LUT (estimate) | Yosys |");
+    println!("|---|---|---|---|---|---|---|---|");
+    let rows = [Interp::Nearest, Interp::Linear].into_iter().flat_map(|i| {
+        [1usize, 3].into_iter().flat_map(move |c| {
+            [Model::Exact, Model::Lut { frac_bits: 4 }]
+                .into_iter()
+                .map(move |m| (i, c, m))
+        })
+    });
+    for (interp, c, model) in rows {
+        let b = base(c, model, interp);
+        let row = largest_k(&b, 2);
+        let (k, bram) = match row {
+            Some(r) => r,
+            None => {
+                println!("| {interp} | {c} | {model} | 0 | - | - | - | - |");
+                continue;
+            }
+        };
+        let cfg = StackHwConfig {
+            shifts: centred_shifts(k, 2),
+            ..b.clone()
+        };
+        let p = plan(&cfg)?;
+        let key = match interp {
+            Interp::Nearest => format!("{c},{}", model.kind()),
+            Interp::Linear => format!("{c},{},linear", model.kind()),
+        };
+        let want = only.as_ref().is_none_or(|o| o == &key);
+        let y = if synth && want {
+            let (v, _) = stack_verilog(&cfg)?;
+            let dir = std::env::temp_dir().join(format!("stack_budget_{}", key.replace(',', "_")));
+            let r = refocus_hdl::sim::yosys::synth_xc6s(&v, STACK_TOP, &dir, &[])?;
+            r.summary(&refocus_hdl::sim::yosys::XC6SLX45)
+        } else {
+            "(--synth)".into()
+        };
+        println!(
+            "| {interp} | {c} | {model} | {k} | {:?} | {bram:.1} | {} | {y} |",
+            cfg.shifts, p.lut_estimate
+        );
     }
 
     // Per-slice banks against one raw-row buffer shared by all slices.

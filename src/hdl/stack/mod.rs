@@ -14,8 +14,13 @@
 //! shared lead, [`slice_vplan`], in [`slice::VSlices`]), the focus measure's
 //! row buffers and the pixel delay ([`focus::FocusSlice`]).
 //!
-//! Blocks: [`hshare`], [`slice`], [`focus`], [`select`], [`delay`], [`top`]; the plan
-//! and budget are here.
+//! With `--interp linear` (SPEC §9) the controls are built with the linear
+//! pipes and each slice is a [`lin::LinSlice`]: per channel the single core's
+//! `HLin` and `VLinChan`, from the slice's own plans ([`slice_hplan`],
+//! [`slice_vplan`]); the focus and selection stages are the same.
+//!
+//! Blocks: [`hshare`], [`slice`], [`lin`], [`focus`], [`select`], [`delay`], [`top`];
+//! the plan and budget are here.
 
 pub mod delay;
 pub mod focus;
@@ -205,15 +210,19 @@ pub struct StackPlan {
     pub lut_estimate: usize,
 }
 
-/// LUT6 the stack is estimated to take (`lut` F = 4 / exact, nearest), from
-/// Yosys runs of the stack core (docs/notes/stackhw.md): a fixed part plus a
-/// part per slice and channel; refusals use it before any work.
+/// LUT6 the stack is estimated to take, from Yosys runs of the stack core
+/// (README, "The focal stack in hardware"): a fixed part plus a part per slice and a
+/// part per slice and channel, by model and interpolation; refusals use it
+/// before any work.
 pub fn lut_estimate(cfg: &StackHwConfig) -> usize {
-    let (base, per_slice, per_chan) = match cfg.model {
-        Model::Exact => (STACK_LUT_BASE, STACK_LUT_SLICE, STACK_LUT_CHAN_EXACT),
-        _ => (STACK_LUT_BASE, STACK_LUT_SLICE, STACK_LUT_CHAN_LUT),
+    let per_chan = match (cfg.interp, cfg.model) {
+        (Interp::Nearest, Model::Exact) => STACK_LUT_CHAN_EXACT,
+        (Interp::Nearest, _) => STACK_LUT_CHAN_LUT,
+        // Linear: 2m sub-taps a stage, so scaled by m (measured at m = 6).
+        (Interp::Linear, Model::Exact) => STACK_LUT_CHAN_LIN_EXACT * cfg.m / 6,
+        (Interp::Linear, _) => STACK_LUT_CHAN_LIN_LUT * cfg.m / 6,
     };
-    base + cfg.shifts.len() * (per_slice + cfg.channels * per_chan)
+    STACK_LUT_BASE + cfg.shifts.len() * (STACK_LUT_SLICE + cfg.channels * per_chan)
 }
 /// Fixed part of [`lut_estimate`] (controls, shared ROMs and delay lines).
 pub const STACK_LUT_BASE: usize = 1_500;
@@ -222,6 +231,23 @@ pub const STACK_LUT_SLICE: usize = 450;
 /// Per slice and channel: hold taps, trees, vertical banks' datapath.
 pub const STACK_LUT_CHAN_LUT: usize = 800;
 pub const STACK_LUT_CHAN_EXACT: usize = 700;
+/// Linear, per slice and channel at m = 6: `HLin` (product ROMs, the delay line of
+/// product vectors, 2m sub-taps) and `VLinChan` (its `{ρ, x}` ROMs stay in
+/// LUTs): Yosys of 144 × 96 stacks, m = 6, mono (lut F = 4, a' ∈ {−2, 0, 2}:
+/// 13,934 LUT; exact, a' ∈ {−2, 2}: 6,569), less the fixed and per-slice parts.
+pub const STACK_LUT_CHAN_LIN_LUT: usize = 3_700;
+pub const STACK_LUT_CHAN_LIN_EXACT: usize = 2_100;
+
+/// DSP48A1 the stack takes: linear `exact` slices multiply in every vertical
+/// sub-tap (`2m` 16 × 16) and divide by `4m⁴` with one 24 × 25 multiply (4),
+/// per slice and channel (the single linear core: 48 at m = 6, RGB); the
+/// nearest stacks' few are not counted (3 in every measured one).
+pub fn dsp_estimate(cfg: &StackHwConfig) -> usize {
+    match (cfg.interp, cfg.model) {
+        (Interp::Linear, Model::Exact) => cfg.shifts.len() * cfg.channels * (2 * cfg.m + 4),
+        _ => 0,
+    }
+}
 
 /// Plans a stack core; refusals name the stack core and the parameter to change.
 pub fn plan(cfg: &StackHwConfig) -> Result<StackPlan> {
@@ -291,6 +317,15 @@ pub fn plan(cfg: &StackHwConfig) -> Result<StackPlan> {
         return Err(Error::DoesNotFit(format!(
             "{name} does not fit: {k} slices x {} channel(s) need about {luts} LUT6 (estimate); the XC6SLX45 has {cap}. Change --stack or --channels",
             cfg.channels
+        )));
+    }
+    let dsp = dsp_estimate(cfg);
+    let dcap = crate::device::XC6SLX45.capacity.dsp;
+    if dsp > dcap {
+        return Err(Error::DoesNotFit(format!(
+            "{name} does not fit: {k} linear exact slices x {} channel(s) need {dsp} DSP48A1 ({} each); the XC6SLX45 has {dcap}. Change --stack, --channels or --model",
+            cfg.channels,
+            2 * cfg.m + 4
         )));
     }
     let focus_rows = r + 1;
@@ -375,6 +410,40 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Linear exact slices past the DSP48A1 are refused with the numbers; the
+    /// same stack nearest, or fewer slices, plans.
+    #[test]
+    fn linear_exact_dsp_refusal() {
+        let cfg = StackHwConfig {
+            m: 6,
+            lenses: (8, 6),
+            channels: 1,
+            shifts: vec![-2, 0, 2, 4],
+            model: Model::Exact,
+            interp: Interp::Linear,
+            radius: 1,
+        };
+        match plan(&cfg) {
+            Err(Error::DoesNotFit(msg)) => {
+                assert!(
+                    msg.contains("64 DSP48A1 (16 each)") && msg.contains("58"),
+                    "{msg}"
+                )
+            }
+            other => panic!("expected DoesNotFit, got {other:?}"),
+        }
+        let three = StackHwConfig {
+            shifts: vec![-2, 0, 2],
+            ..cfg.clone()
+        };
+        assert_eq!(plan(&three).unwrap().pipes, (8, 8));
+        let near = StackHwConfig {
+            interp: Interp::Nearest,
+            ..cfg
+        };
+        assert_eq!(plan(&near).unwrap().pipes, (6, 8));
     }
 
     #[test]
