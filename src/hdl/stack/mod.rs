@@ -235,8 +235,8 @@ pub const STACK_LUT_CHAN_EXACT: usize = 700;
 /// product vectors, 2m sub-taps) and `VLinChan` (its `{ρ, x}` ROMs stay in
 /// LUTs): Yosys of 144 × 96 stacks, m = 6, mono (lut F = 4, a' ∈ {−2, 0, 2}:
 /// 13,934 LUT; exact, a' ∈ {−2, 2}: 6,569), less the fixed and per-slice parts.
-pub const STACK_LUT_CHAN_LIN_LUT: usize = 3_700;
-pub const STACK_LUT_CHAN_LIN_EXACT: usize = 2_100;
+pub const STACK_LUT_CHAN_LIN_LUT: usize = 5_400;
+pub const STACK_LUT_CHAN_LIN_EXACT: usize = 3_100;
 
 /// DSP48A1 the stack takes: linear `exact` slices multiply in every vertical
 /// sub-tap (`2m` 16 × 16) and divide by `4m⁴` with one 24 × 25 multiply (4),
@@ -412,10 +412,11 @@ mod tests {
         }
     }
 
-    /// Linear exact slices past the DSP48A1 are refused with the numbers; the
-    /// same stack nearest, or fewer slices, plans.
+    /// Linear exact slices past the DSP48A1, and linear RGB slices past the
+    /// LUT estimate, are refused with the numbers; the same stack nearest, or
+    /// fewer slices, plans.
     #[test]
-    fn linear_exact_dsp_refusal() {
+    fn linear_refusals() {
         let cfg = StackHwConfig {
             m: 6,
             lenses: (8, 6),
@@ -444,6 +445,23 @@ mod tests {
             ..cfg
         };
         assert_eq!(plan(&near).unwrap().pipes, (6, 8));
+        let rgb = StackHwConfig {
+            channels: 3,
+            shifts: vec![0, 2],
+            model: Model::Lut { frac_bits: 4 },
+            ..three
+        };
+        match plan(&rgb) {
+            Err(Error::DoesNotFit(msg)) => {
+                assert!(msg.contains("34800 LUT6") && msg.contains("27288"), "{msg}")
+            }
+            other => panic!("expected DoesNotFit, got {other:?}"),
+        }
+        assert!(plan(&StackHwConfig {
+            shifts: vec![2],
+            ..rgb
+        })
+        .is_ok());
     }
 
     #[test]
