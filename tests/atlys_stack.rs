@@ -17,7 +17,7 @@ use refocus_hdl::hdl::stack::run::{expected_view, reference_stack};
 use refocus_hdl::hdl::video_pipe::VideoPipe;
 use refocus_hdl::reference::tmds::{self as swtmds, Decoded};
 use refocus_hdl::reference::video_pipe::expected_symbols;
-use refocus_hdl::reference::Frame;
+use refocus_hdl::reference::{Frame, Interp};
 use refocus_hdl::sim::verilog_sim::Simulator;
 use rust_hdl::prelude::*;
 
@@ -351,18 +351,24 @@ fn tiny_stack_views_differ() {
     );
 }
 
+/// Nearest, then linear slices (the board's lead follows the core's latency).
 #[test]
 fn rusthdl_tiny_stack_top_every_view() {
-    let cfg = tiny_stack(&SHIFTS, 1);
-    let sws = schedule(&cfg);
-    let t0 = std::time::Instant::now();
-    let r = run_rusthdl::<24>(&cfg, &sws);
-    eprintln!(
-        "rust-hdl stack pipe, {} frames: {:.1} s",
-        sws.len() + 1,
-        t0.elapsed().as_secs_f64()
-    );
-    check_run(&cfg, &r, &sws, "rust-hdl");
+    for interp in [Interp::Nearest, Interp::Linear] {
+        let mut cfg = BoardConfig::tiny().unwrap();
+        cfg.core.interp = interp;
+        let cfg = cfg.with_stack(&SHIFTS, 1);
+        cfg.validate().unwrap();
+        let sws = schedule(&cfg);
+        let t0 = std::time::Instant::now();
+        let r = run_rusthdl::<24>(&cfg, &sws);
+        eprintln!(
+            "rust-hdl {interp} stack pipe, {} frames: {:.1} s",
+            sws.len() + 1,
+            t0.elapsed().as_secs_f64()
+        );
+        check_run(&cfg, &r, &sws, &format!("rust-hdl {interp}"));
+    }
 }
 
 /// An all-255 source (every focus measure 0: depth 0, black in the depth
