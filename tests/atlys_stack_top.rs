@@ -207,7 +207,7 @@ fn cli_generate_board_stack_refusals() {
             &["--stack=0,2", "--interp", "linear"],
             &[
                 "refocus_atlys (720p60, --stack)",
-                "136.0 RAMB16",
+                "142.0 RAMB16",
                 "116",
                 "--channels",
             ],

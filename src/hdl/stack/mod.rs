@@ -121,7 +121,23 @@ pub struct StackBram {
     pub banks: Vec<f64>,
     /// Per slice: focus rows (luma row, gradient ring, column sums) and pixel delay.
     pub focus: f64,
+    /// Per slice, linear only: the product ROMs of its `HLin`s (Yosys maps
+    /// them to block RAM; 0 for nearest, whose ROMs are in `HShared`'s LUTs).
+    pub hrom: f64,
     pub total: f64,
+}
+
+/// RAMB8 halves of one `HLin`'s product ROMs (256 words of `np` products),
+/// as Yosys maps them (256 × 36 a half); measured 2 at m = 6.
+pub fn hlin_rom_halves(m: usize, model: Model) -> usize {
+    let e = crate::hdl::plan::weight_parity(m);
+    let np = m + 1 - e;
+    let max = (0..np)
+        .flat_map(|r| crate::hdl::hlin::weight_table(m, 2 * r + e, model))
+        .max()
+        .unwrap_or(0);
+    let bits = (u32::BITS - max.leading_zeros()) as usize;
+    (np * bits).div_ceil(36)
 }
 
 /// RAMB8 halves (9 Kb) a `depth × bits` memory takes, the best of the
@@ -298,15 +314,25 @@ pub fn plan(cfg: &StackHwConfig) -> Result<StackPlan> {
         + ram_halves((r + 1) * w, 8 * cfg.channels);
     let focus = focus_halves as f64 / 2.0;
     let k = cfg.shifts.len();
-    let total = banks.iter().sum::<f64>() + k as f64 * focus;
+    let hrom = match cfg.interp {
+        Interp::Linear => (cfg.channels * hlin_rom_halves(cfg.m, cfg.model)) as f64 / 2.0,
+        Interp::Nearest => 0.0,
+    };
+    let total = banks.iter().sum::<f64>() + k as f64 * (focus + hrom);
     let bram = StackBram {
         banks,
         focus,
+        hrom,
         total,
     };
     if total > XC6SLX45_RAMB16 as f64 {
+        let roms = if hrom > 0.0 {
+            format!(", product ROMs {hrom:.1} per slice")
+        } else {
+            String::new()
+        };
         return Err(Error::DoesNotFit(format!(
-            "{name} does not fit: {k} slices need about {total:.1} RAMB16 (row banks {:.1}, focus rows and pixel delay {:.1} per slice); the XC6SLX45 has {XC6SLX45_RAMB16}. Change --stack (fewer or smaller shifts), --channels, --focus-radius or --lenses",
+            "{name} does not fit: {k} slices need about {total:.1} RAMB16 (row banks {:.1}, focus rows and pixel delay {:.1} per slice{roms}); the XC6SLX45 has {XC6SLX45_RAMB16}. Change --stack (fewer or smaller shifts), --channels, --focus-radius or --lenses",
             bram.banks.iter().sum::<f64>(),
             focus
         )));
@@ -462,6 +488,26 @@ mod tests {
             ..rgb
         })
         .is_ok());
+    }
+
+    /// The linear budget counts what Yosys maps (tests/README: m = 6 mono lut
+    /// F = 4, a' ∈ {−2, 0, 2}: 87.0 RAMB16 eq. at 720p, 27.0 at 144 × 96).
+    #[test]
+    fn linear_bram_matches_yosys() {
+        for (lenses, yosys) in [((190, 120), 87.0), ((24, 16), 27.0)] {
+            let cfg = StackHwConfig {
+                m: 6,
+                lenses,
+                channels: 1,
+                shifts: vec![-2, 0, 2],
+                model: Model::Lut { frac_bits: 4 },
+                interp: Interp::Linear,
+                radius: 3,
+            };
+            let p = plan(&cfg).unwrap();
+            assert_eq!((p.bram.hrom, p.bram.total), (1.0, yosys));
+        }
+        assert_eq!(hlin_rom_halves(6, Model::Exact), 2);
     }
 
     #[test]
