@@ -1,7 +1,9 @@
 //! `refocus_stack`: the focal-stack core. The ports are the refocusing core's
 //! (SPEC §4) with `shift_sel` choosing the view per frame (sampled at
 //! `in_sof`: 0 all-in-focus, 1 depth index in every byte, `2 + j` slice `j`)
-//! and `out_depth`, the depth index of every output pixel.
+//! and `out_depth`, the depth index of every output pixel. Nearest slices are
+//! `HShared` + `VSlices`; linear ones (`--interp linear`) `LinSlice`s, the
+//! other pair then built empty.
 
 use super::focus::{FCtl, FocusSlice};
 use super::hshare::HShared;
@@ -47,8 +49,6 @@ pub struct StackCore<const DW: usize> {
     fctl: FCtl,
     fs: Vec<FocusSlice>,
     sel: Select,
-    _k: usize,
-    _c: usize,
     /// Nearest slices × channels.
     _kc: usize,
     /// Slices of the nearest (`_kn`) or linear (`_kl`) path: `K` and 0 or 0 and `K`.
@@ -111,8 +111,6 @@ impl<const DW: usize> StackCore<DW> {
                 .map(|_| FocusSlice::new(cfg.width(), cfg.radius, c))
                 .collect(),
             sel: Select::new(k, c),
-            _k: k,
-            _c: c,
             _kc: kn * c,
             _kn: kn,
             _kl: kl,
