@@ -14,22 +14,29 @@
 //! shared lead, [`slice_vplan`], in [`slice::VSlices`]), the focus measure's
 //! row buffers and the pixel delay ([`focus::FocusSlice`]).
 //!
-//! Blocks: [`hshare`], [`slice`], [`focus`], [`select`], [`delay`], [`top`]; the plan
-//! and budget are here.
+//! With `--interp linear` (SPEC §9) the controls are built with the linear
+//! pipes and each slice is a [`lin::LinSlice`]: per channel the single core's
+//! `HLin` and `VLinChan`, from the slice's own plans ([`slice_hplan`],
+//! [`slice_vplan`]); the focus and selection stages are the same.
+//!
+//! Blocks: [`hshare`], [`slice`], [`lin`], [`focus`], [`select`], [`delay`], [`top`];
+//! the plan is here, the resource budget in [`budget`].
 
+pub mod budget;
 pub mod delay;
 pub mod focus;
 pub mod focus_ctl;
 pub mod hshare;
+pub mod lin;
 pub mod run;
 pub mod select;
 pub mod slice;
 pub mod top;
 
+pub use budget::*;
+
 use super::core::{bram_estimate, CoreConfig, XC6SLX45_RAMB16};
-use super::hfir::H_PIPE;
 use super::plan::{sub_src, HPlan, VPlan};
-use super::vfir::V_PIPE;
 use crate::error::{Error, Result};
 use crate::reference::focus::MAX_RADIUS;
 use crate::reference::{Interp, Model};
@@ -111,35 +118,6 @@ impl StackTiming {
 /// Cycles from a slice pixel to its focus measure and delayed pixel (see `focus`).
 pub const FOCUS_PIPE: usize = 5;
 
-/// The block RAM of one stack core, in RAMB16 equivalents, by part.
-#[derive(Clone, Debug, PartialEq)]
-pub struct StackBram {
-    /// Per slice: vertical row banks.
-    pub banks: Vec<f64>,
-    /// Per slice: focus rows (luma row, gradient ring, column sums) and pixel delay.
-    pub focus: f64,
-    pub total: f64,
-}
-
-/// RAMB8 halves (9 Kb) a `depth × bits` memory takes, the best of the
-/// RAMB8BWER shapes (8K×1 … 512×18) or, wider, RAMB16 512×36 as two halves.
-pub fn ram_halves(depth: usize, bits: usize) -> usize {
-    let shapes = [(8192, 1), (4096, 2), (2048, 4), (1024, 9), (512, 18)];
-    let best8 = shapes
-        .iter()
-        .map(|&(d, w)| depth.div_ceil(d) * bits.div_ceil(w))
-        .min()
-        .unwrap_or(usize::MAX);
-    let best16 = 2 * depth.div_ceil(512) * bits.div_ceil(36);
-    best8.min(best16)
-}
-
-/// Bits of a column sum of `g` over `2r + 1` rows (`510·(2r+1)`).
-pub fn col_bits(radius: usize) -> usize {
-    let max = 510 * (2 * radius + 1);
-    (usize::BITS - max.leading_zeros()) as usize
-}
-
 /// The vertical plan of slice `j`: the shared plan's lead and its own shift's
 /// taps, with banks only as deep as that shift needs at that lead.
 pub fn slice_vplan(shared: &VPlan, j: usize) -> VPlan {
@@ -165,10 +143,29 @@ pub fn slice_vplan(shared: &VPlan, j: usize) -> VPlan {
             slots[g] = slots[g].max(need);
         }
     }
+    if shared.interp == Interp::Linear {
+        // `vlin`'s bank halves: an even slot count, as `VPlan` makes it.
+        for s in slots.iter_mut() {
+            *s = s.div_ceil(2).max(1) * 2;
+        }
+    }
     VPlan {
         shifts: vec![a],
         taps: vec![taps],
         slots,
+        ..shared.clone()
+    }
+}
+
+/// The horizontal plan of slice `j` alone: the shared plan's lead and delay
+/// line (so its positions and the shared control stay valid), shift `j`'s taps.
+/// A linear slice's [`super::hlin::HLin`] is built from it (shift select 0).
+pub fn slice_hplan(shared: &HPlan, j: usize) -> HPlan {
+    HPlan {
+        shifts: vec![shared.shifts[j]],
+        taps: vec![shared.taps[j].clone()],
+        pos_event: vec![shared.pos_event[j].clone()],
+        pos_start: vec![shared.pos_start[j].clone()],
         ..shared.clone()
     }
 }
@@ -181,37 +178,16 @@ pub struct StackPlan {
     pub vp: VPlan,
     /// One per slice.
     pub slices: Vec<VPlan>,
+    /// Pipelines `(horizontal, vertical)` of the slices' stages for the interp.
+    pub pipes: (usize, usize),
     pub timing: StackTiming,
     pub bram: StackBram,
     pub lut_estimate: usize,
 }
 
-/// LUT6 the stack is estimated to take (`lut` F = 4 / exact, nearest), from
-/// Yosys runs of the stack core (docs/notes/stackhw.md): a fixed part plus a
-/// part per slice and channel; refusals use it before any work.
-pub fn lut_estimate(cfg: &StackHwConfig) -> usize {
-    let (base, per_slice, per_chan) = match cfg.model {
-        Model::Exact => (STACK_LUT_BASE, STACK_LUT_SLICE, STACK_LUT_CHAN_EXACT),
-        _ => (STACK_LUT_BASE, STACK_LUT_SLICE, STACK_LUT_CHAN_LUT),
-    };
-    base + cfg.shifts.len() * (per_slice + cfg.channels * per_chan)
-}
-/// Fixed part of [`lut_estimate`] (controls, shared ROMs and delay lines).
-pub const STACK_LUT_BASE: usize = 1_500;
-/// Per slice: focus measure and selection stage.
-pub const STACK_LUT_SLICE: usize = 450;
-/// Per slice and channel: hold taps, trees, vertical banks' datapath.
-pub const STACK_LUT_CHAN_LUT: usize = 800;
-pub const STACK_LUT_CHAN_EXACT: usize = 700;
-
 /// Plans a stack core; refusals name the stack core and the parameter to change.
 pub fn plan(cfg: &StackHwConfig) -> Result<StackPlan> {
     let name = "the stack core refocus_stack";
-    if cfg.interp == Interp::Linear {
-        return Err(Error::usage(format!(
-            "{name} does not support --interp linear yet (its slices are the nearest FIR pair); use --interp nearest"
-        )));
-    }
     if cfg.shifts.is_empty() || cfg.shifts.len() > MAX_STACK_SLICES {
         return Err(Error::usage(format!(
             "{name} takes 1..={MAX_STACK_SLICES} slices (a 4-bit view select: composite, depth, each slice), got {}; change --stack",
@@ -258,15 +234,25 @@ pub fn plan(cfg: &StackHwConfig) -> Result<StackPlan> {
         + ram_halves((r + 1) * w, 8 * cfg.channels);
     let focus = focus_halves as f64 / 2.0;
     let k = cfg.shifts.len();
-    let total = banks.iter().sum::<f64>() + k as f64 * focus;
+    let hrom = match cfg.interp {
+        Interp::Linear => (cfg.channels * hlin_rom_halves(cfg.m, cfg.model)) as f64 / 2.0,
+        Interp::Nearest => 0.0,
+    };
+    let total = banks.iter().sum::<f64>() + k as f64 * (focus + hrom);
     let bram = StackBram {
         banks,
         focus,
+        hrom,
         total,
     };
     if total > XC6SLX45_RAMB16 as f64 {
+        let roms = if hrom > 0.0 {
+            format!(", product ROMs {hrom:.1} per slice")
+        } else {
+            String::new()
+        };
         return Err(Error::DoesNotFit(format!(
-            "{name} does not fit: {k} slices need about {total:.1} RAMB16 (row banks {:.1}, focus rows and pixel delay {:.1} per slice); the XC6SLX45 has {XC6SLX45_RAMB16}. Change --stack (fewer or smaller shifts), --channels, --focus-radius or --lenses",
+            "{name} does not fit: {k} slices need about {total:.1} RAMB16 (row banks {:.1}, focus rows and pixel delay {:.1} per slice{roms}); the XC6SLX45 has {XC6SLX45_RAMB16}. Change --stack (fewer or smaller shifts), --channels, --focus-radius or --lenses",
             bram.banks.iter().sum::<f64>(),
             focus
         )));
@@ -279,19 +265,30 @@ pub fn plan(cfg: &StackHwConfig) -> Result<StackPlan> {
             cfg.channels
         )));
     }
+    let dsp = dsp_estimate(cfg);
+    let dcap = crate::device::XC6SLX45.capacity.dsp;
+    if dsp > dcap {
+        return Err(Error::DoesNotFit(format!(
+            "{name} does not fit: {k} linear exact slices x {} channel(s) need {dsp} DSP48A1 ({} each); the XC6SLX45 has {dcap}. Change --stack, --channels or --model",
+            cfg.channels,
+            2 * cfg.m + 4
+        )));
+    }
     let focus_rows = r + 1;
+    let pipes = crate::hdl::core::pipes(&core);
     let timing = StackTiming {
         dv: vp.dv,
         focus_rows,
         // The focus stage runs `r` steps past each line's last pixel.
         min_line_idle: hp.dh.max(r + 2),
         min_frame_idle_lines: vp.dv.max(focus_rows + 1),
-        pixel_latency: hp.dh + H_PIPE + V_PIPE + r + FOCUS_PIPE + k + 1,
+        pixel_latency: hp.dh + pipes.0 + pipes.1 + r + FOCUS_PIPE + k + 1,
     };
     Ok(StackPlan {
         hp,
         vp,
         slices,
+        pipes,
         timing,
         bram,
         lut_estimate: luts,
@@ -321,6 +318,116 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// SPEC §9's two source rows of output row `k`, view `i`: lenses `j` and
+    /// `j + 1` with `j = ⌊(2(k + i·a') − (m − 1)) / 2m⌋`, clamped.
+    fn spec9_rows(k: usize, i: usize, m: usize, a: i64, n: usize) -> [usize; 2] {
+        let (m_, i_) = (m as i64, i as i64);
+        let p = 2 * (k as i64 + i_ * a) - (m_ - 1);
+        let j = p.div_euclid(2 * m_);
+        let row = |l: i64| ((m_ - 1 - i_) + m_ * l.clamp(0, n as i64 - 1)) as usize;
+        [row(j), row(j + 1)]
+    }
+
+    /// Linear slices: banks no larger than the shared plan's, an even slot
+    /// count (vlin's halves), and the replayed schedule (which also checks
+    /// that a bank's two reads hit different halves or one slot) reads SPEC
+    /// §9's rows at the shared lead.
+    #[test]
+    fn linear_slice_banks_reproduce_spec9_rows_at_the_shared_lead() {
+        for m in [2usize, 3, 5, 6] {
+            for n in [1usize, 2, 4] {
+                let shifts: Vec<i64> = vec![-2 * m as i64, -3, -1, 0, 2, m as i64 + 1];
+                let vp = VPlan::with_interp(m, n, 4, &shifts, Interp::Linear).unwrap();
+                for (j, &a) in shifts.iter().enumerate() {
+                    let sp = slice_vplan(&vp, j);
+                    assert!(sp.slots.iter().zip(&vp.slots).all(|(a, b)| a <= b));
+                    assert!(sp.slots.iter().all(|s| s % 2 == 0), "{:?}", sp.slots);
+                    let got = sp.simulate_sources(0).unwrap();
+                    assert_eq!(got.len(), m * n);
+                    for (r, taps) in got.iter().enumerate() {
+                        assert_eq!(taps.len(), 2 * m);
+                        for i in 0..m {
+                            let want = spec9_rows(r, i, m, a, n);
+                            assert_eq!([taps[i], taps[m + i]], want, "m={m} n={n} a={a} r={r}");
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// Linear exact slices past the DSP48A1, and linear RGB slices past the
+    /// LUT estimate, are refused with the numbers; the same stack nearest, or
+    /// fewer slices, plans.
+    #[test]
+    fn linear_refusals() {
+        let cfg = StackHwConfig {
+            m: 6,
+            lenses: (8, 6),
+            channels: 1,
+            shifts: vec![-2, 0, 2, 4],
+            model: Model::Exact,
+            interp: Interp::Linear,
+            radius: 1,
+        };
+        match plan(&cfg) {
+            Err(Error::DoesNotFit(msg)) => {
+                assert!(
+                    msg.contains("64 DSP48A1 (16 each)") && msg.contains("58"),
+                    "{msg}"
+                )
+            }
+            other => panic!("expected DoesNotFit, got {other:?}"),
+        }
+        let three = StackHwConfig {
+            shifts: vec![-2, 0, 2],
+            ..cfg.clone()
+        };
+        assert_eq!(plan(&three).unwrap().pipes, (8, 8));
+        let near = StackHwConfig {
+            interp: Interp::Nearest,
+            ..cfg
+        };
+        assert_eq!(plan(&near).unwrap().pipes, (6, 8));
+        let rgb = StackHwConfig {
+            channels: 3,
+            shifts: vec![0, 2],
+            model: Model::Lut { frac_bits: 4 },
+            ..three
+        };
+        match plan(&rgb) {
+            Err(Error::DoesNotFit(msg)) => {
+                assert!(msg.contains("34800 LUT6") && msg.contains("27288"), "{msg}")
+            }
+            other => panic!("expected DoesNotFit, got {other:?}"),
+        }
+        assert!(plan(&StackHwConfig {
+            shifts: vec![2],
+            ..rgb
+        })
+        .is_ok());
+    }
+
+    /// The linear budget counts what Yosys maps (tests/README: m = 6 mono lut
+    /// F = 4, a' ∈ {−2, 0, 2}: 87.0 RAMB16 eq. at 720p, 27.0 at 144 × 96).
+    #[test]
+    fn linear_bram_matches_yosys() {
+        for (lenses, yosys) in [((190, 120), 87.0), ((24, 16), 27.0)] {
+            let cfg = StackHwConfig {
+                m: 6,
+                lenses,
+                channels: 1,
+                shifts: vec![-2, 0, 2],
+                model: Model::Lut { frac_bits: 4 },
+                interp: Interp::Linear,
+                radius: 3,
+            };
+            let p = plan(&cfg).unwrap();
+            assert_eq!((p.bram.hrom, p.bram.total), (1.0, yosys));
+        }
+        assert_eq!(hlin_rom_halves(6, Model::Exact), 2);
     }
 
     #[test]
