@@ -17,20 +17,22 @@
 //! contiguous runs, one per thread, and the runs are merged in index order with
 //! the same strict comparison (so the result is identical).
 //!
-//! Nearest stacks with a window radius up to `stack_select::MAX_FAST_RADIUS`
-//! take the fused path: the slices made from one shared view split of the input
-//! (`stack_slices`), each row measured and folded in as it is made, in the
-//! slices' planar row layout (`stack_select`); the rest (linear, larger windows)
-//! refocuses each slice with the reference and measures it (`stack_choice`).
-//! Both are checked against a brute-force model in `tests/stack.rs`.
+//! Stacks with a window radius up to `stack_select::MAX_FAST_RADIUS` take the
+//! fused path: the slices made from one shared view split of the input
+//! (nearest: `stack_slices`; linear, `exact`/`float`: `stack_linear`), each row
+//! measured and folded in as it is made, in the slices' planar row layout
+//! (`stack_select`); the rest (linear `lut`, larger windows) refocuses each
+//! slice with the reference and measures it (`stack_choice`). Checked against a
+//! brute-force model in `tests/stack.rs` and the plain path in `tests/stack_linear.rs`.
 
 use super::focus::MAX_RADIUS;
 use super::frame::Frame;
 use super::interp::Interp;
 use super::model::Model;
 use super::stack_choice::{finish, run, Choice};
+use super::stack_linear::{LinSlicer, LinViews};
 use super::stack_select::{PlanarChoice, PlanarMeasure, MAX_FAST_RADIUS};
-use super::stack_slices::{interleave, RowSink, RowSlicer};
+use super::stack_slices::{interleave, RowSink, RowSlicer, SliceRows};
 use super::stack_views::Views;
 use crate::error::{Error, Result};
 
@@ -80,27 +82,53 @@ pub fn slice(frame: &Frame, m: usize, shift: i64, model: Model, interp: Interp) 
     super::refocus_interp(frame, m, shift, model, interp)
 }
 
-/// The shared view split when the fused nearest path applies (`None`: the plain path).
-fn fast_views(frame: &Frame, m: usize, cfg: &StackConfig, threads: usize) -> Result<Option<Views>> {
-    if cfg.interp != Interp::Nearest || cfg.radius > MAX_FAST_RADIUS {
+/// The shared view split of the fused path (nearest or linear).
+enum Fast {
+    Nearest(Views),
+    Linear(LinViews),
+}
+
+/// The shared view split when the fused path applies (`None`: the plain path).
+fn fast_views(frame: &Frame, m: usize, cfg: &StackConfig, threads: usize) -> Result<Option<Fast>> {
+    if cfg.radius > MAX_FAST_RADIUS {
         return Ok(None);
     }
     super::refocus::check_geometry(frame.width, frame.height, m)?;
     super::refocus::check_model(cfg.model)?;
-    Ok(Views::new_threads(
-        frame,
-        m,
-        &cfg.shifts,
-        cfg.model,
-        threads,
-    ))
+    let (s, model) = (&cfg.shifts, cfg.model);
+    Ok(match cfg.interp {
+        Interp::Nearest => Views::new_threads(frame, m, s, model, threads).map(Fast::Nearest),
+        Interp::Linear => LinViews::new(frame, m, s, model, threads).map(Fast::Linear),
+    })
 }
 
 /// Slices `range` of the stack from the shared views, each row measured and
-/// folded in as it is made (`stack_slices`, `stack_select`); with `emit`,
-/// `on_slice(j, I_j)` sees each slice in sensor order.
+/// folded in as it is made (`stack_slices` or `stack_linear`, `stack_select`);
+/// with `emit`, `on_slice(j, I_j)` sees each slice in sensor order.
 fn run_fast(
-    v: &Views,
+    v: &Fast,
+    frame: &Frame,
+    m: usize,
+    cfg: &StackConfig,
+    range: std::ops::Range<usize>,
+    emit: bool,
+    on_slice: impl FnMut(usize, &Frame) -> Result<()>,
+) -> Result<PlanarChoice> {
+    let shifts = &cfg.shifts[range.clone()];
+    match v {
+        Fast::Nearest(v) => {
+            let s = RowSlicer::new(v, shifts);
+            run_fast_with(s, frame, m, cfg, range, emit, on_slice)
+        }
+        Fast::Linear(v) => {
+            let s = LinSlicer::new(v, shifts);
+            run_fast_with(s, frame, m, cfg, range, emit, on_slice)
+        }
+    }
+}
+
+fn run_fast_with(
+    slicer: impl SliceRows,
     frame: &Frame,
     m: usize,
     cfg: &StackConfig,
@@ -112,15 +140,15 @@ fn run_fast(
     if std::arch::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2 (checked just above); the code is the same
         // safe integer Rust, only compiled for 256-bit vectors.
-        return unsafe { run_fast_avx2(v, frame, m, cfg, range, emit, on_slice) };
+        return unsafe { run_fast_avx2(slicer, frame, m, cfg, range, emit, on_slice) };
     }
-    run_fast_body(v, frame, m, cfg, range, emit, on_slice)
+    run_fast_body(slicer, frame, m, cfg, range, emit, on_slice)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
 fn run_fast_avx2(
-    v: &Views,
+    slicer: impl SliceRows,
     frame: &Frame,
     m: usize,
     cfg: &StackConfig,
@@ -128,12 +156,12 @@ fn run_fast_avx2(
     emit: bool,
     on_slice: impl FnMut(usize, &Frame) -> Result<()>,
 ) -> Result<PlanarChoice> {
-    run_fast_body(v, frame, m, cfg, range, emit, on_slice)
+    run_fast_body(slicer, frame, m, cfg, range, emit, on_slice)
 }
 
 #[inline(always)]
 fn run_fast_body(
-    v: &Views,
+    mut slicer: impl SliceRows,
     frame: &Frame,
     m: usize,
     cfg: &StackConfig,
@@ -145,7 +173,6 @@ fn run_fast_body(
     let (ns, nt) = (w / m, h / m);
     let mut choice = PlanarChoice::new(m, c, ns, nt);
     let mut measure = PlanarMeasure::new(m, c, ns, nt, cfg.radius);
-    let mut slicer = RowSlicer::new(v, &cfg.shifts[range.clone()]);
     let mut buf = if emit {
         Frame::new(w, h, c)
     } else {

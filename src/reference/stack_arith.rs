@@ -38,6 +38,30 @@ impl Div {
         (0..=smax).all(|s| d.apply(s) == want(s)).then_some(d)
     }
 
+    /// `rdiv(s, den)` for `s` in `0..=smax` (`< 2^24`, so every `s` is an exact
+    /// f32), clamped to 255, if f32 gets it right. Checked only on both sides
+    /// of every step of `rdiv` and at the ends: `apply` is non-decreasing in `s`
+    /// (each f32 operation rounds monotonically), as is `rdiv`, so agreeing there
+    /// is agreeing on every `s` in between.
+    pub(crate) fn find_rdiv(den: u32, smax: u32) -> Option<Div> {
+        if smax >= 1 << 24 {
+            return None;
+        }
+        let d = Div {
+            mul: 1.0,
+            add: (den / 2) as f32 + 0.5,
+            inv: 1.0 / den as f32,
+            max: 255,
+        };
+        let want = |s: u32| rdiv(s as u64, den as u64).min(255) as u32;
+        let steps = (1..=smax / den + 1)
+            .map(|k| k * den - den / 2)
+            .filter(|&s| s <= smax)
+            .flat_map(|s| [s - 1, s]);
+        let mut probes = [0, smax].into_iter().chain(steps);
+        probes.all(|s| d.apply(s) == want(s)).then_some(d)
+    }
+
     /// Adding 2^23 makes the f32 round to an integer in its low mantissa bits
     /// (no float → int conversion, so this vectorises); the −½ turns that
     /// rounding into the floor, as the quotient is never within ½/den of a tie.

@@ -95,6 +95,19 @@ pub trait RowSink {
     fn done(&mut self, y: usize);
 }
 
+/// Makes a stack's slices one planar output row at a time (the nearest
+/// [`RowSlicer`], the linear [`super::stack_linear::LinSlicer`]).
+pub trait SliceRows {
+    fn slice_rows(&mut self, shift: i64, sink: &mut impl RowSink);
+}
+
+impl SliceRows for RowSlicer<'_> {
+    #[inline(always)]
+    fn slice_rows(&mut self, shift: i64, sink: &mut impl RowSink) {
+        RowSlicer::slice_rows(self, shift, sink)
+    }
+}
+
 /// One thread's buffers for slicing from shared [`Views`].
 pub struct RowSlicer<'a> {
     v: &'a Views,

@@ -118,42 +118,7 @@ impl Views {
             }
             Model::Float => return None,
         };
-        let vw = ns + 2 * pad;
-        let mut data = vec![0u16; h * m * c * vw];
-        let split = |rows: &[u8], out: &mut [u16]| {
-            for (row, out) in rows
-                .chunks_exact(w * c)
-                .zip(out.chunks_exact_mut(m * c * vw))
-            {
-                for (uc, v) in out.chunks_exact_mut(vw).enumerate() {
-                    let (u, ch) = (uc / c, uc % c);
-                    let src = row[u * c + ch..].iter().step_by(m * c);
-                    for (o, &x) in v[pad..pad + ns].iter_mut().zip(src) {
-                        *o = map[x as usize];
-                    }
-                    // The clamp: edge lenses replicated into the padding.
-                    let (first, last) = (v[pad], v[pad + ns - 1]);
-                    v[..pad].fill(first);
-                    v[pad + ns..].fill(last);
-                }
-            }
-        };
-        // Rows are independent: `threads` contiguous runs of them.
-        let per = h.div_ceil(threads.clamp(1, h));
-        if per == h {
-            split(&frame.data, &mut data);
-        } else {
-            std::thread::scope(|sc| {
-                let it = frame
-                    .data
-                    .chunks(per * w * c)
-                    .zip(data.chunks_mut(per * m * c * vw));
-                for (rows, out) in it {
-                    let split = &split;
-                    sc.spawn(move || split(rows, out));
-                }
-            });
-        }
+        let data = split(frame, m, pad, &map, threads);
         Some(Views {
             m,
             c,
@@ -169,4 +134,50 @@ impl Views {
     pub fn row_len(&self) -> usize {
         self.m * self.c * self.ns
     }
+}
+
+/// Each row of `frame` cut into its `m` view rows per channel (`[y][u][ch][q]`,
+/// `n_s + 2·pad` samples each, `map[x]` of the sample), the edge lenses
+/// replicated into `pad` lenses on both sides (the clamp); rows split among
+/// `threads`. Shared with the linear stack ([`super::stack_linear`]).
+pub(super) fn split(frame: &Frame, m: usize, pad: usize, map: &[u16], threads: usize) -> Vec<u16> {
+    let (w, h, c) = (frame.width, frame.height, frame.channels);
+    let ns = w / m;
+    let vw = ns + 2 * pad;
+    let mut data = vec![0u16; h * m * c * vw];
+    let split = |rows: &[u8], out: &mut [u16]| {
+        for (row, out) in rows
+            .chunks_exact(w * c)
+            .zip(out.chunks_exact_mut(m * c * vw))
+        {
+            for (uc, v) in out.chunks_exact_mut(vw).enumerate() {
+                let (u, ch) = (uc / c, uc % c);
+                let src = row[u * c + ch..].iter().step_by(m * c);
+                for (o, &x) in v[pad..pad + ns].iter_mut().zip(src) {
+                    *o = map[x as usize];
+                }
+                // The clamp: edge lenses replicated into the padding.
+                let (first, last) = (v[pad], v[pad + ns - 1]);
+                v[..pad].fill(first);
+                v[pad + ns..].fill(last);
+            }
+        }
+    };
+    // Rows are independent: `threads` contiguous runs of them.
+    let per = h.div_ceil(threads.clamp(1, h));
+    if per == h {
+        split(&frame.data, &mut data);
+    } else {
+        std::thread::scope(|sc| {
+            let it = frame
+                .data
+                .chunks(per * w * c)
+                .zip(data.chunks_mut(per * m * c * vw));
+            for (rows, out) in it {
+                let split = &split;
+                sc.spawn(move || split(rows, out));
+            }
+        });
+    }
+    data
 }
