@@ -1,8 +1,9 @@
 //! The fast linear focal stack (`reference::stack_linear`) against the plain
 //! path written out here: every slice from `refocus_linear` (the SPEC §9
 //! reference), the focus measure of `focus_measure`, and the strict-greater
-//! scan (ties → the lower index). Exact, float and lut (lut takes the plain
-//! path inside; the check is the same), odd and even `m`, both shift signs
+//! scan (ties → the lower index). Exact, float and lut (F = 8 overflows the
+//! fast path's 16-bit sums for some `m` and takes the plain path; so does
+//! radius 6), odd and even `m`, both shift signs
 //! beyond `2m`, mono and RGB, edge lenses, all-255 and impulse frames, every
 //! window radius of the fused path and beyond, one and two threads, and the
 //! slices handed out by `all_in_focus_with`.
@@ -117,6 +118,7 @@ fn linear_stack_equals_the_plain_path() {
         Model::Lut { frac_bits: 4 },
         Model::Lut { frac_bits: 0 },
         Model::Lut { frac_bits: 7 },
+        Model::Lut { frac_bits: 8 },
     ];
     for (n, &(m, c, ns, nt, kind)) in cases.iter().enumerate() {
         let f = frame(m, ns, nt, c, seed + n as u32, kind);

@@ -19,10 +19,10 @@
 //!
 //! Stacks with a window radius up to `stack_select::MAX_FAST_RADIUS` take the
 //! fused path: the slices made from one shared view split of the input
-//! (nearest: `stack_slices`; linear, `exact`/`float`: `stack_linear`), each row
-//! measured and folded in as it is made, in the slices' planar row layout
-//! (`stack_select`); the rest (linear `lut`, larger windows) refocuses each
-//! slice with the reference and measures it (`stack_choice`). Checked against a
+//! (nearest: `stack_slices`; linear: `stack_linear`, `stack_linear_lut`), each
+//! row measured and folded in as it is made, in the slices' planar row layout
+//! (`stack_select`); the rest (larger windows, sums beyond 16 bits) refocuses
+//! each slice with the reference and measures it (`stack_choice`). Checked against a
 //! brute-force model in `tests/stack.rs` and the plain path in `tests/stack_linear.rs`.
 
 use super::focus::MAX_RADIUS;

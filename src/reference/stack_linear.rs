@@ -22,6 +22,7 @@
 use super::frame::Frame;
 use super::model::Model;
 use super::stack_arith::Div;
+use super::stack_linear_lut::{LutSlicer, LutViews};
 use super::stack_slices::{RowSink, SliceRows};
 use super::stack_views::split;
 
@@ -29,9 +30,98 @@ use super::stack_views::split;
 /// 11, the f32 `rdiv(T, 4m⁴)` is exact up to 9 (larger `m`: the plain path).
 pub const MAX_LINEAR_FAST_M: usize = 9;
 
+/// The shared view split of a linear stack, per model.
+pub enum LinViews {
+    Exact(ExactViews),
+    Lut(LutViews),
+}
+
+impl LinViews {
+    /// The split of `frame` for every shift in `shifts`; `None` where the fast
+    /// path does not apply (`m` beyond [`MAX_LINEAR_FAST_M`], a shift far beyond
+    /// the frame, a bad frame, `lut` sums beyond 16 bits) and the caller takes
+    /// the plain path.
+    pub fn new(
+        frame: &Frame,
+        m: usize,
+        shifts: &[i64],
+        model: Model,
+        threads: usize,
+    ) -> Option<Self> {
+        let (w, h, c) = (frame.width, frame.height, frame.channels);
+        if !(2..=MAX_LINEAR_FAST_M).contains(&m)
+            || w % m != 0
+            || h % m != 0
+            || w == 0
+            || h == 0
+            || c == 0
+            || frame.data.len() != w * h * c
+        {
+            return None;
+        }
+        let pad = shifts.iter().map(|&a| reach(m, a)).max()?;
+        if pad > 4 * (w / m).max(h / m) + 16 {
+            return None;
+        }
+        match model {
+            Model::Exact | Model::Float => {
+                ExactViews::new(frame, m, pad, threads).map(LinViews::Exact)
+            }
+            Model::Lut { frac_bits } => {
+                LutViews::new(frame, m, shifts, pad, frac_bits, threads).map(LinViews::Lut)
+            }
+        }
+    }
+
+    fn m(&self) -> usize {
+        match self {
+            LinViews::Exact(v) => v.m,
+            LinViews::Lut(v) => v.m,
+        }
+    }
+}
+
+/// One thread's slicer of a linear stack, per model.
+pub enum LinSlicer<'a> {
+    Exact(ExactSlicer<'a>),
+    Lut(LutSlicer<'a>),
+}
+
+impl<'a> LinSlicer<'a> {
+    /// Buffers for slicing at any of `shifts` (each within the views' padding).
+    pub fn new(v: &'a LinViews, shifts: &[i64]) -> Self {
+        let span = shifts.iter().map(|&a| span(v.m(), a)).max().unwrap_or(1);
+        match v {
+            LinViews::Exact(v) => LinSlicer::Exact(ExactSlicer::new(v, span)),
+            LinViews::Lut(v) => LinSlicer::Lut(LutSlicer::new(v, span)),
+        }
+    }
+}
+
+impl SliceRows for LinSlicer<'_> {
+    #[inline(always)]
+    fn slice_rows(&mut self, shift: i64, sink: &mut impl RowSink) {
+        match self {
+            LinSlicer::Exact(s) => s.slice_rows(shift, sink),
+            LinSlicer::Lut(s) => s.slice_rows(shift, sink),
+        }
+    }
+}
+
+/// Lens rows one output lens row's vertical taps span at `a'` (the ring).
+pub(super) fn span(m: usize, shift: i64) -> usize {
+    let p = Plan::new(m, shift);
+    (p.hi - p.lo + 1) as usize
+}
+
+/// Lenses of padding `a'` needs on each side of a view row.
+pub(super) fn reach(m: usize, shift: i64) -> usize {
+    Plan::new(m, shift).reach()
+}
+
 /// Every input row split into its view rows (plain samples), padded for every
 /// shift of the stack (shared by all slices and threads).
-pub struct LinViews {
+pub struct ExactViews {
     m: usize,
     c: usize,
     ns: usize,
@@ -44,7 +134,7 @@ pub struct LinViews {
 
 /// The taps of phase `p` (of a column or a row) at shift `a'`:
 /// `(view row u, lens offset d, weight)`, zero weights dropped.
-fn taps(m: usize, shift: i64, p: usize) -> Vec<(usize, i64, i32)> {
+pub(super) fn taps(m: usize, shift: i64, p: usize) -> Vec<(usize, i64, i32)> {
     let two_m = 2 * m as i64;
     let mut v = Vec::with_capacity(2 * m);
     for i in 0..m {
@@ -102,42 +192,16 @@ impl Plan {
     }
 }
 
-impl LinViews {
-    /// The split of `frame` for every shift in `shifts`; `None` where the fast
-    /// path does not apply (`lut`, `m` beyond [`MAX_LINEAR_FAST_M`], a shift far
-    /// beyond the frame, a bad frame) and the caller takes the plain path.
-    pub fn new(
-        frame: &Frame,
-        m: usize,
-        shifts: &[i64],
-        model: Model,
-        threads: usize,
-    ) -> Option<Self> {
-        let (w, h, c) = (frame.width, frame.height, frame.channels);
-        if !matches!(model, Model::Exact | Model::Float)
-            || !(2..=MAX_LINEAR_FAST_M).contains(&m)
-            || w % m != 0
-            || h % m != 0
-            || w == 0
-            || h == 0
-            || c == 0
-            || frame.data.len() != w * h * c
-        {
-            return None;
-        }
-        let (ns, nt) = (w / m, h / m);
-        let pad = shifts.iter().map(|&a| Plan::new(m, a).reach()).max()?;
-        if pad > 4 * ns.max(nt) + 16 {
-            return None;
-        }
+impl ExactViews {
+    fn new(frame: &Frame, m: usize, pad: usize, threads: usize) -> Option<Self> {
         let d4 = 4 * (m * m * m * m) as u32;
         let div = Div::find_rdiv(d4, 255 * d4)?;
         let map: Vec<u16> = (0..=255).collect();
-        Some(LinViews {
+        Some(ExactViews {
             m,
-            c,
-            ns,
-            nt,
+            c: frame.channels,
+            ns: frame.width / m,
+            nt: frame.height / m,
             pad,
             div,
             data: split(frame, m, pad, &map, threads),
@@ -145,9 +209,9 @@ impl LinViews {
     }
 }
 
-/// One thread's buffers for slicing from shared [`LinViews`].
-pub struct LinSlicer<'a> {
-    v: &'a LinViews,
+/// One thread's buffers for slicing from shared [`ExactViews`].
+pub struct ExactSlicer<'a> {
+    v: &'a ExactViews,
     ring_lens: usize,
     /// Horizontal-pass rows of the last `ring_lens` lens rows, `[p][ch][L]`.
     ring: Vec<u16>,
@@ -156,20 +220,12 @@ pub struct LinSlicer<'a> {
     d: Vec<u32>,
 }
 
-impl<'a> LinSlicer<'a> {
-    /// Buffers for slicing at any of `shifts` (each within the views' padding).
-    pub fn new(v: &'a LinViews, shifts: &[i64]) -> Self {
-        let span = shifts
-            .iter()
-            .map(|&a| {
-                let p = Plan::new(v.m, a);
-                (p.hi - p.lo + 1) as usize
-            })
-            .max()
-            .unwrap_or(1)
-            .min(v.nt);
+impl<'a> ExactSlicer<'a> {
+    /// Buffers for slices whose vertical taps span up to `span` lens rows.
+    fn new(v: &'a ExactViews, span: usize) -> Self {
+        let span = span.min(v.nt);
         let n = v.m * v.c * v.ns;
-        LinSlicer {
+        ExactSlicer {
             v,
             ring_lens: span,
             ring: vec![0; span * v.m * n],
@@ -180,17 +236,17 @@ impl<'a> LinSlicer<'a> {
     }
 }
 
-impl SliceRows for LinSlicer<'_> {
+impl ExactSlicer<'_> {
     /// Slice `a'` one output row at a time into `sink`, phase-major and
     /// channel-planar (`(p·C + ch)·n_s + L`), equal to `refocus_linear` there.
     /// Panics if `a'` needs more padding or ring than the slicer was made for.
     #[inline(always)]
-    fn slice_rows(&mut self, shift: i64, sink: &mut impl RowSink) {
+    pub(super) fn slice_rows(&mut self, shift: i64, sink: &mut impl RowSink) {
         let v = self.v;
         let (m, c, ns, nt) = (v.m, v.c, v.ns, v.nt);
         let plan = Plan::new(m, shift);
         assert!(
-            plan.reach() <= v.pad && ((plan.hi - plan.lo + 1) as usize).min(nt) <= self.ring_lens,
+            plan.reach() <= v.pad && span(m, shift).min(nt) <= self.ring_lens,
             "shift {shift} beyond the slicer's padding"
         );
         let n = m * c * ns;
