@@ -17,6 +17,7 @@ pub mod stack;
 pub mod stack_arith;
 pub mod stack_choice;
 pub mod stack_linear;
+pub mod stack_linear_exact;
 pub mod stack_linear_lut;
 pub mod stack_select;
 pub mod stack_slices;
