@@ -3,7 +3,7 @@
 //! not linear, so nothing slides; instead every table is applied once.
 //!
 //! - Horizontal: the view split is made once per used weight `w` with `L_w[x]`
-//!   applied (shared by all slices), so phase `p` of a row is a plain sum of its
+//!   applied (shared by all slices; the same verified maps as below), so phase `p` of a row is a plain sum of its
 //!   `2m` taps' shifted rows, then the 8-bit stage.
 //! - Vertical: each staged row is mapped through every used `L_w` as it enters
 //!   the ring (a verified 16-bit multiply-high or f32 division, not a gather:
@@ -108,11 +108,15 @@ impl LutViews {
             .iter()
             .map(|&w| Map::new(&tables[w as usize], m, w, frac_bits))
             .collect::<Option<Vec<_>>>()?;
-        let data = used
+        // One split of the plain samples, then each table applied to it by its
+        // `Map` (contiguous and vectorised, where a split per table gathers).
+        let plain = split(frame, m, pad, &(0..=255).collect::<Vec<u16>>(), threads);
+        let data = maps
             .iter()
-            .map(|&w| {
-                let map: Vec<u16> = tables[w as usize].iter().map(|&v| v as u16).collect();
-                split(frame, m, pad, &map, threads)
+            .map(|map| {
+                let mut d = vec![0; plain.len()];
+                map.apply(&plain, &mut d);
+                d
             })
             .collect();
         Some(LutViews {
