@@ -8,6 +8,11 @@ use super::stack_linear::{span, Plan};
 use super::stack_slices::RowSink;
 use super::stack_views::split;
 
+/// Extra lenses of padding so that the horizontal pass runs whole 16-lane
+/// vectors past `n_s` (into scratch rows; the extra lanes are dropped) instead
+/// of a scalar tail on every row.
+const SLACK: usize = 16;
+
 /// Every input row split into its view rows (plain samples), padded for every
 /// shift of the stack (shared by all slices and threads).
 pub struct ExactViews {
@@ -31,9 +36,9 @@ impl ExactViews {
             c: frame.channels,
             ns: frame.width / m,
             nt: frame.height / m,
-            pad,
+            pad: pad + SLACK,
             div,
-            data: split(frame, m, pad, &map, threads),
+            data: split(frame, m, pad + SLACK, &map, threads),
         })
     }
 }
@@ -58,7 +63,7 @@ impl<'a> ExactSlicer<'a> {
             v,
             ring_lens: span,
             ring: vec![0; span * v.m * n],
-            dh: vec![0; v.ns],
+            dh: vec![0; 2 * v.c * v.ns.next_multiple_of(SLACK)],
             s: vec![0; n],
             d: vec![0; n],
         }
@@ -75,7 +80,7 @@ impl ExactSlicer<'_> {
         let (m, c, ns, nt) = (v.m, v.c, v.ns, v.nt);
         let plan = Plan::new(m, shift);
         assert!(
-            plan.reach() <= v.pad && span(m, shift).min(nt) <= self.ring_lens,
+            plan.reach() + SLACK <= v.pad && span(m, shift).min(nt) <= self.ring_lens,
             "shift {shift} beyond the slicer's padding"
         );
         let n = m * c * ns;
@@ -143,41 +148,45 @@ fn mac16(acc: &mut [u16], h: &[u16], w: u16) {
 
 /// The horizontal pass of one input row (`vrow`: its views, `[u][ch][q]`) into
 /// `hrow` (`[p][ch][L]`): phase 0 in full, each later phase slid from the one
-/// before (`dh`: the running difference of one channel).
+/// before. `sd` holds per channel the running sum `S` and difference `D`, each
+/// `n_s` rounded up to whole vectors (read from the views' slack).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn hpass(
     hrow: &mut [u16],
     vrow: &[u16],
     plan: &Plan,
-    dh: &mut [u16],
+    sd: &mut [u16],
     c: usize,
     ns: usize,
     vw: usize,
     pad: usize,
 ) {
+    let l = ns.next_multiple_of(SLACK);
     let at = |u: usize, ch: usize, d: i64| {
         let s = (u * c + ch) * vw + (pad as i64 + d) as usize;
-        &vrow[s..s + ns]
+        &vrow[s..s + l]
     };
     let m = plan.steps.len() + 1;
     for ch in 0..c {
-        let o = &mut hrow[ch * ns..(ch + 1) * ns];
-        o.fill(0);
-        for &(u, d, w) in &plan.first {
-            mac16(o, at(u, ch, d), w as u16);
+        let (s, d) = sd[2 * ch * l..2 * (ch + 1) * l].split_at_mut(l);
+        s.fill(0);
+        d.fill(0);
+        for &(u, dd, w) in &plan.first {
+            mac16(s, at(u, ch, dd), w as u16);
         }
-        dh.fill(0);
-        for p in 1..m {
-            for &(u, d, w) in &plan.steps[p - 1] {
-                mac16(dh, at(u, ch, d), w as u16);
+        hrow[ch * ns..(ch + 1) * ns].copy_from_slice(&s[..ns]);
+    }
+    for p in 1..m {
+        for ch in 0..c {
+            let (s, d) = sd[2 * ch * l..2 * (ch + 1) * l].split_at_mut(l);
+            for &(u, dd, w) in &plan.steps[p - 1] {
+                mac16(d, at(u, ch, dd), w as u16);
             }
-            let (before, rest) = hrow.split_at_mut(p * c * ns);
-            let prev = &before[(p - 1) * c * ns + ch * ns..][..ns];
-            let o = &mut rest[ch * ns..(ch + 1) * ns];
-            for ((x, &a), &b) in o.iter_mut().zip(prev).zip(dh.iter()) {
-                *x = a.wrapping_add(b);
+            for (x, &b) in s.iter_mut().zip(d.iter()) {
+                *x = x.wrapping_add(b);
             }
+            hrow[(p * c + ch) * ns..][..ns].copy_from_slice(&s[..ns]);
         }
     }
 }
