@@ -11,7 +11,7 @@ use super::stack_views::split;
 /// Extra lenses of padding so that the horizontal pass runs whole 16-lane
 /// vectors past `n_s` (into scratch rows; the extra lanes are dropped) instead
 /// of a scalar tail on every row.
-const SLACK: usize = 16;
+pub(super) const SLACK: usize = 16;
 
 /// Every input row split into its view rows (plain samples), padded for every
 /// shift of the stack (shared by all slices and threads).

@@ -15,6 +15,7 @@ use super::frame::Frame;
 use super::linear::linear_lut_table;
 use super::stack_arith::{stage16, Div, Quot};
 use super::stack_linear::{reach, span, taps};
+use super::stack_linear_exact::SLACK;
 use super::stack_slices::RowSink;
 use super::stack_views::split;
 
@@ -110,6 +111,7 @@ impl LutViews {
             .collect::<Option<Vec<_>>>()?;
         // One split of the plain samples, then each table applied to it by its
         // `Map` (contiguous and vectorised, where a split per table gathers).
+        let pad = pad + SLACK;
         let plain = split(frame, m, pad, &(0..=255).collect::<Vec<u16>>(), threads);
         let data = maps
             .iter()
@@ -140,6 +142,7 @@ pub struct LutSlicer<'a> {
     /// Staged horizontal rows mapped by each used `L_w`: `[w][slot][p][ch][L]`.
     ring: Vec<u16>,
     h8: Vec<u16>,
+    tmp: Vec<u16>,
     acc: Vec<u16>,
     zero: Vec<u16>,
 }
@@ -154,8 +157,9 @@ impl<'a> LutSlicer<'a> {
             ring_lens: span,
             ring: vec![0; v.maps.len() * span * v.m * n],
             h8: vec![0; n],
+            tmp: vec![0; v.ns.next_multiple_of(SLACK)],
             acc: vec![0; n],
-            zero: vec![0; n],
+            zero: vec![0; n.max(v.ns.next_multiple_of(SLACK))],
         }
     }
 
@@ -167,7 +171,7 @@ impl<'a> LutSlicer<'a> {
         let v = self.v;
         let (m, c, ns, nt, f) = (v.m, v.c, v.ns, v.nt, v.frac_bits);
         assert!(
-            reach(m, shift) <= v.pad && span(m, shift).min(nt) <= self.ring_lens,
+            reach(m, shift) + SLACK <= v.pad && span(m, shift).min(nt) <= self.ring_lens,
             "shift {shift} beyond the slicer's padding"
         );
         // Per phase (= per output row of a lens row): (view row, lens offset, weight index).
@@ -184,6 +188,7 @@ impl<'a> LutSlicer<'a> {
         let hi = ph.iter().flatten().map(|t| t.1).max().unwrap_or(0);
         let n = m * c * ns;
         let vw = ns + 2 * v.pad;
+        let l = ns.next_multiple_of(SLACK);
         let ring_lens = self.ring_lens;
         let rows = ring_lens * m;
         let slot = |y: usize| ((y / m) % ring_lens) * m + y % m;
@@ -196,14 +201,17 @@ impl<'a> LutSlicer<'a> {
                     let zero = &self.zero;
                     for (p, taps) in ph.iter().enumerate() {
                         for ch in 0..c {
-                            let o = &mut self.h8[(p * c + ch) * ns..][..ns];
+                            // Whole vectors into `tmp` (read from the views'
+                            // slack), then the row's `n_s` lanes kept.
+                            let o = &mut self.tmp[..l];
                             let at = |&(u, d, wi): &(usize, i64, usize)| {
                                 let s = (base as i64 + ((u * c + ch) * vw) as i64 + d) as usize;
-                                &v.data[wi][s..s + ns]
+                                &v.data[wi][s..s + l]
                             };
-                            sum_into(o, taps.iter().map(at), &zero[..ns]);
-                            for x in o.iter_mut() {
-                                *x = stage16(*x, f);
+                            sum_into(o, taps.iter().map(at), &zero[..l]);
+                            let h8 = &mut self.h8[(p * c + ch) * ns..][..ns];
+                            for (x, &a) in h8.iter_mut().zip(o.iter()) {
+                                *x = stage16(a, f);
                             }
                         }
                     }
