@@ -112,6 +112,11 @@ impl LutViews {
         // One split of the plain samples, then each table applied to it by its
         // `Map` (contiguous and vectorised, where a split per table gathers).
         let pad = pad + SLACK;
+        // One u16 split per used weight: refuse (the plain path) beyond 512 MiB.
+        let (w, h, c) = (frame.width, frame.height, frame.channels);
+        if used.len() * h * m * c * (w / m + 2 * pad) * 2 > 512 << 20 {
+            return None;
+        }
         let plain = split(frame, m, pad, &(0..=255).collect::<Vec<u16>>(), threads);
         let data = maps
             .iter()
