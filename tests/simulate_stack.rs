@@ -63,10 +63,12 @@ fn all_in_focus_over_every_engine_passes() {
     passes("pass", true, &[-1, 0, 2], "");
 }
 
-/// The same with `interp = "linear"` (SPEC §9 slices): two slices.
+/// The same with `interp = "linear"` (SPEC §9 slices): two slices, and a
+/// 3 × 3 focus window (`focus_radius = 1`) in the reference and the hardware.
 #[test]
 fn linear_all_in_focus_over_every_engine_passes() {
-    passes("pass_linear", false, &[-1, 2], "interp = \"linear\"\n");
+    let extra = "interp = \"linear\"\nfocus_radius = 1\n";
+    passes("pass_linear", false, &[-1, 2], extra);
 }
 
 /// `simulate` of the scene (third layer if `front`) with these stack
@@ -107,6 +109,15 @@ fn passes(name: &str, front: bool, shifts: &[i64], extra: &str) {
     assert!(r.passed(), "{:?}", r.first_mismatch());
     assert!(txt.contains("result: PASS"), "{txt}");
     assert!(txt.contains("stages built: refocus, stack\n"), "{txt}");
+    let r_want = if extra.contains("focus_radius = 1") {
+        1
+    } else {
+        3
+    };
+    assert!(
+        txt.contains(&format!("focus radius {r_want})")),
+        "focus radius {r_want} not in: {txt}"
+    );
     assert!(r.modules_built.iter().any(|m| m == "refocus_stack"));
     assert!(r.modules_built.iter().any(|m| m == "refocus_core"));
     let want_views: Vec<String> = (0..shifts.len() + 2)

@@ -1,8 +1,8 @@
 //! `simulate`'s focal-stack stage (`[simulate] all_in_focus = true`, SPEC §11)
 //! over the hardware engines: the stack core `refocus_stack` built for the
 //! scene's shifts (depth index = position in `shifts`), model and
-//! interpolation, focus radius [`DEFAULT_RADIUS`] (the same stack the
-//! reference's depth score runs). The scene's raw frame is sent once per view
+//! interpolation and focus radius (`[simulate] focus_radius`, default 3: the
+//! same stack the reference's depth score runs). The scene's raw frame is sent once per view
 //! at the core's tightest documented timing with `shift_sel` = 0
 //! (all-in-focus), 1 (depth index), `2 + j` (slice `j`), so output frame `v`
 //! shows view `v`. Every pixel against [`expected_view`], `out_depth` of every
@@ -16,7 +16,6 @@ use crate::error::{Error, Result};
 use crate::gen::stack::stack_verilog;
 use crate::hdl::stack::run::{expected_view, reference_stack, run_stack_cfg, StackOut};
 use crate::hdl::stack::{plan, view_name, StackHwConfig};
-use crate::reference::focus::DEFAULT_RADIUS;
 use crate::reference::Frame;
 use crate::scene::{Scene, Stage};
 use crate::sim::engine::Engine;
@@ -36,7 +35,7 @@ pub fn stack_config(sc: &Scene) -> StackHwConfig {
         shifts: sc.simulate.shifts.clone(),
         model: sc.simulate.model(),
         interp: sc.simulate.interp,
-        radius: DEFAULT_RADIUS,
+        radius: sc.simulate.focus_radius,
     }
 }
 

@@ -3,7 +3,7 @@
 //! of `g` over `(2r+1)²` clipped to the frame, plus the slice pixel delayed to
 //! meet its measure.
 //!
-//! The slices are in lockstep, so one control block ([`FCtl`], `focus_ctl.rs`) counts rows
+//! The slices are in lockstep, so one control block (`FCtl`, `focus_ctl.rs`) counts rows
 //! `ρ` and steps `s` for all of them. Row `ρ` runs `W + r` steps (the last `r`
 //! are the horizontal window's tail); after the frame's last slice row, `r + 1`
 //! flush rows at the measured line period finish the bottom of the window.
@@ -22,8 +22,6 @@
 //! `r + 4` and the same address read back (read-first: row `ρ − r − 1`), so
 //! at stage `r + 5` it meets `F` of the same pixel.
 
-// Re-exported until top.rs imports it from focus_ctl.
-pub use super::focus_ctl::FCtl;
 use crate::hdl::lut_rom::WORD;
 use crate::hdl::row_ram::RowRam;
 use rust_hdl::prelude::*;

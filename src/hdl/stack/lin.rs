@@ -1,6 +1,6 @@
 //! One slice of a linear stack (SPEC §9, §11): per channel a
 //! [`LinChannel`] (the single core's [`crate::hdl::hlin::HLin`] and
-//! [`crate::hdl::vlin::VLinChan`]), built from the slice's own plans
+//! [`crate::hdl::vlin_chan::VLinChan`]), built from the slice's own plans
 //! ([`super::slice_hplan`], [`super::slice_vplan`]: the shared leads, its own
 //! shift's sub-taps and banks), its shift select tied to 0, and its channels'
 //! bytes packed as the bus.

@@ -5,7 +5,8 @@
 //! `HShared` + `VSlices`; linear ones (`--interp linear`) `LinSlice`s, the
 //! other pair then built empty.
 
-use super::focus::{FCtl, FocusSlice};
+use super::focus::FocusSlice;
+use super::focus_ctl::FCtl;
 use super::hshare::HShared;
 use super::lin::LinSlice;
 use super::select::Select;
