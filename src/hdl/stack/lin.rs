@@ -6,8 +6,9 @@
 //! bytes packed as the bus.
 //!
 //! Nothing is shared between linear slices but the controls: the product ROMs
-//! and delay line of `HLin` live inside that leaf, and Yosys merges the copies
-//! (same inputs) when it flattens. All ports are scalar, so a `Vec<LinSlice>`
+//! and delay line of `HLin` live inside that leaf, one copy a slice (Yosys maps
+//! each copy's ROMs to block RAM, as the plan counts; sharing them as nearest's
+//! `HShared` does is not built). All ports are scalar, so a `Vec<LinSlice>`
 //! exports correctly (rust-hdl 0.46, see `hshare`).
 
 use crate::error::Result;
