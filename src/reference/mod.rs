@@ -2,6 +2,7 @@
 
 pub mod bound;
 pub mod clock_plan;
+pub mod depth_colour;
 pub mod dvi_rx;
 pub mod edid;
 pub mod focus;
