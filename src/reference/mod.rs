@@ -1,5 +1,6 @@
 //! The software reference every core is checked against, bit for bit.
 
+pub mod anchor;
 pub mod bound;
 pub mod clock_plan;
 pub mod depth_colour;
@@ -28,6 +29,7 @@ pub mod tmds;
 pub mod video_pipe;
 pub mod video_timing;
 
+pub use anchor::Anchor;
 pub use bound::{exact_error_bound, linear_lut_error_bound, lut_error_bound};
 pub use frame::Frame;
 pub use interp::Interp;
