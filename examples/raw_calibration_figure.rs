@@ -1,5 +1,5 @@
 //! Writes `docs/raw_calibration.png` from the real light-field-microscope raw
-//! (`../shared/data/lightfield/GUVExperim1/`, SPEC §8): a crop of the raw with
+//! (`data/lightfield/GUVExperim1/`, SPEC §8): a crop of the raw with
 //! the fitted lens centres (red) and the measured white-image centroids
 //! (green), the aligned frame (`prepare --m 10`, the usable M, dark subtracted,
 //! white-corrected), and two refocused slices (`lut`, F = 4).
@@ -11,15 +11,11 @@ use refocus_hdl::imageio;
 use refocus_hdl::reference::{refocus, Frame, Model};
 use std::path::Path;
 
-fn shared(file: &str) -> String {
-    let base = env!("CARGO_MANIFEST_DIR");
-    for up in ["/../shared", "/../../shared"] {
-        let d = format!("{base}{up}/data/lightfield/GUVExperim1/");
-        if Path::new(&d).is_dir() {
-            return format!("{d}{file}");
-        }
-    }
-    panic!("no ../shared/data/lightfield/GUVExperim1/ beside the repository");
+fn real(file: &str) -> String {
+    format!(
+        "{}/data/lightfield/GUVExperim1/{file}",
+        env!("CARGO_MANIFEST_DIR")
+    )
 }
 
 /// Nearest-neighbour enlargement by `k`.
@@ -49,7 +45,7 @@ fn main() -> refocus_hdl::Result<()> {
     } else {
         vec![0, 8]
     };
-    let load = |f: &str| imageio::load_raw(Path::new(&shared(f)));
+    let load = |f: &str| imageio::load_raw(Path::new(&real(f)));
     let (white, dark, raw) = (
         load("Radiometry_GUVExperim1.tif")?,
         load("DarkFrame_GUVExperim1.tif")?,
