@@ -6,7 +6,7 @@
 
 use refocus_hdl::reference::focus::{Focus, DEFAULT_RADIUS};
 use refocus_hdl::reference::stack::{all_in_focus, StackConfig};
-use refocus_hdl::reference::{refocus, Frame, Interp, Model};
+use refocus_hdl::reference::{refocus, Anchor, Frame, Interp, Model};
 use std::time::Instant;
 
 /// CPU time of this thread in ms (Linux `/proc/thread-self/schedstat`, ns
@@ -92,6 +92,7 @@ fn main() {
                 model,
                 interp,
                 radius: DEFAULT_RADIUS,
+                anchor: Anchor::Centre,
             };
             for threads in [1, 2] {
                 if !wanted(&format!("{model} {interp} {threads} stack")) {

@@ -9,17 +9,12 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 const BIN: &str = env!("CARGO_BIN_EXE_refocus-hdl");
-/// The real raw's folder: `../shared/…` beside the clone (CI, the main
-/// checkout); a worktree one level deeper finds it at `../../shared/…`.
+/// The real raw, shipped in the repository (`data/lightfield/`, BSD-3).
 fn real(file: &str) -> String {
-    let base = env!("CARGO_MANIFEST_DIR");
-    for up in ["/../shared", "/../../shared"] {
-        let d = format!("{base}{up}/data/lightfield/GUVExperim1/");
-        if Path::new(&d).is_dir() {
-            return format!("{d}{file}");
-        }
-    }
-    panic!("the real raw is missing: {base}/../shared/data/lightfield/GUVExperim1/ (SPEC §8)");
+    format!(
+        "{}/data/lightfield/GUVExperim1/{file}",
+        env!("CARGO_MANIFEST_DIR")
+    )
 }
 
 fn dir(name: &str) -> PathBuf {
@@ -191,6 +186,74 @@ fn real_white_image_matches_its_measured_grid() {
     assert_eq!(Calibration::parse(&text, "x").unwrap(), c);
     let p = imageio::load_quiet(&plot).unwrap().0;
     assert_eq!((p.width, p.height, p.channels), (872, 872, 3));
+}
+
+/// `calibrate` warns when its input is not a white image (SPEC §8,
+/// `calib/white_check.rs`): the median std/mean inside each micro image's
+/// central disc (radius pitch/4) and the 90th percentile of a lens's
+/// brightness against its neighbours'. On the real white both are small and
+/// nothing is said; on the light-field raw of the same rig (a vesicle on a
+/// dark background) both are large and the warning names the measures, while
+/// the grid it finds is still written.
+#[test]
+fn a_light_field_raw_given_as_the_white_is_warned_about() {
+    use refocus_hdl::calib::white_check::{whiteness, MAX_BETWEEN, MAX_WITHIN};
+    let d = dir("whiteness");
+    let dark = real("DarkFrame_GUVExperim1.tif");
+    let mut cvs = vec![];
+    for (name, white) in [
+        ("Radiometry_GUVExperim1.tif", true),
+        ("Lightfield_GUVExperim1.tif", false),
+    ] {
+        let cal = d.join(format!("{white}.toml"));
+        let out = Command::new(BIN)
+            .args(["calibrate", &real(name), "--dark", &dark, "-o", s(&cal)])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        println!("{name}: {err}");
+        // The library's measure on the same plane and grid.
+        let (plane, _) =
+            refocus_hdl::cli::calibrate::load_white(Path::new(&real(name)), Some(Path::new(&dark)))
+                .unwrap();
+        let w = if out.status.success() {
+            whiteness(&plane, &Calibration::load(&cal).unwrap().grid())
+        } else {
+            // No grid in the raw: measure it on the white's grid.
+            let wc = d.join("true.toml");
+            whiteness(&plane, &Calibration::load(&wc).unwrap().grid())
+        };
+        println!(
+            "{name}: within {:.4} (median central-disc std/mean), between {:.4} (q90 lens vs neighbours), {} lenses",
+            w.within, w.between, w.lenses
+        );
+        cvs.push(w);
+        if white {
+            assert!(out.status.success() && !err.contains("warning"), "{err}");
+            assert!(w.is_white() && w.lenses == 28 * 28, "{w:?}");
+        } else {
+            assert!(!w.is_white(), "{w:?}");
+            if out.status.success() {
+                assert!(err.contains("does not look like a white image"), "{err}");
+                assert!(err.contains("median std/mean"), "{err}");
+                assert!(
+                    out.status.success() && cal.is_file(),
+                    "a warning, not a refusal"
+                );
+            }
+        }
+    }
+    // Each limit sits well between the two (a factor ≥ 1.5 either side;
+    // measured 0.038 / 0.133 within, 0.0066 / 0.287 between).
+    let (w, r) = (cvs[0], cvs[1]);
+    assert!(
+        w.within * 1.5 <= MAX_WITHIN && MAX_WITHIN * 1.5 <= r.within,
+        "{cvs:?}"
+    );
+    assert!(
+        w.between * 1.5 <= MAX_BETWEEN && MAX_BETWEEN * 1.5 <= r.between,
+        "{cvs:?}"
+    );
 }
 
 fn fails(out: &Output, what: &str, d: &Path, keep: &[&str]) {

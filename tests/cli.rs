@@ -78,7 +78,7 @@ fn refocus_writes_one_image_and_a_focal_stack() {
         String::from_utf8_lossy(&out.stderr)
     );
     for a in -2..=4i64 {
-        let p = st.join(format!("shift_{a:+03}.png"));
+        let p = st.join(format!("slice_{}_a{a:+}.png", a + 2));
         let o = imageio::load_quiet(&p).unwrap().0;
         assert_eq!(
             o,
@@ -87,8 +87,10 @@ fn refocus_writes_one_image_and_a_focal_stack() {
             p.display()
         );
     }
-    assert!(st.join("shift_+04.png").is_file() && st.join("shift_-02.png").is_file());
-    assert_eq!(std::fs::read_dir(&st).unwrap().count(), 7);
+    assert!(st.join("slice_6_a+4.png").is_file() && st.join("slice_0_a-2.png").is_file());
+    // Seven slices and stack.toml.
+    assert!(st.join("stack.toml").is_file());
+    assert_eq!(std::fs::read_dir(&st).unwrap().count(), 8);
 }
 
 #[test]

@@ -263,7 +263,7 @@ fn class4_generate_and_stacks_validate_every_path_first() {
     // Focal stack: one of its names is a directory.
     let inp = sample_png(&d, "in.png");
     let st = d.join("stack");
-    std::fs::create_dir_all(st.join("shift_+01.png")).unwrap();
+    std::fs::create_dir_all(st.join("slice_1_a+1.png")).unwrap();
     refuses_keeping(
         &[
             "refocus",
@@ -760,11 +760,11 @@ fn class8_outputs_never_overwrite_inputs() {
     // A focal stack into the directory of its own input named like a member.
     let st = d.join("st");
     std::fs::create_dir_all(&st).unwrap();
-    std::fs::copy(&inp, st.join("shift_+00.png")).unwrap();
+    std::fs::copy(&inp, st.join("slice_0_a+0.png")).unwrap();
     refuses_keeping(
         &[
             "refocus",
-            s(&st.join("shift_+00.png")),
+            s(&st.join("slice_0_a+0.png")),
             "-o",
             s(&st),
             "--m",

@@ -81,7 +81,7 @@ fn refocus_interp_linear_single_and_stack() {
         "linear",
     ]));
     for a in -1..=2i64 {
-        let got = imageio::load_quiet(&st.join(format!("shift_{a:+03}.png")))
+        let got = imageio::load_quiet(&st.join(format!("slice_{}_a{a:+}.png", a + 1)))
             .unwrap()
             .0;
         assert_eq!(

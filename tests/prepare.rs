@@ -17,17 +17,12 @@ use std::process::{Command, Output};
 
 const BIN: &str = env!("CARGO_BIN_EXE_refocus-hdl");
 
-/// The real raw's folder: `../shared/…` beside the clone (CI, the main
-/// checkout); a worktree one level deeper finds it at `../../shared/…`.
+/// The real raw, shipped in the repository (`data/lightfield/`, BSD-3).
 fn real(file: &str) -> String {
-    let base = env!("CARGO_MANIFEST_DIR");
-    for up in ["/../shared", "/../../shared"] {
-        let d = format!("{base}{up}/data/lightfield/GUVExperim1/");
-        if Path::new(&d).is_dir() {
-            return format!("{d}{file}");
-        }
-    }
-    panic!("the real raw is missing: {base}/../shared/data/lightfield/GUVExperim1/ (SPEC §8)");
+    format!(
+        "{}/data/lightfield/GUVExperim1/{file}",
+        env!("CARGO_MANIFEST_DIR")
+    )
 }
 
 fn dir(name: &str) -> PathBuf {
@@ -408,7 +403,7 @@ fn real_raw_aligns_refocuses_and_matches_the_verilog_core() {
         "exact",
     ]));
     for a in [-20i64, -7, 0, 13, 20] {
-        let got = imageio::load_quiet(&stack.join(format!("shift_{a:+03}.png")))
+        let got = imageio::load_quiet(&stack.join(format!("slice_{:02}_a{a:+}.png", a + 20)))
             .unwrap()
             .0;
         assert_eq!(

@@ -2,9 +2,12 @@
 //! a brute-force focus measure and argmax written here from the definition,
 //! the rendered scenes' ground-truth depth, and hand-made tie cases.
 
+#[path = "common/anchor_taps.rs"]
+mod anchor_taps;
+
 use refocus_hdl::reference::focus::luma_px;
 use refocus_hdl::reference::stack::{all_in_focus, all_in_focus_with, AllInFocus, StackConfig};
-use refocus_hdl::reference::{refocus_interp, Frame, Interp, Model};
+use refocus_hdl::reference::{refocus_interp, Anchor, Frame, Interp, Model};
 use refocus_hdl::scene::{self, truth};
 use std::path::Path;
 
@@ -48,13 +51,18 @@ fn brute_measure(s: &Frame, r: i64) -> Vec<u64> {
     out
 }
 
-/// Every slice kept, the measure brute-forced, argmax by scanning for the first
-/// maximum, the composite copied pixel by pixel.
+/// One slice under the stack's anchor, its taps written out from SPEC §2/§9.
+fn brute_slice(frame: &Frame, m: usize, a: i64, cfg: &StackConfig) -> Frame {
+    anchor_taps::slice(frame, m, a, cfg.model, cfg.interp, cfg.anchor)
+}
+
+/// Every slice kept (its taps from the formulas), the measure brute-forced,
+/// argmax by scanning for the first maximum, the composite copied pixel by pixel.
 fn brute_stack(frame: &Frame, m: usize, cfg: &StackConfig) -> AllInFocus {
     let slices: Vec<Frame> = cfg
         .shifts
         .iter()
-        .map(|&a| refocus_interp(frame, m, a, cfg.model, cfg.interp).unwrap())
+        .map(|&a| brute_slice(frame, m, a, cfg))
         .collect();
     let f: Vec<Vec<u64>> = slices
         .iter()
@@ -82,6 +90,49 @@ fn random_frame(w: usize, h: usize, c: usize, seed: u32) -> Frame {
     })
 }
 
+/// The test's own taps: SPEC §2's worked cases (`first`: eq. 18; `centre`,
+/// m = 3, a' = 3: {2, 4, 6} at k = 3, {2, 1, 3} at k = 0), `first` is the
+/// reference itself, and in the interior `S_centre[r][k] = S_first[r−d][k−d]`.
+#[test]
+fn the_tests_anchor_taps_are_spec2() {
+    let src = |k: usize, anchor| -> Vec<usize> {
+        let t = anchor_taps::taps(3, 3, 4, Interp::Nearest, anchor);
+        (0..3).map(|i| t[k * 3 + i][0].0).collect()
+    };
+    assert_eq!(src(0, Anchor::First), [2, 4, 6]);
+    assert_eq!(src(3, Anchor::Centre), [2, 4, 6]);
+    assert_eq!(src(0, Anchor::Centre), [2, 1, 3]);
+    let f = random_frame(14 * 6, 12 * 6, 3, 3);
+    for interp in [Interp::Nearest, Interp::Linear] {
+        for a in -7..=7 {
+            let want = refocus_interp(&f, 6, a, Model::Exact, interp).unwrap();
+            let got = anchor_taps::slice(&f, 6, a, Model::Exact, interp, Anchor::First);
+            assert_eq!(got, want, "first, {interp}, a' = {a}");
+        }
+    }
+    // Interior identity (nearest, exact): away from the clamped edge lenses.
+    let (w, h) = (f.width as i64, f.height as i64);
+    for a in [-3i64, -2, 1, 2, 3] {
+        let d = Anchor::Centre.offset(6, a);
+        let first = anchor_taps::slice(&f, 6, a, Model::Exact, Interp::Nearest, Anchor::First);
+        let centre = anchor_taps::slice(&f, 6, a, Model::Exact, Interp::Nearest, Anchor::Centre);
+        // Views reach lenses ⌊(k + i·a' − d)/m⌋ for i < m: keep them inside.
+        let reach = 5 * a.abs() + d.abs() + 6;
+        let mut n = 0;
+        for y in reach..h - reach {
+            for x in reach..w - reach {
+                for ch in 0..3 {
+                    let c = centre.get(x as usize, y as usize, ch);
+                    let f0 = first.get((x - d) as usize, (y - d) as usize, ch);
+                    assert_eq!(c, f0, "a' = {a} at ({x}, {y})");
+                    n += 1;
+                }
+            }
+        }
+        assert!(n > 0, "a' = {a}: no interior");
+    }
+}
+
 #[test]
 fn matches_the_brute_force_model() {
     let seed = 0x5eed_u32;
@@ -99,19 +150,23 @@ fn matches_the_brute_force_model() {
         let frame = random_frame(ns * m, nt * m, c, r.next());
         let a0 = -(r.next() as i64 % (2 * m as i64));
         let k = 1 + r.next() as usize % 7;
-        let cfg = StackConfig {
-            shifts: (a0..a0 + k as i64).collect(),
-            model: models[case % 3],
-            interp: [Interp::Nearest, Interp::Linear][case / 2 % 2],
-            radius: r.next() as usize % 5,
-        };
-        let want = brute_stack(&frame, m, &cfg);
-        for threads in [1, 3] {
-            let got = all_in_focus(&frame, m, &cfg, threads).unwrap();
-            assert_eq!(
-                got, want,
-                "case {case}: m={m} C={c} {cfg:?} threads={threads}"
-            );
+        let radius = r.next() as usize % 5;
+        for anchor in Anchor::ALL {
+            let cfg = StackConfig {
+                shifts: (a0..a0 + k as i64).collect(),
+                model: models[case % 3],
+                interp: [Interp::Nearest, Interp::Linear][case / 2 % 2],
+                radius,
+                anchor,
+            };
+            let want = brute_stack(&frame, m, &cfg);
+            for threads in [1, 3] {
+                let got = all_in_focus(&frame, m, &cfg, threads).unwrap();
+                assert_eq!(
+                    got, want,
+                    "case {case}: m={m} C={c} {cfg:?} threads={threads}"
+                );
+            }
         }
     }
 }
@@ -148,6 +203,8 @@ fn fused_nearest_path_matches_the_brute_force_model() {
             model: models[case % 4],
             interp: Interp::Nearest,
             radius: [0, 1, 2, 3, 5, 6][r.next() as usize % 6],
+            // Both anchors on every frame kind (case % 4 picks the model).
+            anchor: Anchor::ALL[case / 3 % 2],
         };
         let what = format!("case {case}: m={m} C={c} {ns}x{nt} lenses {cfg:?}");
         let want = brute_stack(&frame, m, &cfg);
@@ -161,11 +218,7 @@ fn fused_nearest_path_matches_the_brute_force_model() {
         let mut seen = vec![];
         let got = all_in_focus_with(&frame, m, &cfg, |j, s| {
             let a = cfg.shifts[j];
-            assert_eq!(
-                *s,
-                refocus_interp(&frame, m, a, cfg.model, cfg.interp).unwrap(),
-                "{what} slice {j}"
-            );
+            assert_eq!(*s, brute_slice(&frame, m, a, &cfg), "{what} slice {j}");
             seen.push(j);
             Ok(())
         })
@@ -186,6 +239,7 @@ fn ties_go_to_the_lower_index() {
         model: Model::Exact,
         interp: Interp::Nearest,
         radius: 1,
+        anchor: Anchor::First,
     };
     let got = all_in_focus(&frame, 6, &cfg, 1).unwrap();
     assert!(got.depth.data.iter().all(|&d| d < 2));
@@ -223,13 +277,13 @@ fn constant_frames_give_a_constant_depth() {
             model: Model::Lut { frac_bits: 4 },
             interp: Interp::Linear,
             radius: 3,
+            anchor: Anchor::Centre,
         };
         let a = all_in_focus(&frame, 6, &cfg, 1).unwrap();
         // Every slice is the constant (lut maps it to itself or its rounding),
         // so every measure is 0 and the tie rule picks slice 0.
         assert!(a.depth.data.iter().all(|&d| d == 0), "C={c} v={v}");
-        let s0 = refocus_interp(&frame, 6, -4, cfg.model, cfg.interp).unwrap();
-        assert_eq!(a.image, s0);
+        assert_eq!(a.image, brute_slice(&frame, 6, -4, &cfg));
     }
 }
 
@@ -309,6 +363,7 @@ fn layered_scenes_depth_within_one_step() {
             model,
             interp: Interp::Linear,
             radius: 3,
+            anchor: Anchor::First,
         };
         let mut slices = vec![];
         let a = all_in_focus_with(&rd.raw, 6, &cfg, |_, s| {
@@ -359,6 +414,7 @@ fn single_layer(shift: i64, channels: usize, texture: &str, step: usize) -> (f64
         model: Model::Lut { frac_bits: 4 },
         interp: Interp::Linear,
         radius: 3,
+        anchor: Anchor::First,
     };
     let a = all_in_focus(&rd.raw, 6, &cfg, 2).unwrap();
     let (w, h) = (rd.raw.width, rd.raw.height);
@@ -450,19 +506,31 @@ fn cli_writes_the_stack_all_or_nothing() {
         model: Model::Lut { frac_bits: 4 },
         interp: Interp::Nearest,
         radius: 2,
+        anchor: Anchor::Centre,
     };
     let want = all_in_focus(&raw, 6, &cfg, 1).unwrap();
     let load = |n: &str| refocus_hdl::imageio::load(&out.join(n)).unwrap();
     assert_eq!(load("depth.png"), want.depth);
     assert_eq!(load("all_in_focus.png"), want.image);
-    assert_eq!(load("depth_colour.png").channels, 3);
+    // The coloured map with its legend strip below (tested in depth_legend.rs).
+    let colour = load("depth_colour.png");
+    assert_eq!((colour.channels, colour.width), (3, raw.width));
+    assert!(colour.height > raw.height);
+    // Slices registered (centre) and named in index order; stack.toml lists them.
+    let list = std::fs::read_to_string(out.join("stack.toml")).unwrap();
+    let list: toml::Value = toml::from_str(&list).unwrap();
+    assert_eq!(list["anchor"].as_str(), Some("centre"));
+    let entries = list["slice"].as_array().unwrap();
+    assert_eq!(entries.len(), 9);
     for a in -4..=4i64 {
-        let s = load(&format!("shift_{a:+03}.png"));
-        assert_eq!(
-            s,
-            refocus_interp(&raw, 6, a, cfg.model, cfg.interp).unwrap(),
-            "a' = {a}"
-        );
+        let j = (a + 4) as usize;
+        let name = format!("slice_{j}_a{a:+}.png");
+        let e = &entries[j];
+        assert_eq!(e["index"].as_integer(), Some(j as i64));
+        assert_eq!(e["shift"].as_integer(), Some(a));
+        assert_eq!(e["a"].as_float(), Some(a as f64 / 6.0));
+        assert_eq!(e["file"].as_str(), Some(name.as_str()));
+        assert_eq!(load(&name), brute_slice(&raw, 6, a, &cfg), "a' = {a}");
     }
     // --interp linear is followed.
     let o = run(&["--interp", "linear"]);
@@ -500,8 +568,9 @@ fn cli_writes_the_stack_all_or_nothing() {
             "all_in_focus.png",
             "depth.png",
             "depth_colour.png",
-            "shift_+00.png",
-            "shift_+01.png"
+            "slice_0_a+0.png",
+            "slice_1_a+1.png",
+            "stack.toml"
         ]
     );
     // A directory holding something else is refused and left alone.
@@ -513,7 +582,7 @@ fn cli_writes_the_stack_all_or_nothing() {
         std::fs::read_to_string(out.join("notes.txt")).unwrap(),
         "mine"
     );
-    assert!(out.join("shift_+01.png").exists() && !out.join("shift_+02.png").exists());
+    assert!(out.join("slice_1_a+1.png").exists() && !out.join("slice_2_a+2.png").exists());
     // Usage errors.
     for bad in [
         vec![
@@ -575,6 +644,7 @@ fn simulate_scores_the_depth() {
         model: Model::Lut { frac_bits: 4 },
         interp: Interp::Linear,
         radius: refocus_hdl::reference::focus::DEFAULT_RADIUS,
+        anchor: Anchor::First,
     };
     let a = all_in_focus(&raw, 6, &cfg, 2).unwrap();
     let depth = truth::depth_layers(&sc);

@@ -8,9 +8,12 @@
 //! window radius of the fused path and beyond, one and two threads, and the
 //! slices handed out by `all_in_focus_with`.
 
+#[path = "common/anchor_taps.rs"]
+mod anchor_taps;
+
 use refocus_hdl::reference::focus::focus_measure;
 use refocus_hdl::reference::stack::{all_in_focus, all_in_focus_with, AllInFocus, StackConfig};
-use refocus_hdl::reference::{refocus_linear, Frame, Interp, Model};
+use refocus_hdl::reference::{Anchor, Frame, Interp, Model};
 
 struct Lfsr(u32);
 impl Lfsr {
@@ -22,12 +25,14 @@ impl Lfsr {
     }
 }
 
-/// The plain path: slices kept, measured, the first strict maximum chosen.
+/// The plain path: slices kept (SPEC §9 under the stack's anchor, its taps
+/// written out in `anchor_taps`; `first` is `refocus_linear`, checked in
+/// tests/stack.rs), measured, the first strict maximum chosen.
 fn plain(frame: &Frame, m: usize, cfg: &StackConfig) -> (AllInFocus, Vec<Frame>) {
     let slices: Vec<Frame> = cfg
         .shifts
         .iter()
-        .map(|&a| refocus_linear(frame, m, a, cfg.model).unwrap())
+        .map(|&a| anchor_taps::slice(frame, m, a, cfg.model, Interp::Linear, cfg.anchor))
         .collect();
     let (w, h, c) = (frame.width, frame.height, frame.channels);
     let mut best = vec![0u32; w * h];
@@ -85,7 +90,7 @@ fn check(f: &Frame, m: usize, cfg: &StackConfig, what: &str) {
     let got = all_in_focus_with(f, m, cfg, |j, s| {
         assert!(
             *s == slices[j],
-            "{what}: slice {j} differs from refocus_linear"
+            "{what}: slice {j} differs from the plain slice"
         );
         seen.push(j);
         Ok(())
@@ -126,18 +131,22 @@ fn linear_stack_equals_the_plain_path() {
         let shifts: Vec<i64> = (-a..=a).collect();
         for (i, &model) in models.iter().enumerate() {
             // Radius 0..=5 (the fused path) and 6 (the plain path), spread over the models.
-            for radius in [(n + i) % 6, 6 * (n % 2)] {
+            for (ri, radius) in [(n + i) % 6, 6 * (n % 2)].into_iter().enumerate() {
+                // Both anchors, alternating over the models (centre's odd
+                // half offsets (m−1)·a' are new weights for lut).
+                let anchor = Anchor::ALL[(n + i + ri) % 2];
                 let cfg = StackConfig {
                     shifts: shifts.clone(),
                     model,
                     interp: Interp::Linear,
                     radius,
+                    anchor,
                 };
                 check(
                     &f,
                     m,
                     &cfg,
-                    &format!("m={m} c={c} {kind} {model} r={radius}"),
+                    &format!("m={m} c={c} {kind} {model} r={radius} {anchor}"),
                 );
             }
         }
@@ -155,6 +164,7 @@ fn unordered_and_repeated_shifts_and_every_radius() {
             model: Model::Exact,
             interp: Interp::Linear,
             radius,
+            anchor: Anchor::ALL[radius % 2],
         };
         check(&f, 6, &cfg, &format!("unordered r={radius}"));
     }

@@ -18,6 +18,7 @@ pub mod grid;
 pub mod grid_fit;
 pub mod pitch;
 pub mod plot;
+pub mod white_check;
 
 pub use align::{align, AlignOptions, Aligned, Resample};
 pub use calibrate::{calibrate, Found};

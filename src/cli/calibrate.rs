@@ -10,7 +10,8 @@ use std::path::{Path, PathBuf};
 /// calibration file of SPEC §8: pitch on both axes, rotation, origin (centre of
 /// the first whole micro image), whole-lens counts, RMS residual of the
 /// centroids. Rectangular grids only; a hexagonal grid, a flat or a noise image
-/// is refused.
+/// is refused; an image whose micro images are not near-uniform discs (a
+/// light-field raw, not a white) is warned about.
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// The white image (PNG or TIFF, 8 or 16 bit).
@@ -84,6 +85,20 @@ pub fn run(args: Args) -> Result<()> {
     let found = calib::calibrate(&white)
         .map_err(|e| Error::input(format!("{}: {e}", args.white.display())))?;
     let secs = t.elapsed().as_secs_f64();
+    // A warning, not a refusal: the grid is measured from the micro images'
+    // periodicity, which a bright raw can show too, and a user without a white
+    // may want that grid; but its vignetting is not a flat field's.
+    let wh = calib::white_check::whiteness(&white, &found.grid);
+    if !wh.is_white() {
+        use calib::white_check::{MAX_BETWEEN, MAX_WITHIN};
+        eprintln!(
+            "warning: {} does not look like a white image: its micro images are not near-uniform discs alike (median std/mean {:.3} inside the central discs, a white ≤ {MAX_WITHIN}; 90th percentile lens-to-neighbours difference {:.3}, a white ≤ {MAX_BETWEEN}; {} lenses): calibrate a white (flat-field) image, not a light-field raw",
+            args.white.display(),
+            wh.within,
+            wh.between,
+            wh.lenses
+        );
+    }
     let cal = Calibration::new(
         &found.grid,
         found.residual,

@@ -6,14 +6,15 @@
 //! existing `DIR` is replaced only when it holds nothing but a previous focal
 //! stack's files (so `-o .` cannot wipe a directory of other things).
 
-use super::render::shift_name;
+use super::stack_list::{is_slice_file, slice_names, stack_toml, STACK_TOML};
 use crate::error::{Error, Result};
 use crate::imageio;
-use crate::reference::stack::{all_in_focus_with, depth_colour, StackConfig};
+use crate::reference::depth_legend::depth_colour_legend;
+use crate::reference::stack::{all_in_focus_with, StackConfig};
 use crate::reference::Frame;
 use std::path::{Path, PathBuf};
 
-/// Files a focal-stack directory holds besides `shift_*.png`.
+/// Files a focal-stack directory holds besides its slices and `stack.toml`.
 const STACK_FILES: [&str; 3] = ["all_in_focus.png", "depth.png", "depth_colour.png"];
 
 pub fn run(frame: &Frame, m: usize, cfg: &StackConfig, dir: &Path) -> Result<()> {
@@ -24,25 +25,35 @@ pub fn run(frame: &Frame, m: usize, cfg: &StackConfig, dir: &Path) -> Result<()>
     std::fs::create_dir_all(&tmp).map_err(|e| Error::io(&tmp, e))?;
     let result = (|| {
         let k = cfg.shifts.len();
+        let names = slice_names(&cfg.shifts);
         let aif = all_in_focus_with(frame, m, cfg, |j, s| {
             eprintln!("slice {}/{k}: a' = {}", j + 1, cfg.shifts[j]);
-            imageio::save_png(s, &tmp.join(format!("{}.png", shift_name(cfg.shifts[j]))))
+            imageio::save_png(s, &tmp.join(&names[j]))
         })?;
         imageio::save_png(&aif.image, &tmp.join(STACK_FILES[0]))?;
         imageio::save_png(&aif.depth, &tmp.join(STACK_FILES[1]))?;
-        imageio::save_png(&depth_colour(&aif.depth, k), &tmp.join(STACK_FILES[2]))?;
+        let colour = depth_colour_legend(&aif.depth, &cfg.shifts);
+        imageio::save_png(&colour, &tmp.join(STACK_FILES[2]))?;
+        let list = stack_toml(m, &cfg.shifts, cfg.model, cfg.interp, cfg.anchor);
+        let p = tmp.join(STACK_TOML);
+        std::fs::write(&p, list).map_err(|e| Error::io(&p, e))?;
         replace_dir(&tmp, dir)
     })();
     if result.is_err() {
         let _ = std::fs::remove_dir_all(&tmp);
     }
     result?;
-    crate::outln!("depth index -> shift a' ({}, {}):", cfg.model, cfg.interp)?;
+    crate::outln!(
+        "depth index -> shift a' ({}, {}, anchor {}; also in {STACK_TOML}):",
+        cfg.model,
+        cfg.interp,
+        cfg.anchor
+    )?;
     for (j, a) in cfg.shifts.iter().enumerate() {
         crate::outln!("{j:4} {a:+}")?;
     }
     eprintln!(
-        "focal stack of {} shifts + all_in_focus.png, depth.png, depth_colour.png (window {}x{}) -> {}",
+        "focal stack of {} shifts + all_in_focus.png, depth.png, depth_colour.png, stack.toml (window {}x{}) -> {}",
         cfg.shifts.len(),
         2 * cfg.radius + 1,
         2 * cfg.radius + 1,
@@ -64,7 +75,7 @@ fn beside(dir: &Path, what: &str) -> PathBuf {
 }
 
 fn is_stack_file(name: &str) -> bool {
-    STACK_FILES.contains(&name) || (name.starts_with("shift_") && name.ends_with(".png"))
+    STACK_FILES.contains(&name) || is_slice_file(name)
 }
 
 /// Refuses, before any work, a `DIR` that holds anything but a focal stack.

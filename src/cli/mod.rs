@@ -9,6 +9,7 @@ pub mod prepare;
 pub mod refocus;
 pub mod render;
 pub mod simulate;
+pub mod stack_list;
 pub mod tradeoff;
 
 use clap::{Parser, Subcommand};

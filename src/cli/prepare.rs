@@ -79,16 +79,22 @@ pub fn aligned_frame(
     Ok(a.frame)
 }
 
-/// [`aligned_frame`] with `prepare`'s defaults (all lenses, bilinear, no white
-/// or dark): what `refocus --calibration` uses.
-pub fn aligned_default(raw: &Path, calibration: &Path, m: usize) -> Result<Frame> {
+/// [`aligned_frame`] with `prepare`'s defaults (all lenses, bilinear) and its
+/// `--white`/`--dark`: what `refocus --calibration` uses.
+pub fn aligned_default(
+    raw: &Path,
+    calibration: &Path,
+    m: usize,
+    white: Option<&Path>,
+    dark: Option<&Path>,
+) -> Result<Frame> {
     let opts = AlignOptions {
         m,
         lenses: None,
         resample: Resample::Bilinear,
         full_scale: None,
     };
-    aligned_frame(raw, calibration, &opts, None, None)
+    aligned_frame(raw, calibration, &opts, white, dark)
 }
 
 pub fn run(args: Args) -> Result<()> {

@@ -1,6 +1,7 @@
 //! `refocus-hdl refocus IN -o OUT --m M --shift A [--model M] [--frac-bits F] [--interp I]`.
 
-use super::render::{check_png_path, shift_name};
+use super::render::check_png_path;
+use super::stack_list::{slice_names, stack_toml, STACK_TOML};
 use crate::error::{Error, Result};
 use crate::imageio;
 use crate::reference::{self, Interp, ModelKind};
@@ -10,8 +11,9 @@ use std::path::PathBuf;
 /// the software reference, bit-exact to the hardware for `exact` and `lut`.
 ///
 /// `--shift A` writes one PNG; `--shift A0..=A1` (or `A,B,C`) writes a focal stack, one PNG
-/// per shift (`shift_-02.png`, `shift_+00.png`, ...) into the directory `-o`
-/// names (created if needed).
+/// per shift (`slice_00_a-2.png`, `slice_01_a-1.png`, ...: they sort in index
+/// order) and `stack.toml` (index, a', a = a'/m) into the directory `-o` names
+/// (created if needed).
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Input image: n_s·m × n_t·m pixels of micro images.
@@ -43,9 +45,15 @@ pub struct Args {
     #[arg(long, default_value_t = reference::focus::DEFAULT_RADIUS)]
     pub focus_radius: usize,
     /// A raw with this calibration (from `calibrate`): aligned first, exactly
-    /// as `prepare --m M` with its defaults does.
+    /// as `prepare --m M` with its defaults (and --white/--dark) does.
     #[arg(long)]
     pub calibration: Option<PathBuf>,
+    /// With --calibration: white image to divide by, as `prepare --white`.
+    #[arg(long, requires = "calibration")]
+    pub white: Option<PathBuf>,
+    /// With --calibration: dark frame subtracted first, as `prepare --dark`.
+    #[arg(long, requires = "calibration")]
+    pub dark: Option<PathBuf>,
 }
 
 pub use super::args::parse_shifts;
@@ -60,10 +68,11 @@ pub fn run(args: Args) -> Result<()> {
             args.m
         )));
     }
-    let names: Vec<PathBuf> = shifts
-        .iter()
-        .map(|&a| PathBuf::from(format!("{}.png", shift_name(a))))
+    let mut names: Vec<PathBuf> = slice_names(&shifts)
+        .into_iter()
+        .map(PathBuf::from)
         .collect();
+    names.push(PathBuf::from(STACK_TOML));
     if is_range {
         if args.output.exists() && !args.output.is_dir() {
             return Err(Error::usage(format!(
@@ -84,7 +93,13 @@ pub fn run(args: Args) -> Result<()> {
         crate::output::check_not_input(&args.output, &[&args.input])?;
     }
     let frame = match &args.calibration {
-        Some(cal) => super::prepare::aligned_default(&args.input, cal, args.m)?,
+        Some(cal) => super::prepare::aligned_default(
+            &args.input,
+            cal,
+            args.m,
+            args.white.as_deref(),
+            args.dark.as_deref(),
+        )?,
         None => imageio::load(&args.input)?,
     };
     reference::check_geometry(frame.width, frame.height, args.m)?;
@@ -108,6 +123,7 @@ pub fn run(args: Args) -> Result<()> {
             model,
             interp: args.interp,
             radius: args.focus_radius,
+            anchor: crate::reference::Anchor::Centre,
         };
         return super::focal_stack::run(&frame, args.m, &cfg, &args.output);
     }
@@ -117,6 +133,14 @@ pub fn run(args: Args) -> Result<()> {
         let o = reference::refocus_interp(&frame, args.m, a, model, args.interp)?;
         stack.put(n, &imageio::encode_png(&o)?)?;
     }
+    let list = stack_toml(
+        args.m,
+        &shifts,
+        model,
+        args.interp,
+        reference::Anchor::First,
+    );
+    stack.put(&names[shifts.len()], list.as_bytes())?;
     stack.commit()?;
     eprintln!(
         "focal stack of {} shifts ({}..={}, {model}, {}) -> {}",

@@ -1,7 +1,8 @@
 //! Focal stack and all-in-focus (SPEC §11), integer and deterministic.
 //!
 //! For the shift list `a'_0 < … < a'_{K−1}`: every slice `I_j` is the reference
-//! refocus at `a'_j` (the stack's model and interpolation), `F_j` its focus measure
+//! refocus at `a'_j` (the stack's model, interpolation and anchor: `centre`
+//! keeps the slices registered, SPEC §11), `F_j` its focus measure
 //! ([`super::focus`]), and per pixel
 //!
 //! ```text
@@ -25,6 +26,7 @@
 //! each slice with the reference and measures it (`stack_choice`). Checked against a
 //! brute-force model in `tests/stack.rs` and the plain path in `tests/stack_linear.rs`.
 
+use super::anchor::Anchor;
 pub use super::depth_colour::depth_colour;
 use super::focus::MAX_RADIUS;
 use super::frame::Frame;
@@ -49,6 +51,8 @@ pub struct StackConfig {
     pub interp: Interp,
     /// Focus window radius (`(2r+1)²` pixels).
     pub radius: usize,
+    /// Which view stays in place (SPEC §2); SPEC §11's stacks are `centre`.
+    pub anchor: Anchor,
 }
 
 /// The all-in-focus composite and its depth map.
@@ -78,9 +82,9 @@ impl StackConfig {
     }
 }
 
-/// One slice: the reference refocus under the stack's model and interpolation.
-pub fn slice(frame: &Frame, m: usize, shift: i64, model: Model, interp: Interp) -> Result<Frame> {
-    super::refocus_interp(frame, m, shift, model, interp)
+/// One slice: the reference refocus under the stack's model, interpolation and anchor.
+pub fn slice(frame: &Frame, m: usize, shift: i64, cfg: &StackConfig) -> Result<Frame> {
+    super::stack_plain::slice(frame, m, shift, cfg.model, cfg.interp, cfg.anchor)
 }
 
 /// The shared view split of the fused path (nearest or linear).
@@ -96,10 +100,10 @@ fn fast_views(frame: &Frame, m: usize, cfg: &StackConfig, threads: usize) -> Res
     }
     super::refocus::check_geometry(frame.width, frame.height, m)?;
     super::refocus::check_model(cfg.model)?;
-    let (s, model) = (&cfg.shifts, cfg.model);
+    let (s, model, a) = (&cfg.shifts, cfg.model, cfg.anchor);
     Ok(match cfg.interp {
-        Interp::Nearest => Views::new_threads(frame, m, s, model, threads).map(Fast::Nearest),
-        Interp::Linear => LinViews::new(frame, m, s, model, threads).map(Fast::Linear),
+        Interp::Nearest => Views::new_threads(frame, m, s, model, a, threads).map(Fast::Nearest),
+        Interp::Linear => LinViews::new(frame, m, s, model, a, threads).map(Fast::Linear),
     })
 }
 
@@ -334,6 +338,7 @@ mod tests {
             model: Model::Lut { frac_bits: 4 },
             interp: Interp::Nearest,
             radius: 2,
+            anchor: Anchor::Centre,
         };
         let one = all_in_focus(&f, 6, &cfg, 1).unwrap();
         for t in [2, 3, 9, 20] {
@@ -349,6 +354,7 @@ mod tests {
             model: Model::Exact,
             interp: Interp::Nearest,
             radius: 1,
+            anchor: Anchor::Centre,
         };
         assert!(all_in_focus(&f, 6, &cfg, 1).is_err());
         cfg.shifts = vec![0];

@@ -159,7 +159,7 @@ fn run_body(
     let mut choice = Choice::new(w * h, c);
     let mut focus = Focus::new(cfg.radius);
     for j in range {
-        let buf = slice(frame, m, cfg.shifts[j], cfg.model, cfg.interp)?;
+        let buf = slice(frame, m, cfg.shifts[j], cfg)?;
         let s = &buf;
         on_slice(j, s)?;
         let first = choice.empty;

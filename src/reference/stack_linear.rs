@@ -5,7 +5,8 @@
 //! - Output column `k = L·m + p` (lens `L`, phase `p`), view `i`, has two taps:
 //!   view row `u = m−1−i` at lens `L + d` with weight `2m − w` and at `L + d + 1`
 //!   with weight `w`, where `P = 2(p + i·a') − (m−1)`, `d = ⌊P/2m⌋`, `w = P − 2m·d`
-//!   (SPEC §9 with the lens taken out: `d` and `w` depend on `(p, i)` only). So on
+//!   (SPEC §9 with the lens taken out: `d` and `w` depend on `(p, i)` only;
+//!   anchor `centre` subtracts `(m−1)·a'` from `P`). So on
 //!   the shared, edge-padded view split (the clamp) phase `p` of a row is a
 //!   weighted sum of `2m` shifted view rows, contiguous across lenses.
 //! - From phase to phase every weight moves by 2 and only the views whose `d`
@@ -19,6 +20,7 @@
 //!   it when the views are made (exact for `m ≤ 9`; larger `m`: the plain path).
 //! - Rows go to the planar focus measure and selection as the nearest ones do.
 
+use super::anchor::Anchor;
 use super::frame::Frame;
 use super::model::Model;
 use super::stack_linear_exact::{ExactSlicer, ExactViews};
@@ -45,6 +47,7 @@ impl LinViews {
         m: usize,
         shifts: &[i64],
         model: Model,
+        anchor: Anchor,
         threads: usize,
     ) -> Option<Self> {
         let (w, h, c) = (frame.width, frame.height, frame.channels);
@@ -58,16 +61,16 @@ impl LinViews {
         {
             return None;
         }
-        let pad = shifts.iter().map(|&a| reach(m, a)).max()?;
+        let pad = shifts.iter().map(|&a| reach(m, a, anchor)).max()?;
         if pad > 4 * (w / m).max(h / m) + 16 {
             return None;
         }
         match model {
             Model::Exact | Model::Float => {
-                ExactViews::new(frame, m, pad, threads).map(LinViews::Exact)
+                ExactViews::new(frame, m, pad, anchor, threads).map(LinViews::Exact)
             }
             Model::Lut { frac_bits } => {
-                LutViews::new(frame, m, shifts, pad, frac_bits, threads).map(LinViews::Lut)
+                LutViews::new(frame, m, shifts, pad, frac_bits, anchor, threads).map(LinViews::Lut)
             }
         }
     }
@@ -76,6 +79,13 @@ impl LinViews {
         match self {
             LinViews::Exact(v) => v.m,
             LinViews::Lut(v) => v.m,
+        }
+    }
+
+    fn anchor(&self) -> Anchor {
+        match self {
+            LinViews::Exact(v) => v.anchor,
+            LinViews::Lut(v) => v.anchor,
         }
     }
 }
@@ -89,7 +99,12 @@ pub enum LinSlicer<'a> {
 impl<'a> LinSlicer<'a> {
     /// Buffers for slicing at any of `shifts` (each within the views' padding).
     pub fn new(v: &'a LinViews, shifts: &[i64]) -> Self {
-        let span = shifts.iter().map(|&a| span(v.m(), a)).max().unwrap_or(1);
+        let (m, anchor) = (v.m(), v.anchor());
+        let span = shifts
+            .iter()
+            .map(|&a| span(m, a, anchor))
+            .max()
+            .unwrap_or(1);
         match v {
             LinViews::Exact(v) => LinSlicer::Exact(ExactSlicer::new(v, span)),
             LinViews::Lut(v) => LinSlicer::Lut(LutSlicer::new(v, span)),
@@ -108,23 +123,25 @@ impl SliceRows for LinSlicer<'_> {
 }
 
 /// Lens rows one output lens row's vertical taps span at `a'` (the ring).
-pub(super) fn span(m: usize, shift: i64) -> usize {
-    let p = Plan::new(m, shift);
+pub(super) fn span(m: usize, shift: i64, anchor: Anchor) -> usize {
+    let p = Plan::new(m, shift, anchor);
     (p.hi - p.lo + 1) as usize
 }
 
 /// Lenses of padding `a'` needs on each side of a view row.
-pub(super) fn reach(m: usize, shift: i64) -> usize {
-    Plan::new(m, shift).reach()
+pub(super) fn reach(m: usize, shift: i64, anchor: Anchor) -> usize {
+    Plan::new(m, shift, anchor).reach()
 }
 
 /// The taps of phase `p` (of a column or a row) at shift `a'`:
-/// `(view row u, lens offset d, weight)`, zero weights dropped.
-pub(super) fn taps(m: usize, shift: i64, p: usize) -> Vec<(usize, i64, i32)> {
+/// `(view row u, lens offset d, weight)`, zero weights dropped; `P` less the
+/// anchor's half offset `(m − 1)·a'` for `centre` (SPEC §9).
+pub(super) fn taps(m: usize, shift: i64, anchor: Anchor, p: usize) -> Vec<(usize, i64, i32)> {
     let two_m = 2 * m as i64;
+    let off = anchor.half_offset(m, shift);
     let mut v = Vec::with_capacity(2 * m);
     for i in 0..m {
-        let pp = 2 * (p as i64 + i as i64 * shift) - (m as i64 - 1);
+        let pp = 2 * (p as i64 + i as i64 * shift) - (m as i64 - 1) - off;
         let d = pp.div_euclid(two_m);
         let w = pp - two_m * d;
         v.push((m - 1 - i, d, (two_m - w) as i32));
@@ -145,8 +162,8 @@ pub(super) struct Plan {
 }
 
 impl Plan {
-    pub(super) fn new(m: usize, shift: i64) -> Self {
-        let c: Vec<_> = (0..m).map(|p| taps(m, shift, p)).collect();
+    pub(super) fn new(m: usize, shift: i64, anchor: Anchor) -> Self {
+        let c: Vec<_> = (0..m).map(|p| taps(m, shift, anchor, p)).collect();
         let steps = (1..m)
             .map(|p| {
                 let before = if p >= 2 { &c[p - 2] } else { &c[0] };
@@ -185,9 +202,9 @@ mod tests {
     #[test]
     fn the_slide_rebuilds_every_phase() {
         // S_p = S_{p−1} + D_p, D_p = D_{p−1} + Δ²c_p, on coefficient vectors.
-        for m in 2..=8 {
+        for (m, anchor) in (2..=8).flat_map(|m| Anchor::ALL.map(|a| (m, a))) {
             for shift in -20..=20 {
-                let plan = Plan::new(m, shift);
+                let plan = Plan::new(m, shift, anchor);
                 let key = |u: usize, d: i64| (u, d);
                 let mut s: Vec<((usize, i64), i32)> = vec![];
                 let mut d: Vec<((usize, i64), i32)> = vec![];
@@ -211,7 +228,7 @@ mod tests {
                         }
                     }
                     let mut got: Vec<_> = s.iter().filter(|t| t.1 != 0).cloned().collect();
-                    let mut want: Vec<_> = taps(m, shift, p)
+                    let mut want: Vec<_> = taps(m, shift, anchor, p)
                         .iter()
                         .map(|&(u, dd, w)| (key(u, dd), w))
                         .collect();

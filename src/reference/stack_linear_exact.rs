@@ -2,6 +2,7 @@
 //! ([`super::stack_linear`]): the phase-slid sums of [`Plan`] on whole rows,
 //! `u16` horizontally, `u32` vertically, then the verified f32 `rdiv(T, 4m⁴)`.
 
+use super::anchor::Anchor;
 use super::frame::Frame;
 use super::stack_arith::Div;
 use super::stack_linear::{span, Plan};
@@ -21,13 +22,20 @@ pub struct ExactViews {
     ns: usize,
     nt: usize,
     pad: usize,
+    pub(super) anchor: Anchor,
     /// `rdiv(T, 4m⁴)` in f32, verified (`stack_arith`).
     div: Div,
     data: Vec<u16>,
 }
 
 impl ExactViews {
-    pub(super) fn new(frame: &Frame, m: usize, pad: usize, threads: usize) -> Option<Self> {
+    pub(super) fn new(
+        frame: &Frame,
+        m: usize,
+        pad: usize,
+        anchor: Anchor,
+        threads: usize,
+    ) -> Option<Self> {
         let d4 = 4 * (m * m * m * m) as u32;
         let div = Div::find_rdiv(d4, 255 * d4)?;
         let map: Vec<u16> = (0..=255).collect();
@@ -37,6 +45,7 @@ impl ExactViews {
             ns: frame.width / m,
             nt: frame.height / m,
             pad: pad + SLACK,
+            anchor,
             div,
             data: split(frame, m, pad + SLACK, &map, threads),
         })
@@ -78,9 +87,9 @@ impl ExactSlicer<'_> {
     pub(super) fn slice_rows(&mut self, shift: i64, sink: &mut impl RowSink) {
         let v = self.v;
         let (m, c, ns, nt) = (v.m, v.c, v.ns, v.nt);
-        let plan = Plan::new(m, shift);
+        let plan = Plan::new(m, shift, v.anchor);
         assert!(
-            plan.reach() + SLACK <= v.pad && span(m, shift).min(nt) <= self.ring_lens,
+            plan.reach() + SLACK <= v.pad && span(m, shift, v.anchor).min(nt) <= self.ring_lens,
             "shift {shift} beyond the slicer's padding"
         );
         let n = m * c * ns;

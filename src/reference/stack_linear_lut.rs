@@ -11,6 +11,7 @@
 //!   ring rows, then the final stage.
 //! - All sums are `u16`: made only when every sum plus the rounding half fits.
 
+use super::anchor::Anchor;
 use super::frame::Frame;
 use super::linear::linear_lut_table;
 use super::stack_arith::{stage16, Div, Quot};
@@ -62,6 +63,7 @@ pub struct LutViews {
     nt: usize,
     pad: usize,
     frac_bits: u32,
+    pub(super) anchor: Anchor,
     /// Index of weight `w` (`0..=2m`) in `maps` and `data` (`usize::MAX`: unused).
     widx: Vec<usize>,
     maps: Vec<Map>,
@@ -75,6 +77,7 @@ impl LutViews {
         shifts: &[i64],
         pad: usize,
         frac_bits: u32,
+        anchor: Anchor,
         threads: usize,
     ) -> Option<Self> {
         if frac_bits > 15 {
@@ -88,7 +91,7 @@ impl LutViews {
         let mut used = vec![];
         for &a in shifts {
             for p in 0..m {
-                let t = taps(m, a, p);
+                let t = taps(m, a, anchor, p);
                 // Either pass sums these taps' table entries of values ≤ 255.
                 let top: u64 = t
                     .iter()
@@ -133,6 +136,7 @@ impl LutViews {
             nt: frame.height / m,
             pad,
             frac_bits,
+            anchor,
             widx,
             maps,
             data,
@@ -176,13 +180,14 @@ impl<'a> LutSlicer<'a> {
         let v = self.v;
         let (m, c, ns, nt, f) = (v.m, v.c, v.ns, v.nt, v.frac_bits);
         assert!(
-            reach(m, shift) + SLACK <= v.pad && span(m, shift).min(nt) <= self.ring_lens,
+            reach(m, shift, v.anchor) + SLACK <= v.pad
+                && span(m, shift, v.anchor).min(nt) <= self.ring_lens,
             "shift {shift} beyond the slicer's padding"
         );
         // Per phase (= per output row of a lens row): (view row, lens offset, weight index).
         let ph: Vec<Vec<(usize, i64, usize)>> = (0..m)
             .map(|p| {
-                let t = taps(m, shift, p).into_iter();
+                let t = taps(m, shift, v.anchor, p).into_iter();
                 t.map(|(u, d, w)| (u, d, v.widx[w as usize])).collect()
             })
             .collect();

@@ -5,8 +5,8 @@
 //! What is shared between the slices, and why it is faster than `K` refocus calls:
 //!
 //! - Output column `k = L·m + p` (lens `L`, phase `p`) of the horizontal pass sums
-//!   view `m−1−i` at lens `L + d_i(p)`, `d_i(p) = ⌊(p + i·a')/m⌋` (SPEC §2 away
-//!   from the clamp). So each input row is split once, for all slices (and all
+//!   view `m−1−i` at lens `L + d_i(p)`, `d_i(p) = ⌊(p + i·a' − d)/m⌋` (SPEC §2 away
+//!   from the clamp; `d` is the anchor's offset, 0 for `first`). So each input row is split once, for all slices (and all
 //!   threads: [`Views`]), into its `m` view rows per channel, padded with the edge
 //!   lens on both sides (that is the clamp); a slice's horizontal pass is then,
 //!   per phase, a sum of `m` shifted view rows: contiguous, vectorisable adds.
@@ -36,8 +36,9 @@ struct Steps {
 }
 
 impl Steps {
-    fn new(m: usize, shift: i64) -> Self {
-        let d = |p: usize, i: usize| floor_div(p as i64 + i as i64 * shift, m as i64);
+    /// `off`: the anchor's offset `d` of SPEC §2 (0 for `first`).
+    fn new(m: usize, shift: i64, off: i64) -> Self {
+        let d = |p: usize, i: usize| floor_div(p as i64 + i as i64 * shift - off, m as i64);
         Steps {
             first: (0..m).map(|i| (m - 1 - i, d(0, i))).collect(),
             changes: (1..m)
@@ -123,7 +124,7 @@ impl<'a> RowSlicer<'a> {
         let span = shifts
             .iter()
             .map(|&a| {
-                let (lo, hi) = span(v.m, a);
+                let (lo, hi) = span(v.m, a, v.anchor);
                 (hi - lo + 1) as usize
             })
             .max()
@@ -140,21 +141,22 @@ impl<'a> RowSlicer<'a> {
 
     /// Slice `a'`, one output row at a time into `sink` for `y = 0..H`, the
     /// row phase-major and channel-planar (`(p·C + ch)·n_s + L`), equal to
-    /// `refocus(frame, m, a', model)` at `(L·m + p, y, ch)`.
+    /// the reference refocus at `a'` under the views' anchor at `(L·m + p, y, ch)`.
     /// Panics if `a'` needs more padding or ring than it was made for.
     #[inline(always)]
     pub fn slice_rows(&mut self, shift: i64, sink: &mut impl RowSink) {
         let v = self.v;
         let (m, c, ns, nt) = (v.m, v.c, v.ns, v.nt);
-        let (lo, hi) = span(m, shift);
+        let (lo, hi) = span(m, shift, v.anchor);
         assert!(
-            reach(m, shift) <= v.pad && ((hi - lo + 1) as usize).min(nt) <= self.ring_lens,
+            reach(m, shift, v.anchor) <= v.pad
+                && ((hi - lo + 1) as usize).min(nt) <= self.ring_lens,
             "shift {shift} beyond the slicer's padding"
         );
         let n = v.row_len();
         let vw = ns + 2 * v.pad;
         let pad = v.pad as i64;
-        let steps = Steps::new(m, shift);
+        let steps = Steps::new(m, shift, v.anchor.offset(m, shift));
         let ring_lens = self.ring_lens;
         let slot = |y: usize| ((y / m) % ring_lens) * m + y % m;
         let mut done = 0usize; // lens rows in the ring so far
@@ -332,7 +334,8 @@ pub fn slice_frame(s: &mut RowSlicer, shift: i64, out: &mut Frame) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::reference::Model;
+    use crate::reference::stack_plain::slice;
+    use crate::reference::{Anchor, Interp, Model};
 
     #[test]
     fn equals_refocus_for_both_models_signs_channels_odd_m_edges_and_255() {
@@ -360,18 +363,19 @@ mod tests {
                 }
             });
             let shifts: Vec<i64> = (-3 * m as i64..=3 * m as i64).collect();
-            for model in [
+            let models = [
                 Model::Exact,
                 Model::Lut { frac_bits: 4 },
                 Model::Lut { frac_bits: 0 },
-            ] {
-                let v = Views::new(&f, m, &shifts, model).unwrap();
+            ];
+            for (model, anchor) in models.into_iter().flat_map(|x| Anchor::ALL.map(|a| (x, a))) {
+                let v = Views::new(&f, m, &shifts, model, anchor).unwrap();
                 let mut s = RowSlicer::new(&v, &shifts);
                 let mut out = Frame::filled(1, 1, 1, 0);
                 for &a in &shifts {
                     slice_frame(&mut s, a, &mut out);
-                    let want = super::super::refocus(&f, m, a, model).unwrap();
-                    assert_eq!(out, want, "m = {m}, c = {c}, a' = {a}, {model}");
+                    let want = slice(&f, m, a, model, Interp::Nearest, anchor).unwrap();
+                    assert_eq!(out, want, "m = {m}, c = {c}, a' = {a}, {model}, {anchor}");
                 }
             }
         }

@@ -1,8 +1,10 @@
 //! The view split shared by every slice of a nearest focal stack
 //! ([`super::stack_slices`]): each input row cut once into its `m` view rows per
 //! channel, padded with the edge lens on both sides (SPEC §2's clamp), with the
-//! `lut` model's input table `L[x]` applied on the way.
+//! `lut` model's input table `L[x]` applied on the way. The anchor (SPEC §2)
+//! only moves the lens offsets every view reads: `⌊(p + i·a' − d)/m⌋`.
 
+use super::anchor::Anchor;
 use super::frame::Frame;
 use super::lut::lut_table;
 use super::model::Model;
@@ -32,23 +34,27 @@ pub struct Views {
     /// Lenses of edge padding on each side of a view row.
     pub(super) pad: usize,
     pub(super) kind: Kind,
+    /// Which view stays in place (SPEC §2): every slice of these views uses it.
+    pub(super) anchor: Anchor,
     /// Row `y`, view `u`, channel `ch`: `ns + 2·pad` samples (exact: the
     /// sample; lut: `L[x]`), lens `q − pad` clamped to the sensor.
     pub(super) data: Vec<u16>,
 }
 
-/// Largest `|⌊(p + i·a)/m⌋|` over phases and views: the padding a shift needs.
-pub(super) fn reach(m: usize, shift: i64) -> usize {
-    let (lo, hi) = span(m, shift);
+/// Largest `|⌊(p + i·a − d)/m⌋|` over phases and views (`d` the anchor's
+/// offset, SPEC §2): the padding a shift needs.
+pub(super) fn reach(m: usize, shift: i64, anchor: Anchor) -> usize {
+    let (lo, hi) = span(m, shift, anchor);
     lo.unsigned_abs().max(hi.unsigned_abs()) as usize
 }
 
-/// Smallest and largest `⌊(p + i·a)/m⌋` over phases `p` and views `i`.
-pub(super) fn span(m: usize, shift: i64) -> (i64, i64) {
+/// Smallest and largest `⌊(p + i·a − d)/m⌋` over phases `p` and views `i`.
+pub(super) fn span(m: usize, shift: i64, anchor: Anchor) -> (i64, i64) {
     let (mut lo, mut hi) = (0, 0);
+    let off = anchor.offset(m, shift);
     for p in 0..m as i64 {
         for i in 0..m as i64 {
-            let d = floor_div(p + i * shift, m as i64);
+            let d = floor_div(p + i * shift - off, m as i64);
             lo = lo.min(d);
             hi = hi.max(d);
         }
@@ -60,8 +66,14 @@ impl Views {
     /// The split of `frame` for every shift in `shifts`; `None` where the fast
     /// path does not apply (another model, sums beyond `u16`, a shift far beyond
     /// the frame), and the caller uses [`super::refocus`].
-    pub fn new(frame: &Frame, m: usize, shifts: &[i64], model: Model) -> Option<Self> {
-        Self::new_threads(frame, m, shifts, model, 1)
+    pub fn new(
+        frame: &Frame,
+        m: usize,
+        shifts: &[i64],
+        model: Model,
+        anchor: Anchor,
+    ) -> Option<Self> {
+        Self::new_threads(frame, m, shifts, model, anchor, 1)
     }
 
     /// [`Self::new`] with the split shared among `threads` threads.
@@ -70,6 +82,7 @@ impl Views {
         m: usize,
         shifts: &[i64],
         model: Model,
+        anchor: Anchor,
         threads: usize,
     ) -> Option<Self> {
         let (w, h, c) = (frame.width, frame.height, frame.channels);
@@ -84,7 +97,7 @@ impl Views {
             return None;
         }
         let (ns, nt) = (w / m, h / m);
-        let pad = shifts.iter().map(|&a| reach(m, a)).max()?;
+        let pad = shifts.iter().map(|&a| reach(m, a, anchor)).max()?;
         if pad > 4 * ns.max(nt) + 16 {
             return None;
         }
@@ -126,6 +139,7 @@ impl Views {
             nt,
             pad,
             kind,
+            anchor,
             data,
         })
     }

@@ -35,6 +35,7 @@ pub fn reference_stack(
         model: cfg.model,
         interp: cfg.interp,
         radius: cfg.radius,
+        anchor: crate::reference::Anchor::First,
     };
     all_in_focus(frame, cfg.m, &sc, 1)
 }
