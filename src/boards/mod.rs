@@ -249,8 +249,8 @@ impl BoardConfig {
         let d = self.design();
         if self.input == Input::Hdmi && self.video.vic.is_none() {
             return Err(Error::usage(format!(
-                "{d}: a source sends only a standard mode (the EDID lists 720p60, and 1080p30 when \
-                 generated for it); --video {} is for simulation: choose --video 720p60 or 1080p30",
+                "{d}: a source sends only a standard mode (the EDID lists the mode the top is \
+                 built for); --video {} is for simulation: choose --video 720p60 or 1080p30",
                 self.video.name
             )));
         }

@@ -29,14 +29,15 @@ fn decoder_verilog_with(regen: &str) -> Result<String> {
     crate::gen::verilog::export_verilog(&uut, DECODER_TOP, &header)
 }
 
-/// The modes the EDID lists: 720p60 first (SPEC §10), then 1080p30 when the
-/// design is generated for 1080p30 (`--video`).
+/// The modes the EDID lists: exactly the mode the top is built for (`--video`),
+/// the only one it takes (`InputRaster::mode_ok` checks the generated raster), so
+/// a source sends that mode. The tiny simulation raster is never served (a board
+/// refuses `--input hdmi --video tiny`); its EDID only feeds the simulations.
 pub fn edid_modes_for(video: &VideoFormat) -> Vec<EdidMode> {
-    let mut m = vec![EdidMode::P720_60];
-    if video.mode == EdidMode::P1080_30.mode {
-        m.push(EdidMode::P1080_30);
-    }
-    m
+    vec![EdidMode {
+        mode: video.mode,
+        pixel_10khz: (video.pixel_mhz * 100.0).round() as u16,
+    }]
 }
 
 /// The modes of the default generation (720p60).

@@ -1,9 +1,11 @@
 //! EDID 1.3 (VESA E-EDID, 128-byte base block) for the board's HDMI input (SPEC §10):
-//! the sink a PC reads over DDC before it sends video. Digital input, preferred
-//! timing = the first detailed timing (the first mode given: 1280 × 720 @ 60),
-//! the second mode (e.g. 1080p30, when generated) as the second detailed timing,
-//! then range limits, the monitor name, checksum 0 mod 256. No extension block:
-//! the PC sees a DVI sink and sends DVI (no HDMI data islands).
+//! the sink a PC reads over DDC before it sends video. Digital input, sRGB
+//! signalled (its chromaticities are sRGB's: `edid-decode --check` fails an EDID
+//! that lists them without the flag), preferred timing = the first detailed
+//! timing (the first mode given: the mode the top is built for), any further mode
+//! as the next detailed timing, then range limits covering exactly the listed
+//! modes, the monitor name, checksum 0 mod 256. No extension block: the PC sees a
+//! DVI sink and sends DVI (no HDMI data islands).
 
 use super::video_timing::VideoMode;
 use crate::error::{Error, Result};
@@ -169,8 +171,10 @@ pub fn edid_bytes(modes: &[EdidMode]) -> Result<[u8; 128]> {
     e[21] = 48; // cm
     e[22] = 27;
     e[23] = 120; // gamma 2.2
-    e[24] = 0x0a; // RGB colour display, preferred timing = first detailed timing
-                  // sRGB chromaticity (red, green, blue, white D65), 10-bit fractions
+                 // RGB colour display (bits 4:3 = 01), sRGB default colour space (bit 2; the
+                 // chromaticities below are sRGB's), preferred timing = first detailed timing
+    e[24] = 0x0e;
+    // sRGB chromaticity (red, green, blue, white D65), 10-bit fractions
     e[25..35].copy_from_slice(&[0xee, 0x91, 0xa3, 0x54, 0x4c, 0x99, 0x26, 0x0f, 0x50, 0x54]);
     // no established timings (35..38), standard timings unused
     for i in 0..8 {
