@@ -94,6 +94,7 @@ use refocus_hdl::reference::tmds::Decoded;
 use refocus_hdl::reference::video_pipe::{expected_frame, expected_symbols};
 use refocus_hdl::reference::video_timing::{video_format, VideoMode};
 use refocus_hdl::reference::Model;
+use refocus_hdl::sim::verilog_sim::Simulator;
 
 /// Checks recorded TMDS words (index = cycles after reset) against the software
 /// models for display frame `frame_no`, and decodes the window back to the
@@ -264,82 +265,29 @@ fn pipe_full_frame_verilator(cfg: &BoardConfig, sws: &[usize], name: &str) {
     if !have("verilator") {
         return;
     }
-    let dir = work_dir(name);
-    let (v, lead) = if cfg.core.channels == 3 {
-        let mut uut = VideoPipe::<24>::new(cfg).unwrap();
-        uut.connect_all();
-        let lead = uut.lead();
-        (export(&uut, "video_pipe", "// board pixel domain"), lead)
-    } else {
-        let mut uut = VideoPipe::<8>::new(cfg).unwrap();
-        uut.connect_all();
-        let lead = uut.lead();
-        (export(&uut, "video_pipe", "// board pixel domain"), lead)
-    };
-    let dut = dir.join("video_pipe.v");
-    std::fs::write(&dut, v).unwrap();
     let fc = cfg.video.mode.frame_cycles();
-    let n = (1 + sws.len() as u64) * fc + 32;
+    let (_, lead) = common::pipe_tb::export_pipe(cfg);
     // source frame k starts `lead` cycles before display frame k
-    let moves: String = (1..sws.len())
-        .map(|k| {
-            let at = (k as u64 + 1) * fc - lead as u64 - fc / 2;
-            format!("      if (i == {at}) sw = 4'd{};\n", sws[k])
-        })
+    let moves: Vec<(u64, usize)> = (1..sws.len())
+        .map(|k| ((k as u64 + 1) * fc - lead as u64 - fc / 2, sws[k]))
         .collect();
-    let out = dir.join("tmds.hex");
-    let tb = format!(
-        r#"`timescale 1ns/1ps
-`default_nettype none
-module tb;
-  reg clock = 1'b0;
-  reg reset = 1'b1;
-  reg [3:0] sw = 4'd{sw};
-  wire [9:0] tmds0, tmds1, tmds2;
-  wire sync_error;
-  wire [3:0] shift_index;
-  video_pipe dut(.clock(clock), .reset(reset), .sw(sw), .tmds0(tmds0), .tmds1(tmds1),
-                 .tmds2(tmds2), .sync_error(sync_error), .shift_index(shift_index));
-  integer i, f;
-  initial begin
-    f = $fopen("{out}", "w");
-    #5 clock = 1'b1; #5 clock = 1'b0;
-    reset = 1'b0;
-    for (i = 0; i < {n}; i = i + 1) begin
-{moves}      if (i >= {fc}) $fwrite(f, "%h %h %h\n", tmds0, tmds1, tmds2);
-      #5 clock = 1'b1; #5 clock = 1'b0;
-    end
-    $fclose(f);
-    if (sync_error) $display("FAIL sync_error");
-    else $display("PASS video_pipe %0d cycles", i);
-    $finish;
-  end
-endmodule
-"#,
-        sw = sws[0],
-        out = out.display()
+    let spec = common::pipe_tb::PipeRunSpec {
+        cycles: (1 + sws.len() as u64) * fc + 32,
+        sw0: sws[0],
+        moves: &moves,
+        record_from: fc,
+        name,
+        // the refocusing core's own width warnings are its tests' business
+        skip_width: &["tb.dut.core"],
+    };
+    let r = common::pipe_tb::run_pipe(Simulator::Verilator, cfg, &spec);
+    eprintln!(
+        "{name}: {} frames in Verilator, {:.1} s",
+        sws.len() + 1,
+        r.seconds
     );
-    let tbp = dir.join("tb_pipe.v");
-    std::fs::write(&tbp, tb).unwrap();
-    // the refocusing core's own width warnings are its tests' business
-    run_verilator_skip(
-        &dir,
-        &[&tbp, &dut],
-        "tb",
-        "PASS video_pipe",
-        &["tb.dut.core"],
-    );
-    let text = std::fs::read_to_string(&out).unwrap();
-    let mut words = vec![[0u16; 3]; fc as usize];
-    words.extend(text.lines().map(|l| {
-        let v: Vec<u16> = l
-            .split(' ')
-            .map(|w| u16::from_str_radix(w, 16).unwrap())
-            .collect();
-        [v[0], v[1], v[2]]
-    }));
     for (k, &sw) in sws.iter().enumerate() {
-        check_pipe_words(cfg, &words, 1 + k as u64, sw, name);
+        check_pipe_words(cfg, &r.words, 1 + k as u64, sw, name);
     }
 }
 
@@ -378,6 +326,23 @@ fn video_pipe_verilog_verilator_full_720p_frame_m4_mono() {
     let cfg = m4_mono_config();
     assert_eq!(cfg.window(), (160, 60));
     pipe_full_frame_verilator(&cfg, &[0], "pipe_720p_m4_mono");
+}
+
+/// `generate --interp linear` (SPEC §9): the paper's top with the linear core,
+/// one whole 720p frame at a' = 3 (odd: between the nearest core's pictures).
+#[test]
+fn video_pipe_verilog_verilator_full_720p_frame_linear() {
+    let mut cfg = BoardConfig::paper(&[0, 3, 4, 6]).unwrap();
+    cfg.core.interp = refocus_hdl::reference::Interp::Linear;
+    cfg.validate().unwrap();
+    let mut near = cfg.clone();
+    near.core.interp = refocus_hdl::reference::Interp::Nearest;
+    assert_ne!(
+        expected_frame(&cfg, 1).unwrap().data,
+        expected_frame(&near, 1).unwrap().data,
+        "linear must show another picture than nearest at a' = 3"
+    );
+    pipe_full_frame_verilator(&cfg, &[1], "pipe_720p_linear");
 }
 
 /// 1080p30: m = 6, 320 × 180 lenses (1920 × 1080), RGB, lut F = 4.

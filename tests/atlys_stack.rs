@@ -199,100 +199,28 @@ fn run_rusthdl<const DW: usize>(cfg: &BoardConfig, sws: &[usize]) -> Run {
 }
 
 /// The pixel domain exported for `cfg` and run in `sim` with the same switch
-/// schedule as [`run_rusthdl`]; words recorded from cycle 0.
+/// schedule as [`run_rusthdl`] (`tests/common/pipe_tb.rs`); words recorded from
+/// cycle 0.
 fn run_verilog(sim: Simulator, cfg: &BoardConfig, sws: &[usize], name: &str) -> Run {
-    let dir = work_dir(name);
-    let (v, lead) = if cfg.core.channels == 3 {
-        let mut uut = VideoPipe::<24>::new(cfg).unwrap();
-        uut.connect_all();
-        let lead = uut.lead();
-        (
-            export(&uut, "video_pipe", "// board pixel domain, stack"),
-            lead,
-        )
-    } else {
-        let mut uut = VideoPipe::<8>::new(cfg).unwrap();
-        uut.connect_all();
-        let lead = uut.lead();
-        (
-            export(&uut, "video_pipe", "// board pixel domain, stack"),
-            lead,
-        )
-    };
-    let dut = dir.join("video_pipe.v");
-    std::fs::write(&dut, v).unwrap();
-    let n = (1 + sws.len() as u64) * cfg.video.mode.frame_cycles() + 20;
-    let mv: String = moves(cfg, lead, sws)
-        .iter()
-        .map(|(at, s)| format!("      if (i == {at}) sw = 4'd{s};\n"))
-        .collect();
-    let out = dir.join("tmds.hex");
-    let tb = format!(
-        r#"`timescale 1ns/1ps
-`default_nettype none
-module tb;
-  reg clock = 1'b0;
-  reg reset = 1'b1;
-  reg [3:0] sw = 4'd{sw0};
-  wire [9:0] tmds0, tmds1, tmds2;
-  wire sync_error;
-  wire [3:0] shift_index;
-  video_pipe dut(.clock(clock), .reset(reset), .sw(sw), .tmds0(tmds0), .tmds1(tmds1),
-                 .tmds2(tmds2), .sync_error(sync_error), .shift_index(shift_index));
-  integer i, f;
-  initial begin
-    f = $fopen("{out}", "w");
-    #5 clock = 1'b1; #5 clock = 1'b0;
-    reset = 1'b0;
-    for (i = 0; i < {n}; i = i + 1) begin
-{mv}      $fwrite(f, "%h %h %h %h\n", tmds0, tmds1, tmds2, shift_index);
-      #5 clock = 1'b1; #5 clock = 1'b0;
-    end
-    $fclose(f);
-    if (sync_error) $display("FAIL sync_error");
-    else $display("PASS video_pipe %0d cycles", i);
-    $finish;
-  end
-endmodule
-"#,
-        sw0 = sws[0],
-        out = out.display()
-    );
-    let tbp = dir.join("tb_pipe.v");
-    std::fs::write(&tbp, tb).unwrap();
-    match sim {
+    let (_, lead) = common::pipe_tb::export_pipe(cfg);
+    let mv = moves(cfg, lead, sws);
+    let spec = common::pipe_tb::PipeRunSpec {
+        cycles: (1 + sws.len() as u64) * cfg.video.mode.frame_cycles() + 20,
+        sw0: sws[0],
+        moves: &mv,
+        record_from: 0,
+        name,
         // the refocusing slices' own width warnings are their tests' business
         // (tests/stack_hw.rs); the board's view logic is checked
-        Simulator::Verilator => {
-            run_verilator_skip(
-                &dir,
-                &[&tbp, &dut],
-                "tb",
-                "PASS video_pipe",
-                &["tb.dut.core.stack___05F0.stack"],
-            );
-        }
-        Simulator::Icarus => {
-            run_iverilog(&dir, &[&tbp, &dut], "tb", "PASS video_pipe");
-        }
-    }
-    let text = std::fs::read_to_string(&out).unwrap();
-    let (mut words, mut leds) = (vec![], vec![]);
-    for l in text.lines() {
-        let v: Vec<u16> = l
-            .split(' ')
-            // X (Icarus, before the first whole frame: RAM has no initial
-            // value) becomes a word no encoder makes, failing any checked frame
-            .map(|w| u16::from_str_radix(w, 16).unwrap_or(0xffff))
-            .collect();
-        words.push([v[0], v[1], v[2]]);
-        leds.push(v[3] as u8);
-    }
+        skip_width: &["tb.dut.core.stack___05F0.stack"],
+    };
+    let r = common::pipe_tb::run_pipe(sim, cfg, &spec);
+    eprintln!("{name}: {} frames, {:.1} s", sws.len() + 1, r.seconds);
     Run {
-        words,
-        leds,
+        words: r.words,
+        leds: r.leds,
         sync_error: false,
-        lead,
+        lead: r.lead,
     }
 }
 
@@ -403,4 +331,20 @@ fn verilog_tiny_stack_top_every_view() {
         eprintln!("icarus stack pipe: {:.1} s", t0.elapsed().as_secs_f64());
         check_run(&cfg, &r, &sws, "icarus");
     }
+}
+
+/// The Atlys stack top's pixel domain at 720p (`generate --stack=0,2`: K = 2
+/// RGB slices, lut F = 4, r = 3, the largest RGB stack that fits): one whole
+/// frame of the all-in-focus view in Verilator (the other views: tiny, above).
+#[test]
+fn verilator_720p_stack_top_whole_frames() {
+    if !refocus_hdl::sim::tools::require("verilator").unwrap() {
+        return;
+    }
+    let cfg = BoardConfig::paper(&[0, 2]).unwrap().with_stack(&[0, 2], 3);
+    cfg.validate().unwrap();
+    assert_eq!(cfg.stack_config().unwrap().shifts.len(), 2);
+    let sws = [0];
+    let r = run_verilog(Simulator::Verilator, &cfg, &sws, "stack_pipe_720p");
+    check_run(&cfg, &r, &sws, "verilator 720p stack");
 }

@@ -4,6 +4,7 @@
 
 pub mod hdmi;
 pub mod linear_model;
+pub mod pipe_tb;
 pub mod stack_case;
 
 use refocus_hdl::hdl::core::{plan, CoreConfig};
