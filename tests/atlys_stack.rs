@@ -10,7 +10,6 @@
 
 mod common;
 
-use common::hdmi::*;
 use refocus_hdl::boards::BoardConfig;
 use refocus_hdl::hdl::pipe_core::expected_board_view;
 use refocus_hdl::hdl::stack::run::{expected_view, reference_stack};

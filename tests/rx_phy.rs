@@ -123,9 +123,17 @@ fn rx_phy_icarus_aligns_phase_offsets_and_drift() {
     }
 }
 
-/// Runs the exported phy with the Verilog models in `who` (Icarus; Verilator 5.006
-/// does not run the IODELAY2 model's delay line correctly, see docs/notes/prims.md)
-/// and checks alignment, tracking and sampling points.
+#[test]
+fn rx_phy_verilator_aligns_phase_offsets_and_drift() {
+    if tools::require("verilator").unwrap() {
+        exported_phy_aligns("verilator");
+    }
+}
+
+/// Runs the exported phy with the Verilog models in `who` (Icarus or Verilator;
+/// the IODELAY2 model is kept out of Verilator's inlining, which mis-scaled its
+/// delays, docs/src/hdmi_chain.md) and checks alignment, tracking and sampling
+/// points.
 fn exported_phy_aligns(who: &str) {
     let t0 = std::time::Instant::now();
     let dir = tools::scratch(Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("rx_phy_{who}")))
@@ -238,15 +246,25 @@ endmodule
     std::fs::write(&dut, export_phy()).unwrap();
     let tbp = dir.join("tb_rx_phy.v");
     std::fs::write(&tbp, tb).unwrap();
-    let exe = dir.join("sim.vvp");
-    let mut c = Command::new("iverilog");
-    c.args(["-g2005", "-s", "tb", "-o"])
-        .arg(&exe)
-        .arg(&tbp)
-        .arg(&dut)
-        .args(primitive_models(RX_PRIMS));
-    tools::run(&mut c, &dir).unwrap();
-    let log = tools::run(Command::new("vvp").arg("-n").arg(&exe), &dir).unwrap();
+    let log = if who == "verilator" {
+        let mut c = tools::verilator_command("tb", tools::CxxEffort::Quick);
+        c.args(["--default-language", "1364-2005"])
+            .arg(&tbp)
+            .arg(&dut)
+            .args(primitive_models(RX_PRIMS));
+        tools::run(&mut c, &dir).unwrap();
+        tools::run(&mut Command::new(dir.join("obj/Vtb")), &dir).unwrap()
+    } else {
+        let exe = dir.join("sim.vvp");
+        let mut c = Command::new("iverilog");
+        c.args(["-g2005", "-s", "tb", "-o"])
+            .arg(&exe)
+            .arg(&tbp)
+            .arg(&dut)
+            .args(primitive_models(RX_PRIMS));
+        tools::run(&mut c, &dir).unwrap();
+        tools::run(Command::new("vvp").arg("-n").arg(&exe), &dir).unwrap()
+    };
     assert!(
         log.contains("PASS rx_phy run") && !log.contains("ERROR"),
         "{log}"

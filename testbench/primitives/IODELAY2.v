@@ -58,6 +58,13 @@ module IODELAY2 (BUSY, DATAOUT2, DATAOUT, DOUT, TOUT, CAL, CE, CLK, IDATAIN, INC
   input wire RST;
   input wire T;
 
+  // Kept a module of its own in Verilator: Verilator 5.006 inlines a small
+  // module into its parent and then scales the inlined delays by the parent's
+  // time unit, not this file's 1 ps — the exported designs are `timescale 1ns`,
+  // so the delay line below ran 1000x too long (27 taps = 1.3 us; measured: the
+  // receiver's words never aligned in Verilator, and the generated C++ showed
+  // 1,000,000 fs per unit). Not inlined, it matches Icarus event for event.
+  /*verilator no_inline_module*/
   localparam MASTER = SERDES_MODE == "MASTER";
   localparam WRAP = COUNTER_WRAPAROUND == "WRAPAROUND";
   initial begin
