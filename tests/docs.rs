@@ -376,10 +376,17 @@ fn the_book_builds() {
         .expect("mdbook runs");
     let built = out.join("index.html").exists();
     let _ = std::fs::remove_dir_all(&out);
+    let log = String::from_utf8_lossy(&status.stderr);
     assert!(
         status.status.success() && built,
-        "mdbook build docs failed:\n{}",
-        String::from_utf8_lossy(&status.stderr)
+        "mdbook build docs failed:\n{log}"
+    );
+    // A warning (an unclosed HTML tag, say) is a page that renders wrong.
+    let warnings: Vec<&str> = log.lines().filter(|l| l.contains("WARN")).collect();
+    assert!(
+        warnings.is_empty(),
+        "mdbook build docs warned:\n{}",
+        warnings.join("\n")
     );
 }
 
