@@ -222,6 +222,15 @@ fn broken_links(root: &Path, files: &[PathBuf]) -> Vec<String> {
                 errs.push(format!("{at}: no such file {}", file.display()));
                 continue;
             }
+            // mdBook turns a page's `x.md` link into `x.html`, which exists
+            // only for the book's own chapters.
+            let md = file.extension().is_some_and(|x| x == "md");
+            if md && f.starts_with("docs/src") && !file.starts_with("docs/src") {
+                errs.push(format!(
+                    "{at}: a book page cannot link a Markdown file outside docs/src"
+                ));
+                continue;
+            }
             if let Some(a) = anchor {
                 if file.extension().is_some_and(|x| x == "md") {
                     let ids = heading_ids(&std::fs::read_to_string(&full).unwrap_or_default());
@@ -447,9 +456,12 @@ fn the_checkers_catch_broken_docs() {
     assert!(!has(&links, "nothing.md"), "code is not a link: {links:?}");
     assert!(!has(&links, "#generate-options"), "{links:?}");
     assert!(!has(&links, "the-first-part"), "{links:?}");
-    assert!(!has(&links, "#front"), "{links:?}");
+    assert!(
+        has(&links, "a.md:4: ../../README.md#front: a book page cannot"),
+        "{links:?}"
+    );
     assert!(has(&links, "README.md:9: docs/src/gone.md"), "{links:?}");
-    assert_eq!(links.len(), 5, "{links:?}");
+    assert_eq!(links.len(), 6, "{links:?}");
     let paths = missing_named_paths(&r, &files);
     assert_eq!(paths, vec!["README.md:3: src/nowhere.rs".to_string()]);
     assert_eq!(
