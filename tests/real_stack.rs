@@ -129,6 +129,22 @@ fn real_stack_stays_in_place_and_its_all_in_focus_is_one_object() {
     let s = |p: &Path| p.to_str().unwrap().to_owned();
     let err = run(&["calibrate", &white, "--dark", &dark, "-o", &s(&cal)]);
     assert!(!err.contains("warning"), "the white is a white: {err}");
+    // --white/--dark without --calibration: one line, exit 2, nothing written.
+    let lone = d.join("lone.png");
+    let o = Command::new(BIN)
+        .args([
+            "refocus", &lf, "--m", "10", "--shift", "0", "--white", &white,
+        ])
+        .args(["-o", &s(&lone)])
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("--calibration") && e.trim().lines().count() == 1,
+        "{e}"
+    );
+    assert!(!lone.exists());
     let out = d.join("stack");
     run(&[
         "refocus",

@@ -49,16 +49,21 @@ pub struct Args {
     #[arg(long)]
     pub calibration: Option<PathBuf>,
     /// With --calibration: white image to divide by, as `prepare --white`.
-    #[arg(long, requires = "calibration")]
+    #[arg(long)]
     pub white: Option<PathBuf>,
     /// With --calibration: dark frame subtracted first, as `prepare --dark`.
-    #[arg(long, requires = "calibration")]
+    #[arg(long)]
     pub dark: Option<PathBuf>,
 }
 
 pub use super::args::parse_shifts;
 
 pub fn run(args: Args) -> Result<()> {
+    if args.calibration.is_none() && (args.white.is_some() || args.dark.is_some()) {
+        return Err(Error::usage(
+            "--white and --dark correct a raw: they need --calibration CAL.toml (as prepare)",
+        ));
+    }
     let shifts = parse_shifts(&args.shift)?;
     let is_range = super::args::is_multi(&args.shift);
     let model = super::args::model(args.model, args.frac_bits)?;
