@@ -3,7 +3,21 @@
 //! (`hdl::core::plan`, the board top), the Yosys report (`sim::yosys`), the
 //! clock plan (`reference::clock_plan`) and the ISE script all read it from here.
 
-use crate::reference::clock_plan::Limits;
+/// Datasheet limits used by the search (MHz).
+#[derive(Clone, Copy, Debug)]
+pub struct Limits {
+    pub pll_clkin: (f64, f64),
+    pub pll_pfd: (f64, f64),
+    pub pll_vco: (f64, f64),
+    pub pll_divclk_max: u32,
+    pub pll_mult_max: u32,
+    pub pll_out_div_max: u32,
+    pub dcm_clkin: (f64, f64),
+    pub dcm_clkfx: (f64, f64),
+    pub dcm_m: (u32, u32),
+    pub dcm_d: (u32, u32),
+    pub bufpll_max: f64,
+}
 
 /// What a device can hold.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -46,7 +46,7 @@ pub fn load_quiet(path: &Path) -> Result<(Frame, Vec<String>)> {
     }
     // Refuse a frame beyond the memory budget from its header, before decoding.
     if let Ok((w, h)) = image::image_dimensions(path) {
-        crate::cli::args::check_frame_budget(w as u64, h as u64, 3, &shown.to_string())?;
+        crate::reference::limits::check_frame_budget(w as u64, h as u64, 3, &shown.to_string())?;
     }
     let reader = image::ImageReader::open(path)
         .map_err(|e| Error::input(format!("{shown}: cannot open: {e}")))?

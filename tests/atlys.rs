@@ -85,13 +85,13 @@ fn test_source_rusthdl_matches_software_twin() {
 
 // ---------------------------------------------------------------- video pipe (top, pixel domain)
 
-use refocus_hdl::boards::atlys::{self as atlys, ATLYS, TOP};
+use refocus_hdl::boards::atlys::{ATLYS, TOP};
 use refocus_hdl::boards::BoardConfig;
+use refocus_hdl::gen::atlys;
 use refocus_hdl::hdl::core::CoreConfig;
 use refocus_hdl::hdl::video_pipe::VideoPipe;
 
 use refocus_hdl::reference::tmds::Decoded;
-use refocus_hdl::reference::video_pipe::{expected_frame, expected_symbols};
 use refocus_hdl::reference::video_timing::{video_format, VideoMode};
 use refocus_hdl::reference::Model;
 
@@ -108,14 +108,14 @@ fn check_pipe_words(
 ) -> usize {
     let mode = cfg.video.mode;
     let fc = mode.frame_cycles();
-    let frame = expected_frame(cfg, sel).unwrap();
+    let frame = cfg.expected_frame(sel).unwrap();
     let start = (frame_no * fc) as usize;
     let expected: Vec<[u16; 3]> = {
         let mut enc = [swtmds::TmdsEncoder::new(); 3];
         (0..fc)
             .map(|i| {
                 let (x, y) = mode.advance(i);
-                expected_symbols(cfg, &frame, &mut enc, x, y)
+                cfg.expected_symbols(&frame, &mut enc, x, y)
             })
             .collect()
     };
@@ -197,12 +197,8 @@ fn video_pipe_rusthdl_tiny_mode_linear_core() {
     let mut near = cfg.clone();
     near.core.interp = refocus_hdl::reference::Interp::Nearest;
     assert_ne!(
-        refocus_hdl::reference::video_pipe::expected_frame(&cfg, 0)
-            .unwrap()
-            .data,
-        refocus_hdl::reference::video_pipe::expected_frame(&near, 0)
-            .unwrap()
-            .data,
+        cfg.expected_frame(0).unwrap().data,
+        near.expected_frame(0).unwrap().data,
         "at a' = 1 linear must show another picture than nearest"
     );
     tiny_pipe_rusthdl(&cfg);
@@ -223,7 +219,7 @@ fn video_pipe_rusthdl_tiny_mode_full_screen_window() {
 
 fn tiny_pipe_rusthdl(cfg: &BoardConfig) {
     let cfg = cfg.clone();
-    let mut uut = VideoPipe::<24>::new(&cfg).unwrap();
+    let mut uut = VideoPipe::<24>::new(&cfg.pipe().unwrap()).unwrap();
     uut.connect_all();
     let n = 3 * cfg.video.mode.frame_cycles() as usize + 20;
     let mut sim = Simulation::new();
@@ -266,12 +262,12 @@ fn pipe_full_frame_verilator(cfg: &BoardConfig, sws: &[usize], name: &str) {
     }
     let dir = work_dir(name);
     let (v, lead) = if cfg.core.channels == 3 {
-        let mut uut = VideoPipe::<24>::new(cfg).unwrap();
+        let mut uut = VideoPipe::<24>::new(&cfg.pipe().unwrap()).unwrap();
         uut.connect_all();
         let lead = uut.lead();
         (export(&uut, "video_pipe", "// board pixel domain"), lead)
     } else {
-        let mut uut = VideoPipe::<8>::new(cfg).unwrap();
+        let mut uut = VideoPipe::<8>::new(&cfg.pipe().unwrap()).unwrap();
         uut.connect_all();
         let lead = uut.lead();
         (export(&uut, "video_pipe", "// board pixel domain"), lead)

@@ -14,7 +14,6 @@ use refocus_hdl::boards::BoardConfig;
 use refocus_hdl::hdl::hdmi_pipe::HdmiPipe;
 use refocus_hdl::reference::dvi_rx::capture;
 use refocus_hdl::reference::tmds::{decode, Decoded, TmdsEncoder};
-use refocus_hdl::reference::video_pipe::expected_symbols;
 use refocus_hdl::reference::Frame;
 use rust_hdl::prelude::*;
 
@@ -34,7 +33,7 @@ fn input_symbols(
     (0..cycles)
         .map(|n| {
             let (x, y) = mode.advance(n as u64);
-            let s = expected_symbols(mode_cfg, frame, &mut enc, x, y);
+            let s = mode_cfg.expected_symbols(frame, &mut enc, x, y);
             match cut {
                 Some((a, b)) if n >= a && n < b => [0; 3],
                 _ => s,
@@ -59,7 +58,7 @@ fn raw_words(sym: &[[u16; 3]]) -> Vec<[u16; 3]> {
 
 /// Runs the pipe in rust-hdl on `raw`; returns the TMDS words and `live` per cycle.
 fn run_rusthdl(cfg: &BoardConfig, raw: Vec<[u16; 3]>) -> (Vec<[u16; 3]>, Vec<bool>, bool) {
-    let mut uut = HdmiPipe::<24>::new(cfg).unwrap();
+    let mut uut = HdmiPipe::<24>::new(&cfg.pipe().unwrap()).unwrap();
     uut.connect_all();
     let n = raw.len();
     let mut sim = Simulation::new();
@@ -207,7 +206,7 @@ fn hdmi_pipe_rusthdl_tiny_refocuses_the_received_frame() {
     );
     // the display runs `lead + tmds delay` cycles behind the decoder: fixed, so
     // the same every frame (checked above) and stated here against the input
-    let uut = HdmiPipe::<24>::new(&cfg).unwrap();
+    let uut = HdmiPipe::<24>::new(&cfg.pipe().unwrap()).unwrap();
     eprintln!("lead {} cycles, alignment {s}", uut.lead());
 }
 
@@ -360,7 +359,7 @@ fn run_verilator_pipe(
     name: &str,
 ) -> Vec<[u16; 3]> {
     let dir = work_dir(name);
-    let mut uut = HdmiPipe::<24>::new(cfg).unwrap();
+    let mut uut = HdmiPipe::<24>::new(&cfg.pipe().unwrap()).unwrap();
     uut.connect_all();
     let dut = dir.join("hdmi_pipe.v");
     std::fs::write(
@@ -472,8 +471,7 @@ fn yosys_xc6s_hdmi_input_top_fits() {
     let cfg = hdmi_top(BoardConfig::paper(&[0, 2, 4, 6]).unwrap());
     let dir = work_dir("yosys_hdmi_in");
     let files =
-        refocus_hdl::boards::atlys::project_files(&cfg, "refocus-hdl generate --input hdmi")
-            .unwrap();
+        refocus_hdl::gen::atlys::project_files(&cfg, "refocus-hdl generate --input hdmi").unwrap();
     let v = &files[0].text;
     let ucf = &files[1].text;
     let f = dir.join("refocus_atlys.v");

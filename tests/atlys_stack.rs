@@ -3,7 +3,7 @@
 //! transmitter) in rust-hdl and as exported Verilog in Icarus and Verilator,
 //! the slide switches changing the view between frames (every view, a setting
 //! past the last), each display frame's TMDS words against the software
-//! encoder of the reference's view (`hdl::stack::run::expected_view`, the depth
+//! encoder of the reference's view (`hdl::stack::expected::expected_view`, the depth
 //! view as the ramp ⌊255·j/(K−1)⌋ computed here) in its window, black around.
 //! Yosys of the whole 720p stack top, the CLI and HDMI input → stack:
 //! tests/atlys_stack_top.rs.
@@ -13,10 +13,9 @@ mod common;
 use common::hdmi::*;
 use refocus_hdl::boards::BoardConfig;
 use refocus_hdl::hdl::pipe_core::expected_board_view;
-use refocus_hdl::hdl::stack::run::{expected_view, reference_stack};
+use refocus_hdl::hdl::stack::expected::{expected_view, reference_stack};
 use refocus_hdl::hdl::video_pipe::VideoPipe;
 use refocus_hdl::reference::tmds::{self as swtmds, Decoded};
-use refocus_hdl::reference::video_pipe::expected_symbols;
 use refocus_hdl::reference::{Frame, Interp};
 use refocus_hdl::sim::verilog_sim::Simulator;
 use rust_hdl::prelude::*;
@@ -91,7 +90,7 @@ fn check_display_frame(
     let mut inside = 0;
     for i in 0..fc as usize {
         let (x, y) = mode.advance(i as u64);
-        let want = expected_symbols(cfg, frame, &mut enc, x, y);
+        let want = cfg.expected_symbols(frame, &mut enc, x, y);
         let got = words[start + i + d];
         assert_eq!(
             got,
@@ -152,7 +151,7 @@ struct Run {
 }
 
 fn run_rusthdl<const DW: usize>(cfg: &BoardConfig, sws: &[usize]) -> Run {
-    let mut uut = VideoPipe::<DW>::new(cfg).unwrap();
+    let mut uut = VideoPipe::<DW>::new(&cfg.pipe().unwrap()).unwrap();
     uut.connect_all();
     let lead = uut.lead();
     let mv = moves(cfg, lead, sws);
@@ -203,7 +202,7 @@ fn run_rusthdl<const DW: usize>(cfg: &BoardConfig, sws: &[usize]) -> Run {
 fn run_verilog(sim: Simulator, cfg: &BoardConfig, sws: &[usize], name: &str) -> Run {
     let dir = work_dir(name);
     let (v, lead) = if cfg.core.channels == 3 {
-        let mut uut = VideoPipe::<24>::new(cfg).unwrap();
+        let mut uut = VideoPipe::<24>::new(&cfg.pipe().unwrap()).unwrap();
         uut.connect_all();
         let lead = uut.lead();
         (
@@ -211,7 +210,7 @@ fn run_verilog(sim: Simulator, cfg: &BoardConfig, sws: &[usize], name: &str) -> 
             lead,
         )
     } else {
-        let mut uut = VideoPipe::<8>::new(cfg).unwrap();
+        let mut uut = VideoPipe::<8>::new(&cfg.pipe().unwrap()).unwrap();
         uut.connect_all();
         let lead = uut.lead();
         (

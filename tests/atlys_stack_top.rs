@@ -7,13 +7,13 @@ mod common;
 
 use common::hdmi::*;
 use common::test_frame;
-use refocus_hdl::boards::atlys::{self as atlys, TOP};
+use refocus_hdl::boards::atlys::TOP;
 use refocus_hdl::boards::BoardConfig;
+use refocus_hdl::gen::atlys;
 use refocus_hdl::hdl::hdmi_pipe::HdmiPipe;
 use refocus_hdl::hdl::pipe_core::expected_board_view;
 use refocus_hdl::reference::dvi_rx::capture;
 use refocus_hdl::reference::tmds::{self as swtmds, Decoded};
-use refocus_hdl::reference::video_pipe::expected_symbols;
 use refocus_hdl::reference::Frame;
 use rust_hdl::prelude::*;
 use std::path::Path;
@@ -264,7 +264,7 @@ fn input_raw(cfg: &BoardConfig, frame: &Frame, cycles: usize) -> Vec<[u16; 3]> {
     let sym: Vec<[u16; 3]> = (0..cycles)
         .map(|n| {
             let (x, y) = mode.advance(n as u64);
-            expected_symbols(cfg, frame, &mut enc, x, y)
+            cfg.expected_symbols(frame, &mut enc, x, y)
         })
         .collect();
     let lanes: Vec<Vec<u16>> = (0..3)
@@ -280,7 +280,7 @@ fn input_raw(cfg: &BoardConfig, frame: &Frame, cycles: usize) -> Vec<[u16; 3]> {
 }
 
 fn run_hdmi_rusthdl(cfg: &BoardConfig, raw: Vec<[u16; 3]>, sw: usize) -> (Vec<[u16; 3]>, bool) {
-    let mut uut = HdmiPipe::<24>::new(cfg).unwrap();
+    let mut uut = HdmiPipe::<24>::new(&cfg.pipe().unwrap()).unwrap();
     uut.connect_all();
     let n = raw.len();
     let mut sim = Simulation::new();

@@ -10,10 +10,10 @@
 //! middle of each bit, words are assembled LSB first, decoded with
 //! `reference::tmds::decode` and compared, every pixel and sync, with the software
 //! reference refocus of the test source, centred with black borders
-//! (`hdl::atlys::expected_frame`), for two consecutive whole frames; the raw words
-//! must also equal the software encoder's (`hdl::atlys::expected_symbols`).
+//! (`BoardConfig::expected_frame`), for two consecutive whole frames; the raw words
+//! must also equal the software encoder's (`BoardConfig::expected_symbols`).
 
-use refocus_hdl::hdl::atlys::{expected_frame, expected_symbols, AtlysConfig};
+use refocus_hdl::boards::BoardConfig;
 use refocus_hdl::reference::tmds::{self as swtmds, Decoded};
 use refocus_hdl::sim::tools;
 use std::path::{Path, PathBuf};
@@ -24,9 +24,9 @@ const SW: usize = 1;
 
 /// The one place the top is built (the board engineer is restructuring this API on
 /// branch `board`: adapt here). Tiny video mode, a small RGB test source.
-fn tiny_top() -> (AtlysConfig, String) {
-    let cfg = AtlysConfig::tiny().unwrap();
-    let v = refocus_hdl::boards::atlys::top_verilog(&cfg).unwrap();
+fn tiny_top() -> (BoardConfig, String) {
+    let cfg = BoardConfig::tiny().unwrap();
+    let v = refocus_hdl::gen::atlys::top_verilog(&cfg).unwrap();
     (cfg, v)
 }
 
@@ -46,12 +46,12 @@ const TX_PRIMS: &[&str] = &[
 ];
 
 /// Simulated time after reset release (ps): lock (~2 µs) plus five tiny frames.
-fn run_ps(cfg: &AtlysConfig) -> u64 {
+fn run_ps(cfg: &BoardConfig) -> u64 {
     let pixel_ps = 1e6 / cfg.clock.pixel_mhz();
     2_500_000 + (5.0 * cfg.video.mode.frame_cycles() as f64 * pixel_ps) as u64
 }
 
-fn testbench(cfg: &AtlysConfig, out: &Path) -> String {
+fn testbench(cfg: &BoardConfig, out: &Path) -> String {
     format!(
         r#"`timescale 1ps / 1fs
 `default_nettype none
@@ -182,12 +182,12 @@ fn recover_words(ev: &[Event], pixel_ps: f64) -> Vec<Option<[u16; 3]>> {
 
 /// Compares the recovered words with the reference for two consecutive whole
 /// display frames; returns the word index where the first checked frame starts.
-fn check_frames(cfg: &AtlysConfig, words: &[Option<[u16; 3]>], who: &str) -> usize {
+fn check_frames(cfg: &BoardConfig, words: &[Option<[u16; 3]>], who: &str) -> usize {
     let fc = cfg.video.mode.frame_cycles() as usize;
-    let frame = expected_frame(cfg, SW).unwrap();
+    let frame = cfg.expected_frame(SW).unwrap();
     assert_ne!(
         frame.data,
-        expected_frame(cfg, 0).unwrap().data,
+        cfg.expected_frame(0).unwrap().data,
         "shift must matter"
     );
     assert!(
@@ -215,7 +215,7 @@ fn check_frames(cfg: &AtlysConfig, words: &[Option<[u16; 3]>], who: &str) -> usi
             }
             (
                 (p.de, p.hsync, p.vsync, rgb),
-                expected_symbols(cfg, &frame, &mut enc, x, y),
+                cfg.expected_symbols(&frame, &mut enc, x, y),
             )
         })
         .collect();
@@ -276,7 +276,7 @@ fn work_dir(name: &str) -> PathBuf {
     tools::scratch(Path::new(env!("CARGO_TARGET_TMPDIR")).join(name)).unwrap()
 }
 
-fn prepare(dir: &Path) -> (AtlysConfig, Vec<PathBuf>, PathBuf) {
+fn prepare(dir: &Path) -> (BoardConfig, Vec<PathBuf>, PathBuf) {
     let (cfg, v) = tiny_top();
     let dut = dir.join("refocus_atlys.v");
     std::fs::write(&dut, v).unwrap();
@@ -288,7 +288,7 @@ fn prepare(dir: &Path) -> (AtlysConfig, Vec<PathBuf>, PathBuf) {
     (cfg, files, out)
 }
 
-fn check_run(cfg: &AtlysConfig, log: &str, out: &Path, who: &str) {
+fn check_run(cfg: &BoardConfig, log: &str, out: &Path, who: &str) {
     assert!(
         !log.contains("FAIL") && !log.contains("ERROR"),
         "{who}:\n{log}"

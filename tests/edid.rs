@@ -128,7 +128,7 @@ fn root() -> PathBuf {
 
 #[test]
 fn checked_in_edid_hex_reads_back_in_icarus() {
-    let want = edid_bytes(&refocus_hdl::gen::dvi_rx::edid_modes()).unwrap();
+    let want = edid_bytes(&refocus_hdl::reference::edid::edid_modes()).unwrap();
     let hex = std::fs::read_to_string(root().join("hdl_out/edid.hex")).unwrap();
     let lines: Vec<&str> = hex.lines().filter(|l| !l.starts_with("//")).collect();
     assert_eq!(lines.len(), 128);

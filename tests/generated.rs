@@ -111,7 +111,7 @@ fn args(extra: &[&str]) -> Args {
     }
 }
 
-fn file<'a>(files: &'a [refocus_hdl::cli::generate::Generated], path: &str) -> &'a str {
+fn file<'a>(files: &'a [refocus_hdl::gen::Generated], path: &str) -> &'a str {
     &files
         .iter()
         .find(|f| f.path == Path::new(path))

@@ -330,8 +330,8 @@ endmodule
 #[test]
 fn receiver_and_transmitter_fit_the_device_plls() {
     let rx = pll_count(&export_phy());
-    let cfg = refocus_hdl::hdl::atlys::AtlysConfig::paper(&[0, 2]).unwrap();
-    let tx = pll_count(&refocus_hdl::boards::atlys::top_verilog(&cfg).unwrap());
+    let cfg = refocus_hdl::boards::BoardConfig::paper(&[0, 2]).unwrap();
+    let tx = pll_count(&refocus_hdl::gen::atlys::top_verilog(&cfg).unwrap());
     eprintln!("PLL_BASE: receiver {rx}, transmitter top {tx}, device {DEVICE_PLLS}");
     assert_eq!((rx, tx), (1, 1));
     assert!(rx + tx <= DEVICE_PLLS);

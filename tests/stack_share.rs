@@ -8,9 +8,10 @@ mod common;
 
 use common::{test_frame, workdir, Lfsr};
 use refocus_hdl::gen::stack::stack_verilog;
-use refocus_hdl::hdl::stack::run::{expected_view, run_stack_cfg};
+use refocus_hdl::hdl::stack::expected::expected_view;
 use refocus_hdl::hdl::stack::{plan, StackHwConfig, STACK_TOP};
 use refocus_hdl::reference::{Frame, Interp, Model};
+use refocus_hdl::sim::rusthdl::run_stack_cfg;
 use refocus_hdl::sim::stimulus::{assemble, build, first_mismatch, StreamTiming};
 use refocus_hdl::sim::verilog_sim::{run_stream, Dut, Simulator};
 

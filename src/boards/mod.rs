@@ -11,10 +11,13 @@ pub mod atlys;
 use crate::device::Device;
 use crate::error::{Error, Result};
 use crate::hdl::core::{self, CoreConfig};
+use crate::hdl::pipe_config::PipeConfig;
 use crate::hdl::stack::{self, StackHwConfig};
 use crate::reference::clock_plan::{self, ClockPlan};
 use crate::reference::test_source::TestSourceConfig;
+use crate::reference::tmds::TmdsEncoder;
 use crate::reference::video_timing::{default_format, VideoFormat};
+use crate::reference::{video_pipe, Frame};
 
 /// One bit of a top-level port on a package pin.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -232,6 +235,44 @@ impl BoardConfig {
         self.input = Input::Hdmi;
         self.board = atlys::hdmi_in_board();
         self
+    }
+
+    /// The pixel domain's configuration, after every check of [`Self::validate`].
+    pub fn pipe(&self) -> Result<PipeConfig> {
+        self.validate()?;
+        Ok(PipeConfig {
+            design: self.design(),
+            video: self.video,
+            core: self.core.clone(),
+            source: self.source.clone(),
+            stack: self.stack_config(),
+            window: self.window(),
+        })
+    }
+
+    /// The refocused frame the top shows for shift index `sel` (clamped to the
+    /// list, as the switches are), by the reference.
+    pub fn expected_frame(&self, sel: usize) -> Result<Frame> {
+        let shift = self.core.shifts[sel.min(self.core.shifts.len() - 1)];
+        video_pipe::expected_frame(
+            &self.source,
+            self.core.channels,
+            shift,
+            self.core.model,
+            self.core.interp,
+        )
+    }
+
+    /// The TMDS symbols for display raster position (x, y) showing `frame`
+    /// ([`video_pipe::expected_symbols`] in this top's window).
+    pub fn expected_symbols(
+        &self,
+        frame: &Frame,
+        enc: &mut [TmdsEncoder; 3],
+        x: u32,
+        y: u32,
+    ) -> [u16; 3] {
+        video_pipe::expected_symbols(&self.video.mode, self.window(), frame, enc, x, y)
     }
 
     /// Top-left corner of the input window, centred in the active area.

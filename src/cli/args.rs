@@ -4,6 +4,7 @@
 //! budget, model options. Every error is one line naming the option.
 
 use crate::error::{Error, Result};
+use crate::hdl::stack::MAX_STACK_SLICES;
 use crate::reference::{Model, ModelKind};
 
 /// Largest `|a'|` any command accepts: `m · n` for the largest documented
@@ -19,16 +20,6 @@ pub const MAX_CORE_SHIFTS: usize = 16;
 
 /// Most micro lenses along one axis (as the scene file documents).
 pub const LENSES_MAX: usize = 4096;
-
-/// Largest frame any command builds, in samples (width · height · channels):
-/// 32 Mi samples, e.g. 4096 × 2730 RGB or 5792 × 5792 mono.
-pub const MAX_FRAME_SAMPLES: u64 = 1 << 25;
-
-/// Scenes also keep `f64` ground truth and a mask per layer: measured peak
-/// memory is about `samples · (15 + 11 · layers)` bytes (`simulate`; `render`
-/// less, docs/notes/harden.md), so a scene needs `samples · (2 + layers)` within
-/// this: at most ~1.5 GB for any layer count.
-pub const MAX_SCENE_WORK: u64 = 1 << 27;
 
 /// A shift argument: `A`, a list `A,B,C`, a range `A0..=A1` or `A0..A1`
 /// (exclusive end). At most `max` values, no duplicates, each within
@@ -140,41 +131,6 @@ pub fn parse_lenses(s: &str, opt: &str) -> Result<(usize, usize)> {
     Ok((n(a)?, n(b)?))
 }
 
-/// Refuses a frame of `width × height × channels` above [`MAX_FRAME_SAMPLES`],
-/// with the numbers and what to change. `what` names it ("the scene's camera").
-pub fn check_frame_budget(width: u64, height: u64, channels: u64, what: &str) -> Result<()> {
-    let samples = width
-        .checked_mul(height)
-        .and_then(|p| p.checked_mul(channels));
-    match samples {
-        Some(n) if n <= MAX_FRAME_SAMPLES => Ok(()),
-        _ => Err(Error::DoesNotFit(format!(
-            "{what}: a {width} x {height} x {channels} frame is {} samples, above the memory budget of {MAX_FRAME_SAMPLES} samples (~1 GiB of working memory): use fewer lenses or a smaller m",
-            samples.map_or_else(|| "more than 2^64".to_string(), |n| n.to_string())
-        ))),
-    }
-}
-
-/// [`check_frame_budget`], and the scene's ground truth of `layers` layers
-/// within [`MAX_SCENE_WORK`].
-pub fn check_scene_budget(
-    width: u64,
-    height: u64,
-    channels: u64,
-    layers: u64,
-    what: &str,
-) -> Result<()> {
-    check_frame_budget(width, height, channels, what)?;
-    let samples = width * height * channels; // bounded by the check above
-    let work = samples.saturating_mul(layers.saturating_add(2));
-    if work > MAX_SCENE_WORK {
-        return Err(Error::DoesNotFit(format!(
-            "{what}: {samples} samples with {layers} layer(s) need samples x (2 + layers) = {work} within the memory budget of {MAX_SCENE_WORK} (~1.5 GB): use fewer lenses or layers"
-        )));
-    }
-    Ok(())
-}
-
 /// Refuses a core frame wider or taller than the core's 12-bit counters
 /// before any plan is built: `m · n ≤ 4095`.
 pub fn check_core_frame(m: usize, lenses: (usize, usize), opt: &str) -> Result<()> {
@@ -222,6 +178,35 @@ pub fn positive_f64(s: &str) -> std::result::Result<f64, String> {
         .map_err(|_| format!("'{s}' is not a number"))?;
     if !v.is_finite() || v <= 0.0 {
         return Err(format!("'{s}' must be a finite number above 0"));
+    }
+    Ok(v)
+}
+
+/// `--stack A0..=A1[:STEP]` or a list `A,B,C`: the slices' shifts in order.
+pub fn parse_stack(s: &str) -> Result<Vec<i64>> {
+    let (range, step) = match s.rsplit_once(':') {
+        Some((r, st)) => {
+            let step: usize = st.trim().parse().ok().filter(|&v| v >= 1).ok_or_else(|| {
+                Error::usage(format!(
+                    "--stack '{s}': step '{st}' is not a positive integer"
+                ))
+            })?;
+            (r, step)
+        }
+        None => (s, 1),
+    };
+    if step > 1 && !range.contains("..") {
+        return Err(Error::usage(format!(
+            "--stack '{s}': a step needs a range A0..=A1:STEP"
+        )));
+    }
+    let all = shifts(range, "--stack", 1 << 16)?;
+    let v: Vec<i64> = all.into_iter().step_by(step).collect();
+    if v.len() > MAX_STACK_SLICES {
+        return Err(Error::usage(format!(
+            "--stack '{s}': {} slices, the stack core takes at most {MAX_STACK_SLICES}",
+            v.len()
+        )));
     }
     Ok(v)
 }
@@ -281,20 +266,6 @@ mod tests {
         ] {
             assert!(parse_lenses(s, "--lenses").is_err(), "{s}");
         }
-        assert!(check_frame_budget(1140, 720, 3, "x").is_ok());
-        let e = check_frame_budget(65536, 65536, 3, "x")
-            .unwrap_err()
-            .to_string();
-        assert!(
-            e.contains("12884901888 samples") && e.contains("33554432"),
-            "{e}"
-        );
-        assert!(check_frame_budget(u64::MAX, 2, 3, "x").is_err());
-        assert!(check_scene_budget(4096, 2730, 3, 2, "x").is_ok());
-        let e = check_scene_budget(4096, 2730, 3, 3, "x")
-            .unwrap_err()
-            .to_string();
-        assert!(e.contains("3 layer(s)") && e.contains("134217728"), "{e}");
         assert!(check_core_frame(6, (682, 120), "--lenses").is_ok());
         assert!(check_core_frame(6, (683, 120), "--lenses").is_err());
     }
@@ -308,5 +279,14 @@ mod tests {
         assert_eq!(model(ModelKind::Exact, None).unwrap(), Model::Exact);
         assert!(model(ModelKind::Exact, Some(4)).is_err());
         assert!(model(ModelKind::Lut, Some(13)).is_err());
+    }
+
+    #[test]
+    fn stack_argument() {
+        assert_eq!(parse_stack("-4..=4:2").unwrap(), vec![-4, -2, 0, 2, 4]);
+        assert_eq!(parse_stack("0,3").unwrap(), vec![0, 3]);
+        assert_eq!(parse_stack("-1..=1").unwrap(), vec![-1, 0, 1]);
+        assert!(parse_stack("0..=4:0").is_err());
+        assert!(parse_stack("0..=40").is_err());
     }
 }

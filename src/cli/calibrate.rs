@@ -1,9 +1,9 @@
 //! `refocus-hdl calibrate WHITE -o CAL.toml [--dark DARK] [--plot PNG]`.
 
-use super::render::check_png_path;
 use crate::calib::{self, plot, Calibration, Plane};
 use crate::error::{Error, Result};
 use crate::imageio;
+use crate::output::check_png_path;
 use std::path::{Path, PathBuf};
 
 /// Find the lenslet grid in a white (flat-field) image and write the

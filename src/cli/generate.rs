@@ -7,6 +7,7 @@ use crate::error::{Error, Result};
 use crate::gen::core::{core_verilog, regenerate_command, CORE_TOP};
 use crate::gen::header::{regenerate_line, GenerateOptions};
 use crate::gen::testbench::{core_testbench, write_tb_data};
+use crate::gen::Generated;
 use crate::hdl::core::{plan, CoreConfig};
 use crate::hdl::stack::{StackHwConfig, STACK_TOP};
 use crate::hdl::tmds::{tmds_header, TmdsEncoder};
@@ -139,6 +140,11 @@ impl Args {
     /// core's other options), `None` without `--stack`.
     pub fn stack_config(&self) -> Result<Option<StackHwConfig>> {
         let Some(spec) = &self.stack else {
+            if self.focus_radius.is_some() {
+                return Err(Error::usage(
+                    "--focus-radius sets the stack core's focus window: it needs --stack",
+                ));
+            }
             return Ok(None);
         };
         let core = self.core_config()?;
@@ -146,7 +152,7 @@ impl Args {
             m: core.m,
             lenses: core.lenses,
             channels: core.channels,
-            shifts: crate::gen::stack::parse_stack(spec)?,
+            shifts: super::args::parse_stack(spec)?,
             model: core.model,
             interp: core.interp,
             radius: self
@@ -208,12 +214,6 @@ impl Args {
     }
 }
 
-/// One generated file: path relative to `--out`, and its text.
-pub struct Generated {
-    pub path: PathBuf,
-    pub text: String,
-}
-
 /// Every file `generate` writes for these arguments (nothing is written).
 pub fn generate_files(args: &Args) -> Result<Vec<Generated>> {
     let cfg = args.core_config()?;
@@ -241,13 +241,12 @@ pub fn generate_files(args: &Args) -> Result<Vec<Generated>> {
             text: core_testbench(&cfg, &t, &regen)?,
         },
     ];
-    if let Some(mut st) = crate::gen::stack::stack_file(args)? {
+    if let Some(sc) = args.stack_config()? {
+        let mut st = crate::gen::stack::stack_file(&sc)?;
         // as the core's: its header's command carries every option
-        if let Some(sc) = args.stack_config()? {
-            st.text = st
-                .text
-                .replacen(&crate::gen::stack::regenerate_command(&sc), &regen, 1);
-        }
+        st.text = st
+            .text
+            .replacen(&crate::gen::stack::regenerate_command(&sc), &regen, 1);
         files.push(st);
     }
     let mut enc = TmdsEncoder::default();
@@ -270,12 +269,7 @@ pub fn generate_files(args: &Args) -> Result<Vec<Generated>> {
         &regen,
     )?);
     if let Some(b) = &board {
-        for f in crate::boards::atlys::project_files(b, &regen)? {
-            files.push(Generated {
-                path: f.path,
-                text: f.text,
-            });
-        }
+        files.extend(crate::gen::atlys::project_files(b, &regen)?);
     }
     Ok(files)
 }

@@ -1,9 +1,9 @@
 //! `refocus-hdl prepare RAW --calibration CAL.toml --m M -o ALIGNED.png [...]`.
 
-use super::render::check_png_path;
 use crate::calib::{align, AlignOptions, Calibration, Resample};
 use crate::error::{Error, Result};
 use crate::imageio;
+use crate::output::check_png_path;
 use crate::reference::Frame;
 use std::path::{Path, PathBuf};
 

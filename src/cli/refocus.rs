@@ -1,8 +1,9 @@
 //! `refocus-hdl refocus IN -o OUT --m M --shift A [--model M] [--frac-bits F] [--interp I]`.
 
-use super::render::{check_png_path, shift_name};
+use super::render::shift_name;
 use crate::error::{Error, Result};
 use crate::imageio;
+use crate::output::check_png_path;
 use crate::reference::{self, Interp, ModelKind};
 use std::path::PathBuf;
 

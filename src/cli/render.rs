@@ -54,7 +54,7 @@ pub fn run(args: Args) -> Result<()> {
         .output
         .as_deref()
         .ok_or_else(|| Error::usage("-o is required"))?;
-    check_png_path(out)?;
+    crate::output::check_png_path(out)?;
     if let Some(dir) = &args.truth {
         if dir.exists() && !dir.is_dir() {
             return Err(Error::usage(format!(
@@ -149,42 +149,4 @@ fn scene_inputs(args: &Args, sc: &scene::Scene) -> Vec<PathBuf> {
         }
     }
     v
-}
-
-/// Output images must be `.png` files in an existing directory.
-pub fn check_png_path(p: &Path) -> Result<()> {
-    let ext = p
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    if ext.as_deref() != Some("png") {
-        return Err(Error::usage(format!(
-            "{}: output must be a .png file",
-            p.display()
-        )));
-    }
-    if p.is_dir() {
-        return Err(Error::usage(format!(
-            "{}: is a directory, but a PNG file is to be written there",
-            p.display()
-        )));
-    }
-    let parent = p.parent().filter(|d| !d.as_os_str().is_empty());
-    if let Some(d) = parent {
-        if d.exists() && !d.is_dir() {
-            return Err(Error::usage(format!(
-                "{}: {} is a file, not a directory",
-                p.display(),
-                d.display()
-            )));
-        }
-        if !d.is_dir() {
-            return Err(Error::usage(format!(
-                "{}: directory {} does not exist",
-                p.display(),
-                d.display()
-            )));
-        }
-    }
-    Ok(())
 }

@@ -1,13 +1,13 @@
 //! Generated files of the DVI receiver (SPEC §10): `hdl_out/dvi_rx_decoder.v`, the
 //! pixel-domain decoder exported alone, and `hdl_out/edid.hex`.
 
-use crate::cli::generate::Generated;
 use crate::error::Result;
 use crate::gen::header::regenerate_line;
+use crate::gen::Generated;
 use crate::hdl::dvi_rx::decoder::DviRxDecoder;
 use crate::hdl::dvi_rx::decoder_header;
-use crate::reference::edid::{edid_bytes, edid_hex, EdidMode};
-use crate::reference::video_timing::{default_format, VideoFormat};
+use crate::reference::edid::{edid_bytes, edid_hex, edid_modes_for, EdidMode};
+use crate::reference::video_timing::VideoFormat;
 use rust_hdl::prelude::*;
 use std::path::PathBuf;
 
@@ -27,21 +27,6 @@ fn decoder_verilog_with(regen: &str) -> Result<String> {
         *last = regenerate_line(regen);
     }
     crate::gen::verilog::export_verilog(&uut, DECODER_TOP, &header)
-}
-
-/// The modes the EDID lists: 720p60 first (SPEC §10), then 1080p30 when the
-/// design is generated for 1080p30 (`--video`).
-pub fn edid_modes_for(video: &VideoFormat) -> Vec<EdidMode> {
-    let mut m = vec![EdidMode::P720_60];
-    if video.mode == EdidMode::P1080_30.mode {
-        m.push(EdidMode::P1080_30);
-    }
-    m
-}
-
-/// The modes of the default generation (720p60).
-pub fn edid_modes() -> Vec<EdidMode> {
-    edid_modes_for(&default_format())
 }
 
 /// `hdl_out/edid.hex` for `modes`.

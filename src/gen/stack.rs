@@ -1,42 +1,13 @@
-//! `refocus_stack.v`: the focal-stack core exported for a configuration, the
-//! `--stack` argument, and the largest stack that fits per channel count and
+//! `refocus_stack.v`: the focal-stack core exported for a configuration, and the largest stack that fits per channel count and
 //! model (the budget table of docs/notes/stackhw.md).
 
 use super::verilog::export_verilog;
-use crate::error::{Error, Result};
+use super::Generated;
+use crate::error::Result;
 use crate::hdl::stack::top::StackCore;
 use crate::hdl::stack::{plan, view_name, StackHwConfig, StackTiming, MAX_STACK_SLICES, STACK_TOP};
 use crate::reference::Model;
 use rust_hdl::prelude::*;
-
-/// `--stack A0..=A1[:STEP]` or a list `A,B,C`: the slices' shifts in order.
-pub fn parse_stack(s: &str) -> Result<Vec<i64>> {
-    let (range, step) = match s.rsplit_once(':') {
-        Some((r, st)) => {
-            let step: usize = st.trim().parse().ok().filter(|&v| v >= 1).ok_or_else(|| {
-                Error::usage(format!(
-                    "--stack '{s}': step '{st}' is not a positive integer"
-                ))
-            })?;
-            (r, step)
-        }
-        None => (s, 1),
-    };
-    if step > 1 && !range.contains("..") {
-        return Err(Error::usage(format!(
-            "--stack '{s}': a step needs a range A0..=A1:STEP"
-        )));
-    }
-    let all = crate::cli::args::shifts(range, "--stack", 1 << 16)?;
-    let v: Vec<i64> = all.into_iter().step_by(step).collect();
-    if v.len() > MAX_STACK_SLICES {
-        return Err(Error::usage(format!(
-            "--stack '{s}': {} slices, the stack core takes at most {MAX_STACK_SLICES}",
-            v.len()
-        )));
-    }
-    Ok(v)
-}
 
 /// The `generate` options that reproduce `cfg`'s stack core.
 pub fn regenerate_command(cfg: &StackHwConfig) -> String {
@@ -105,37 +76,15 @@ pub fn stack_verilog(cfg: &StackHwConfig) -> Result<(String, StackTiming)> {
     Ok((v, t))
 }
 
-/// The stack core's file for `generate --stack` (`None` without `--stack`;
-/// `--focus-radius` alone is refused). Refuses what does not fit before any work.
-pub fn stack_file(
-    args: &crate::cli::generate::Args,
-) -> Result<Option<crate::cli::generate::Generated>> {
-    let Some(spec) = &args.stack else {
-        if args.focus_radius.is_some() {
-            return Err(Error::usage(
-                "--focus-radius sets the stack core's focus window: it needs --stack",
-            ));
-        }
-        return Ok(None);
-    };
-    let core = args.core_config()?;
-    let cfg = StackHwConfig {
-        m: core.m,
-        lenses: core.lenses,
-        channels: core.channels,
-        shifts: parse_stack(spec)?,
-        model: core.model,
-        interp: core.interp,
-        radius: args
-            .focus_radius
-            .unwrap_or(crate::reference::focus::DEFAULT_RADIUS),
-    };
-    plan(&cfg)?;
-    let (v, _) = stack_verilog(&cfg)?;
-    Ok(Some(crate::cli::generate::Generated {
+/// The stack core's file `hdl_out/refocus_stack.v` for `cfg`; refuses what does
+/// not fit before any work.
+pub fn stack_file(cfg: &StackHwConfig) -> Result<Generated> {
+    plan(cfg)?;
+    let (v, _) = stack_verilog(cfg)?;
+    Ok(Generated {
         path: std::path::PathBuf::from(format!("hdl_out/{STACK_TOP}.v")),
         text: v,
-    }))
+    })
 }
 
 /// `K` shifts centred on 0, `step` apart (`K = 5, step 2`: −4, −2, 0, 2, 4).
@@ -167,12 +116,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn stack_argument() {
-        assert_eq!(parse_stack("-4..=4:2").unwrap(), vec![-4, -2, 0, 2, 4]);
-        assert_eq!(parse_stack("0,3").unwrap(), vec![0, 3]);
-        assert_eq!(parse_stack("-1..=1").unwrap(), vec![-1, 0, 1]);
-        assert!(parse_stack("0..=4:0").is_err());
-        assert!(parse_stack("0..=40").is_err());
+    fn centred() {
         assert_eq!(centred_shifts(5, 2), vec![-4, -2, 0, 2, 4]);
         assert_eq!(centred_shifts(4, 2), vec![-2, 0, 2, 4]);
     }

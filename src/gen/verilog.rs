@@ -13,9 +13,13 @@ use std::collections::{BTreeMap, HashMap};
 
 /// Exports `uut` as Verilog with top module `top_name`; `header` lines are
 /// written as `//` comments at the top.
-pub fn export_verilog<U: Block>(uut: &U, top_name: &str, header: &[String]) -> Result<String> {
+pub fn export_verilog(uut: &dyn Block, top_name: &str, header: &[String]) -> Result<String> {
     check_all(uut).map_err(|e| Error::Tool(format!("rust-hdl design check failed: {e:?}")))?;
-    let raw = generate_verilog_unchecked(uut);
+    // rust-hdl's `generate_verilog_unchecked`, for a `dyn Block` (a board's top
+    // of either bus width).
+    let mut defines = ModuleDefines::default();
+    uut.accept("top", &mut defines);
+    let raw = defines.defines();
     let body = rename_and_merge(&raw, top_name)?;
     let mut out = String::new();
     for h in header {

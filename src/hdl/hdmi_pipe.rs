@@ -24,10 +24,10 @@
 //! cut's detection on, and after a re-lock the refocused picture is back from
 //! the display frame of the first live input frame.
 
-use crate::boards::BoardConfig;
 use crate::hdl::dvi_rx::core::DviRxCore;
 use crate::hdl::dvi_tx::{DviTx, SINK_PIXEL_DELAY, SINK_TMDS_DELAY};
 use crate::hdl::input_raster::InputRaster;
+use crate::hdl::pipe_config::PipeConfig;
 use crate::hdl::pipe_core::PipeCore;
 use crate::hdl::stream::{BusToRgb, Latency, RgbToBus};
 use crate::hdl::video_timing::TIMING_BITS;
@@ -91,9 +91,8 @@ pub struct HdmiPipe<const DW: usize> {
 }
 
 impl<const DW: usize> HdmiPipe<DW> {
-    pub fn new(cfg: &BoardConfig) -> crate::Result<Self> {
+    pub fn new(cfg: &PipeConfig) -> crate::Result<Self> {
         assert_eq!(DW, 8 * cfg.core.channels, "bus width must be 8 x channels");
-        cfg.validate()?;
         let mode = cfg.video.mode;
         let core = PipeCore::<DW>::new(cfg)?;
         let last_sel = core.selections() - 1;
@@ -107,13 +106,13 @@ impl<const DW: usize> HdmiPipe<DW> {
             return Err(crate::Error::DoesNotFit(format!(
                 "{} with --input hdmi: the input-to-display lead ({lead} cycles) must end inside the \
                  active lines of a {} frame ({} lines of {line} cycles); change --lenses or --m",
-                cfg.design(),
+                cfg.design,
                 cfg.video.name,
                 mode.v_active
             )));
         }
         let c = |v: usize| Constant::new((v as u64).into());
-        let (x0, y0) = cfg.window();
+        let (x0, y0) = cfg.window;
         Ok(HdmiPipe {
             clock: Default::default(),
             reset: Default::default(),

@@ -2,7 +2,6 @@
 //! (where it has one) is in `reference/` under the same name.
 
 pub mod adder_tree;
-pub mod atlys;
 pub mod channel;
 pub mod clocking;
 pub mod core;
@@ -18,6 +17,7 @@ pub mod hlin;
 pub mod i2c_slave;
 pub mod input_raster;
 pub mod lut_rom;
+pub mod pipe_config;
 pub mod pipe_core;
 pub mod plan;
 pub mod resize;

@@ -11,10 +11,10 @@
 //! every byte (0 for `K = 1`), so the nearest slice is black and the farthest
 //! white; [`expected_board_view`] is its software twin.
 
-use crate::boards::BoardConfig;
 use crate::error::{Error, Result};
 use crate::hdl::core::RefocusCore;
-use crate::hdl::stack::run::expected_view;
+use crate::hdl::pipe_config::PipeConfig;
+use crate::hdl::stack::expected::expected_view;
 use crate::hdl::stack::top::StackCore;
 use crate::hdl::stack::StackHwConfig;
 use crate::hdl::stream::Latency;
@@ -164,16 +164,16 @@ pub struct PipeCore<const DW: usize> {
 
 impl<const DW: usize> PipeCore<DW> {
     /// The core `cfg` asks for (the stack with `cfg.stack`), for `cfg`'s raster.
-    pub fn new(cfg: &BoardConfig) -> Result<Self> {
+    pub fn new(cfg: &PipeConfig) -> Result<Self> {
         let line = cfg.video.mode.h_total() as usize;
-        let (core, stack, selections, latency) = match cfg.stack_config() {
+        let (core, stack, selections, latency) = match &cfg.stack {
             None => {
                 let c = RefocusCore::<DW>::new(&cfg.core)?;
                 let lat = Latency::latency_cycles(&c, line);
                 (vec![c], vec![], cfg.core.shifts.len(), lat)
             }
             Some(sc) => {
-                let s = StackView::<DW>::new(&sc)?;
+                let s = StackView::<DW>::new(sc)?;
                 let lat = Latency::latency_cycles(&s.stack, line);
                 // The view rides from in_sof to out_sof in one register pair:
                 // a frame's output must start before the next frame's input.
@@ -181,7 +181,7 @@ impl<const DW: usize> PipeCore<DW> {
                 if lat >= frame {
                     return Err(Error::DoesNotFit(format!(
                         "{}: the stack's latency ({lat} cycles) is not shorter than a {} frame ({frame} cycles); change --stack or --focus-radius",
-                        cfg.design(),
+                        cfg.design,
                         cfg.video.name
                     )));
                 }

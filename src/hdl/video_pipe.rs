@@ -17,8 +17,8 @@
 //! The core's own `out_valid`/`out_sof` are compared with the display window every
 //! cycle; a mismatch sets the sticky `sync_error` (LED 1 on the Atlys).
 
-use crate::boards::BoardConfig;
 use crate::hdl::dvi_tx::{DviTx, SINK_PIXEL_DELAY, SINK_TMDS_DELAY};
+use crate::hdl::pipe_config::PipeConfig;
 use crate::hdl::pipe_core::PipeCore;
 use crate::hdl::stream::{BusToRgb, Latency, RgbToBus};
 use crate::hdl::test_source::TestSource;
@@ -66,9 +66,8 @@ pub struct VideoPipe<const DW: usize> {
 }
 
 impl<const DW: usize> VideoPipe<DW> {
-    pub fn new(cfg: &BoardConfig) -> crate::Result<Self> {
+    pub fn new(cfg: &PipeConfig) -> crate::Result<Self> {
         assert_eq!(DW, 8 * cfg.core.channels, "bus width must be 8 x channels");
-        cfg.validate()?;
         let mode = cfg.video.mode;
         let source = TestSource::new(&cfg.source)?;
         let core = PipeCore::<DW>::new(cfg)?;
@@ -80,13 +79,13 @@ impl<const DW: usize> VideoPipe<DW> {
         if lead as u64 >= mode.frame_cycles() {
             return Err(crate::Error::DoesNotFit(format!(
                 "{}: the source-to-display lead ({lead} cycles) is longer than a {} frame ({} cycles)",
-                cfg.design(),
+                cfg.design,
                 cfg.video.name,
                 mode.frame_cycles()
             )));
         }
         let c = |v: usize| Constant::new((v as u64).into());
-        let (x0, y0) = cfg.window();
+        let (x0, y0) = cfg.window;
         Ok(VideoPipe {
             clock: Default::default(),
             reset: Default::default(),

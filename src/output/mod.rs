@@ -42,7 +42,9 @@ mod stdout;
 mod temp;
 mod tree;
 
-pub use file::{check_dir_target, check_file_target, check_not_input, unique_name, write_atomic};
+pub use file::{
+    check_dir_target, check_file_target, check_not_input, check_png_path, unique_name, write_atomic,
+};
 pub use stdout::out;
 pub use temp::TempDir;
 pub use tree::{validate, Staged, Tree};

@@ -18,21 +18,7 @@
 //! - BUFPLL / OSERDES2 at 5:1 SDR: at most 1080 MHz (−3), i.e. 1080 Mb/s per lane;
 //!   720p needs 742.5 Mb/s.
 
-/// Datasheet limits used by the search (MHz).
-#[derive(Clone, Copy, Debug)]
-pub struct Limits {
-    pub pll_clkin: (f64, f64),
-    pub pll_pfd: (f64, f64),
-    pub pll_vco: (f64, f64),
-    pub pll_divclk_max: u32,
-    pub pll_mult_max: u32,
-    pub pll_out_div_max: u32,
-    pub dcm_clkin: (f64, f64),
-    pub dcm_clkfx: (f64, f64),
-    pub dcm_m: (u32, u32),
-    pub dcm_d: (u32, u32),
-    pub bufpll_max: f64,
-}
+use crate::device::Limits;
 
 /// Spartan-6 speed grade −3 (XC6SLX45-3CSG324 on the Atlys): the device
 /// description's ([`crate::device::XC6SLX45`]).

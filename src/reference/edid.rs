@@ -5,7 +5,7 @@
 //! then range limits, the monitor name, checksum 0 mod 256. No extension block:
 //! the PC sees a DVI sink and sends DVI (no HDMI data islands).
 
-use super::video_timing::VideoMode;
+use super::video_timing::{default_format, VideoFormat, VideoMode};
 use crate::error::{Error, Result};
 
 /// A mode as EDID lists it: the raster and its pixel clock.
@@ -206,6 +206,21 @@ pub fn edid_hex(bytes: &[u8; 128], header: &[String]) -> String {
         s.push_str(&format!("{b:02x}\n"));
     }
     s
+}
+
+/// The modes the EDID lists: 720p60 first (SPEC §10), then 1080p30 when the
+/// design is generated for 1080p30 (`--video`).
+pub fn edid_modes_for(video: &VideoFormat) -> Vec<EdidMode> {
+    let mut m = vec![EdidMode::P720_60];
+    if video.mode == EdidMode::P1080_30.mode {
+        m.push(EdidMode::P1080_30);
+    }
+    m
+}
+
+/// The modes of the default generation (720p60).
+pub fn edid_modes() -> Vec<EdidMode> {
+    edid_modes_for(&default_format())
 }
 
 #[cfg(test)]

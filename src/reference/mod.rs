@@ -9,6 +9,7 @@ pub mod edid;
 pub mod focus;
 pub mod frame;
 pub mod interp;
+pub mod limits;
 pub mod linear;
 pub mod linear_rows;
 pub mod lut;

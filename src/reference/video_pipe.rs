@@ -3,36 +3,43 @@
 //! position, from the software models only (reference refocus, video timing,
 //! DVI 1.0 encoder).
 
-use crate::boards::BoardConfig;
+use crate::reference::model::Model;
+use crate::reference::test_source::TestSourceConfig;
 use crate::reference::tmds::TmdsEncoder;
-use crate::reference::Frame;
+use crate::reference::video_timing::VideoMode;
+use crate::reference::{Frame, Interp};
 
-/// The refocused frame the top shows for shift index `sel` (clamped to the list,
-/// as the switches are): the reference refocus of the test source's frame, with
-/// the core's channels (mono: the green byte).
-pub fn expected_frame(cfg: &BoardConfig, sel: usize) -> crate::Result<Frame> {
-    let shift = cfg.core.shifts[sel.min(cfg.core.shifts.len() - 1)];
+/// The refocused frame the top shows at shift `shift`: the reference refocus
+/// of the test source's frame, with `channels` channels (mono: the green byte).
+pub fn expected_frame(
+    source: &TestSourceConfig,
+    channels: usize,
+    shift: i64,
+    model: Model,
+    interp: Interp,
+) -> crate::Result<Frame> {
     crate::reference::refocus_interp(
-        &cfg.source.frame_channels(cfg.core.channels),
-        cfg.core.m,
+        &source.frame_channels(channels),
+        source.m,
         shift,
-        cfg.core.model,
-        cfg.core.interp,
+        model,
+        interp,
     )
 }
 
 /// The three TMDS symbols (blue, green, red) for display raster position
-/// (x, y): the frame in its centred window, black around it, mono as gray.
+/// (x, y) of `mode`: the frame in its window at `window`, black around it,
+/// mono as gray.
 pub fn expected_symbols(
-    cfg: &BoardConfig,
+    mode: &VideoMode,
+    window: (usize, usize),
     frame: &Frame,
     enc: &mut [TmdsEncoder; 3],
     x: u32,
     y: u32,
 ) -> [u16; 3] {
-    let p = cfg.video.mode.at(x, y);
-    let (x0, y0) = cfg.window();
-    let (x0, y0) = (x0 as u32, y0 as u32);
+    let p = mode.at(x, y);
+    let (x0, y0) = (window.0 as u32, window.1 as u32);
     let mut rgb = [0u8; 3];
     let inside = x >= x0 && x < x0 + frame.width as u32 && y >= y0 && y < y0 + frame.height as u32;
     if p.de && inside {

@@ -90,7 +90,7 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         lenses: (ns as usize, nt as usize),
         channels,
     };
-    crate::cli::args::check_scene_budget(
+    crate::reference::limits::check_scene_budget(
         camera.width() as u64,
         camera.height() as u64,
         channels as u64,

@@ -316,7 +316,7 @@ pub fn output_files(
             scene.name
         ))
     })?;
-    crate::cli::render::check_png_path(raw_png)?;
+    crate::output::check_png_path(raw_png)?;
     let cal = rc.calibration().ok_or_else(|| {
         Error::input(format!(
             "{}: [raw] has no whole micro image inside its {} × {} sensor",

@@ -2,12 +2,12 @@
 //! its `out_depth` port: a pass-through wrapper puts the depth above the pixel
 //! bus, so the stream testbench records pixel and depth of every valid cycle.
 
+use super::rusthdl::StackOut;
 use super::stimulus::{InCycle, OutPixel};
 use super::tools::CxxEffort;
 use super::verilog_sim::{run_stream_effort, Dut, Simulator};
 use crate::error::Result;
 use crate::gen::stack::stack_verilog;
-use crate::hdl::stack::run::StackOut;
 use crate::hdl::stack::{StackHwConfig, STACK_TOP};
 use std::path::Path;
 

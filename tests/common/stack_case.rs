@@ -6,10 +6,11 @@
 use super::workdir;
 use super::{test_frame, Lfsr};
 use refocus_hdl::gen::stack::stack_verilog;
-use refocus_hdl::hdl::stack::run::{expected_view, reference_stack, run_stack_cfg};
+use refocus_hdl::hdl::stack::expected::{expected_view, reference_stack};
 use refocus_hdl::hdl::stack::STACK_TOP;
 use refocus_hdl::hdl::stack::{plan, StackHwConfig};
 use refocus_hdl::reference::{Frame, Interp, Model};
+use refocus_hdl::sim::rusthdl::run_stack_cfg;
 use refocus_hdl::sim::stack::run_stack_verilog;
 use refocus_hdl::sim::stimulus::{assemble, build, first_mismatch, StreamTiming};
 use refocus_hdl::sim::tools::CxxEffort;

@@ -53,7 +53,7 @@ pub struct RefocusAtlysHdmi<const DW: usize> {
 
 impl<const DW: usize> RefocusAtlysHdmi<DW> {
     pub fn new(cfg: &BoardConfig) -> crate::Result<Self> {
-        let modes = crate::gen::dvi_rx::edid_modes_for(&cfg.video);
+        let modes = crate::reference::edid::edid_modes_for(&cfg.video);
         let bytes = crate::reference::edid::edid_bytes(&modes)?;
         let mut top = RefocusAtlysHdmi {
             clk100: Default::default(),
@@ -83,7 +83,7 @@ impl<const DW: usize> RefocusAtlysHdmi<DW> {
             hdmi_in_sda: Default::default(),
             rx: DviRxPhy::new(cfg.video.pixel_mhz)?,
             clocks: HdmiClocking::new(&cfg.clock)?,
-            video: HdmiPipe::new(cfg)?,
+            video: HdmiPipe::new(&cfg.pipe()?)?,
             phy: Default::default(),
             edid: EdidRom::new(&bytes),
             sda: Default::default(),

@@ -12,7 +12,7 @@ pub mod hdmi_clocking;
 pub mod hdmi_in;
 pub mod pins;
 
-use crate::boards::{join, Board, BoardConfig};
+use crate::boards::{Board, BoardConfig};
 use crate::hdl::clocking::Clocking;
 use crate::hdl::dvi_phy::DviPhy;
 use crate::hdl::video_pipe::VideoPipe;
@@ -84,7 +84,7 @@ impl<const DW: usize> RefocusAtlys<DW> {
             hdmi_d2_p: Default::default(),
             hdmi_d2_n: Default::default(),
             clocking: Clocking::new(&cfg.clock),
-            video: VideoPipe::new(cfg)?,
+            video: VideoPipe::new(&cfg.pipe()?)?,
             phy: Default::default(),
         };
         top.add_pins(cfg)?;
@@ -197,63 +197,6 @@ impl<const DW: usize> Logic for RefocusAtlys<DW> {
     }
 }
 
-/// Header lines of the exported top (before the regenerate line).
-pub fn describe(cfg: &BoardConfig) -> Vec<String> {
-    let (x0, y0) = cfg.window();
-    let c = &cfg.core;
-    let source = match cfg.input {
-        crate::boards::Input::Pattern => "built-in plenoptic test source".to_string(),
-        crate::boards::Input::Hdmi => format!(
-            "HDMI input on J3 (a {} source; EDID on its DDC; black unless locked, LD6)",
-            cfg.video.name
-        ),
-    };
-    let core = match &cfg.stack {
-        None => format!(
-            "refocusing core (m = {}, {} x {} lenses, {} channel(s), {}; shifts [{}] by slide switches sw[3:0]),",
-            c.m,
-            c.lenses.0,
-            c.lenses.1,
-            c.channels,
-            c.model,
-            join(&c.shifts).replace(',', ", ")
-        ),
-        Some(s) => format!(
-            "focal-stack core (m = {}, {} x {} lenses, {} channel(s), {}; slices a' = [{}], focus radius {}; \
-             views by slide switches sw[3:0], shown on LD2-5: 0 = all-in-focus, 1 = depth as grey \
-             floor(255 j / (K - 1)) for slice j of K, 2 + j = slice j; larger settings show the last),",
-            c.m,
-            c.lenses.0,
-            c.lenses.1,
-            c.channels,
-            c.model,
-            join(&s.shifts).replace(',', ", "),
-            s.radius
-        ),
-    };
-    vec![
-        format!(
-            "{TOP}: {} ({}) top level: {source},",
-            cfg.board.title,
-            cfg.board.device.part_name().to_uppercase()
-        ),
-        core,
-        format!(
-            "{} x {} input at ({x0}, {y0}) in {} ({}), HDMI out on J2.",
-            c.width(),
-            c.height(),
-            cfg.video.name,
-            cfg.video.raster()
-        ),
-        format!(
-            "Pixel clock {:.6} MHz ({:+.3} ppm), serial {:.3} Mb/s per lane.",
-            cfg.clock.pixel_mhz(),
-            cfg.clock.ppm(),
-            cfg.clock.serial_mhz()
-        ),
-    ]
-}
-
 /// Builds the top for `cfg` (its bus width from the channel count) and hands it
 /// to `f`.
 pub fn with_top<R>(
@@ -299,15 +242,15 @@ pub fn with_top<R>(
 
 /// What the generators need of a top, whatever its bus width.
 pub trait AtlysTop {
-    /// Exported Verilog with top module [`TOP`] and these header lines.
-    fn verilog(&self, header: &[String]) -> crate::Result<String>;
+    /// The top as a block, for the Verilog export (module [`TOP`]).
+    fn block(&self) -> &dyn Block;
     /// rust-hdl's UCF lines for the pin constraints.
     fn ucf_lines(&self) -> String;
 }
 
 impl<const DW: usize> AtlysTop for hdmi_in::RefocusAtlysHdmi<DW> {
-    fn verilog(&self, header: &[String]) -> crate::Result<String> {
-        crate::gen::verilog::export_verilog(self, TOP, header)
+    fn block(&self) -> &dyn Block {
+        self
     }
     fn ucf_lines(&self) -> String {
         rust_hdl::fpga::toolchains::ise::generate_ucf(self)
@@ -315,90 +258,10 @@ impl<const DW: usize> AtlysTop for hdmi_in::RefocusAtlysHdmi<DW> {
 }
 
 impl<const DW: usize> AtlysTop for RefocusAtlys<DW> {
-    fn verilog(&self, header: &[String]) -> crate::Result<String> {
-        crate::gen::verilog::export_verilog(self, TOP, header)
+    fn block(&self) -> &dyn Block {
+        self
     }
     fn ucf_lines(&self) -> String {
         rust_hdl::fpga::toolchains::ise::generate_ucf(self)
     }
-}
-
-/// The exported top's Verilog for `cfg`, with `regenerate` (a command line) in
-/// its header: the stable entry point for simulating or synthesising the top.
-pub fn top_verilog_with(cfg: &BoardConfig, regenerate: &str) -> crate::Result<String> {
-    with_top(cfg, |top| {
-        let mut h = describe(cfg);
-        h.push(crate::gen::header::regenerate_line(regenerate));
-        top.verilog(&h)
-    })
-}
-
-/// [`top_verilog_with`] with the `generate` command line that makes `cfg`.
-pub fn top_verilog(cfg: &BoardConfig) -> crate::Result<String> {
-    top_verilog_with(cfg, &regenerate_command(cfg))
-}
-
-/// The `generate` command line for a board config (core options as the top's,
-/// `--shifts` left at its default).
-pub fn regenerate_command(cfg: &BoardConfig) -> String {
-    let c = &cfg.core;
-    crate::gen::header::GenerateOptions {
-        m: c.m,
-        lenses: c.lenses,
-        channels: c.channels,
-        shifts: vec![4],
-        model: c.model,
-        interp: c.interp,
-        board: Some(cfg.board.name.to_string()),
-        board_shifts: c.shifts.clone(),
-        video: cfg.video.name.to_string(),
-        input: cfg.input.name().to_string(),
-        stack: cfg.stack.as_ref().map(|s| (s.shifts.clone(), s.radius)),
-    }
-    .command()
-}
-
-/// One file of the board's project: path relative to the output root, and text.
-pub struct ProjectFile {
-    pub path: std::path::PathBuf,
-    pub text: String,
-}
-
-/// Where the UCF goes, relative to the output root.
-pub const UCF_PATH: &str = "constraints/atlys.ucf";
-
-/// The top's Verilog, its UCF and the ISE build script and Makefile
-/// (`hdl_out/refocus_atlys.v`, `constraints/atlys.ucf`, `hdl_out/ise/build.tcl`,
-/// `hdl_out/ise/Makefile`), each with `regenerate` in its header.
-pub fn project_files(cfg: &BoardConfig, regenerate: &str) -> crate::Result<Vec<ProjectFile>> {
-    let header = crate::gen::header::regenerate_line(regenerate);
-    let (v, ucf) = with_top(cfg, |top| {
-        let mut h = describe(cfg);
-        h.push(header.clone());
-        Ok((
-            top.verilog(&h)?,
-            crate::gen::ucf::board_ucf(cfg, &top.ucf_lines(), TOP, &header),
-        ))
-    })?;
-    let ucf_rel = format!("../../{UCF_PATH}");
-    let sources = vec![format!("../{TOP}.v")];
-    let dev = cfg.board.device;
-    Ok(vec![
-        ProjectFile {
-            path: format!("hdl_out/{TOP}.v").into(),
-            text: v,
-        },
-        ProjectFile {
-            path: UCF_PATH.into(),
-            text: ucf,
-        },
-        ProjectFile {
-            path: "hdl_out/ise/build.tcl".into(),
-            text: crate::gen::ise::build_tcl(dev, TOP, &sources, &ucf_rel, &header),
-        },
-        ProjectFile {
-            path: "hdl_out/ise/Makefile".into(),
-            text: crate::gen::ise::makefile(dev, TOP, &sources, &ucf_rel, &header),
-        },
-    ])
 }

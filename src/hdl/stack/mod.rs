@@ -24,11 +24,11 @@
 
 pub mod budget;
 pub mod delay;
+pub mod expected;
 pub mod focus;
 pub mod focus_ctl;
 pub mod hshare;
 pub mod lin;
-pub mod run;
 pub mod select;
 pub mod slice;
 pub mod top;
