@@ -3,6 +3,7 @@
 pub mod args;
 pub mod calibrate;
 pub mod clocks;
+pub mod distance;
 pub mod focal_stack;
 pub mod generate;
 pub mod prepare;
@@ -39,6 +40,8 @@ pub enum Command {
     Calibrate(calibrate::Args),
     /// Align a raw with its calibration into m × m micro images (SPEC §8).
     Prepare(prepare::Args),
+    /// At what distance is slice a' sharp, and how deep (SPEC §13).
+    Distance(distance::Args),
 }
 
 pub fn run(cli: Cli) -> crate::Result<()> {
@@ -51,5 +54,6 @@ pub fn run(cli: Cli) -> crate::Result<()> {
         Command::Simulate(a) => simulate::run(a),
         Command::Calibrate(a) => calibrate::run(a),
         Command::Prepare(a) => prepare::run(a),
+        Command::Distance(a) => distance::run(a),
     }
 }
