@@ -364,3 +364,91 @@ fn bad_optics_refused_naming_the_key() {
         "--m 1",
     );
 }
+
+/// `refocus --all-in-focus --optics`: `distance.toml` holds what `distance`
+/// prints, and every pixel of the 16-bit `depth_mm.png` is the rounded
+/// distance of the slice `depth.png` chose there (65535 = infinity).
+#[test]
+fn all_in_focus_writes_distances() {
+    let d = cli::dir("distance", "stack");
+    let opt = write(&d, "optics.toml", DEFAULT);
+    let scene = write(
+        &d,
+        "scene.toml",
+        "[camera]\nm = 6\nlenses = [20, 14]\nchannels = 1\n[[layer]]\nshift = 0\ntexture = { kind = \"noise\", seed = 3 }\n[[layer]]\nshift = 6\ntexture = { kind = \"checker\", period = 6 }\nregion = [30, 24, 90, 60]\n",
+    );
+    let raw = d.join("raw.png");
+    assert!(cli::run(&["render", cli::s(&scene), "-o", cli::s(&raw)])
+        .status
+        .success());
+    let st = d.join("st");
+    let args = [
+        "refocus",
+        cli::s(&raw),
+        "--m",
+        "6",
+        "--shift",
+        "0..=8",
+        "--all-in-focus",
+    ];
+    let no_aif = cli::run(&[
+        "refocus",
+        cli::s(&raw),
+        "--m",
+        "6",
+        "--shift",
+        "0..=8",
+        "-o",
+        cli::s(&st),
+        "--optics",
+        cli::s(&opt),
+    ]);
+    cli::refused(&no_aif, "--optics needs --all-in-focus");
+    assert!(!st.exists());
+    let mut with = args.to_vec();
+    with.extend(["--optics", cli::s(&opt), "-o", cli::s(&st)]);
+    let out = cli::run(&with);
+    assert!(out.status.success(), "{}", cli::stderr(&out));
+    assert!(cli::stderr(&out).contains("1 mm a level"));
+
+    let doc: toml::Table = std::fs::read_to_string(st.join("distance.toml"))
+        .unwrap()
+        .parse()
+        .unwrap();
+    let rows = doc["slice"].as_array().unwrap();
+    let printed = slices(&cli::run(&[
+        "distance",
+        "--optics",
+        cli::s(&opt),
+        "--m",
+        "6",
+        "--shift",
+        "0..=8",
+        "--format",
+        "toml",
+    ]));
+    assert_eq!(rows, &printed);
+    let level = |r: &toml::Value| {
+        let x = f(r, "distance_mm");
+        if x.is_infinite() {
+            65535
+        } else {
+            x.round() as u16
+        }
+    };
+
+    let depth = image::open(st.join("depth.png")).unwrap().into_luma8();
+    let mm = image::open(st.join("depth_mm.png")).unwrap();
+    let mm = match mm {
+        image::DynamicImage::ImageLuma16(b) => b,
+        other => panic!("depth_mm.png should be 16-bit grey, is {:?}", other.color()),
+    };
+    assert_eq!(mm.dimensions(), depth.dimensions());
+    let mut seen = std::collections::BTreeSet::new();
+    for (p, q) in depth.pixels().zip(mm.pixels()) {
+        assert_eq!(q.0[0], level(&rows[p.0[0] as usize]));
+        seen.insert(q.0[0]);
+    }
+    // The checker at a' = 6 is at 962.75 mm, the noise at a' = 0 at infinity.
+    assert!(seen.contains(&963) && seen.contains(&65535), "{seen:?}");
+}

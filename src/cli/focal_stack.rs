@@ -14,9 +14,24 @@ use crate::reference::Frame;
 use std::path::{Path, PathBuf};
 
 /// Files a focal-stack directory holds besides `shift_*.png`.
-const STACK_FILES: [&str; 3] = ["all_in_focus.png", "depth.png", "depth_colour.png"];
+const STACK_FILES: [&str; 5] = [
+    "all_in_focus.png",
+    "depth.png",
+    "depth_colour.png",
+    "depth_mm.png",
+    "distance.toml",
+];
 
-pub fn run(frame: &Frame, m: usize, cfg: &StackConfig, dir: &Path) -> Result<()> {
+/// With `--optics`: the distance of every slice (SPEC §13), as `distance.toml`
+/// and a 16-bit `depth_mm.png` (1 mm a level, 65535 = infinity, 0 = outside
+/// the model's range).
+pub fn run(
+    frame: &Frame,
+    m: usize,
+    cfg: &StackConfig,
+    dir: &Path,
+    optics: Option<&super::distance::Setup>,
+) -> Result<()> {
     cfg.check()?;
     check_replaceable(dir)?;
     let tmp = beside(dir, "tmp");
@@ -31,6 +46,9 @@ pub fn run(frame: &Frame, m: usize, cfg: &StackConfig, dir: &Path) -> Result<()>
         imageio::save_png(&aif.image, &tmp.join(STACK_FILES[0]))?;
         imageio::save_png(&aif.depth, &tmp.join(STACK_FILES[1]))?;
         imageio::save_png(&depth_colour(&aif.depth, k), &tmp.join(STACK_FILES[2]))?;
+        if let Some(o) = optics {
+            write_distances(o, cfg, &aif.depth, &tmp)?;
+        }
         replace_dir(&tmp, dir)
     })();
     if result.is_err() {
@@ -47,6 +65,38 @@ pub fn run(frame: &Frame, m: usize, cfg: &StackConfig, dir: &Path) -> Result<()>
         2 * cfg.radius + 1,
         2 * cfg.radius + 1,
         dir.display()
+    );
+    Ok(())
+}
+
+/// `distance.toml` and `depth_mm.png` of a stack (see [`run`]).
+fn write_distances(
+    o: &super::distance::Setup,
+    cfg: &StackConfig,
+    depth: &Frame,
+    tmp: &Path,
+) -> Result<()> {
+    use crate::reference::distance::{depth_mm, slices_toml};
+    let rows = o.rows(&cfg.shifts);
+    let command: Vec<String> = std::env::args().collect();
+    let text = format!(
+        "# Refocus distance of every slice (SPEC §13), mm from the micro-lens plane; index = row. Regenerate: {}\n# {}\n{}",
+        command.join(" "),
+        o.note,
+        slices_toml(&rows)
+    );
+    imageio::write_atomic(&tmp.join(STACK_FILES[4]), text.as_bytes())?;
+    let slices: Vec<_> = rows.into_iter().map(|r| r.2).collect();
+    let raw = imageio::RawImage {
+        width: depth.width,
+        height: depth.height,
+        channels: 1,
+        bits: 16,
+        data: depth_mm(&depth.data, &slices),
+    };
+    imageio::write_atomic(&tmp.join(STACK_FILES[3]), &imageio::encode_raw_png(&raw)?)?;
+    eprintln!(
+        "depth_mm.png: 16-bit, 1 mm a level, 65535 = infinity, 0 = outside the model's range"
     );
     Ok(())
 }

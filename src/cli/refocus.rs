@@ -46,6 +46,10 @@ pub struct Args {
     /// as `prepare --m M` with its defaults does.
     #[arg(long)]
     pub calibration: Option<PathBuf>,
+    /// With --all-in-focus: the optics file (SPEC §13); the stack directory
+    /// also gets `distance.toml` and a 16-bit `depth_mm.png` (1 mm a level).
+    #[arg(long)]
+    pub optics: Option<PathBuf>,
 }
 
 pub use super::args::parse_shifts;
@@ -83,6 +87,21 @@ pub fn run(args: Args) -> Result<()> {
         check_png_path(&args.output)?;
         crate::output::check_not_input(&args.output, &[&args.input])?;
     }
+    let optics = match &args.optics {
+        Some(_) if !args.all_in_focus => {
+            return Err(Error::usage(
+                "--optics needs --all-in-focus (see also `refocus-hdl distance`)",
+            ))
+        }
+        Some(o) => Some(super::distance::setup(
+            o,
+            args.m,
+            args.calibration.as_deref(),
+            false,
+            super::distance::DofAperture::Views,
+        )?),
+        None => None,
+    };
     let frame = match &args.calibration {
         Some(cal) => super::prepare::aligned_default(&args.input, cal, args.m)?,
         None => imageio::load(&args.input)?,
@@ -109,7 +128,7 @@ pub fn run(args: Args) -> Result<()> {
             interp: args.interp,
             radius: args.focus_radius,
         };
-        return super::focal_stack::run(&frame, args.m, &cfg, &args.output);
+        return super::focal_stack::run(&frame, args.m, &cfg, &args.output, optics.as_ref());
     }
     // All or nothing: each image is staged as it is made, then all move in.
     let mut stack = crate::output::Staged::begin(&args.output, "-o", &names)?;

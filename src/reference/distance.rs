@@ -191,3 +191,24 @@ pub fn slices_toml(rows: &[(i64, f64, Slice)]) -> String {
     }
     s
 }
+
+/// `depth_mm.png`'s level for infinity.
+pub const DEPTH_MM_INF: u16 = u16::MAX;
+
+/// The 16-bit level of a slice in `depth_mm.png`: its refocus distance in
+/// whole mm (rounded, at most 65534), [`DEPTH_MM_INF`] for infinity, 0 for a
+/// slice outside the model's range.
+pub fn depth_mm_level(s: &Slice) -> u16 {
+    match s {
+        Slice::InRange { distance_mm, .. } if distance_mm.is_infinite() => DEPTH_MM_INF,
+        Slice::InRange { distance_mm, .. } => distance_mm.round().clamp(0.0, 65534.0) as u16,
+        Slice::OutOfRange(_) => 0,
+    }
+}
+
+/// A depth-index map (one byte a pixel: the slice index) as distances:
+/// [`depth_mm_level`] of each pixel's slice.
+pub fn depth_mm(depth_index: &[u8], slices: &[Slice]) -> Vec<u16> {
+    let levels: Vec<u16> = slices.iter().map(depth_mm_level).collect();
+    depth_index.iter().map(|&j| levels[j as usize]).collect()
+}
