@@ -11,6 +11,7 @@ pub mod refocus;
 pub mod render;
 pub mod simulate;
 pub mod tradeoff;
+pub mod views;
 
 use clap::{Parser, Subcommand};
 
@@ -42,6 +43,8 @@ pub enum Command {
     Prepare(prepare::Args),
     /// At what distance is slice a' sharp, and how deep (SPEC §13).
     Distance(distance::Args),
+    /// Write the m × m sub-aperture views, their mosaic and epipolar images (SPEC §1).
+    Views(views::Args),
 }
 
 pub fn run(cli: Cli) -> crate::Result<()> {
@@ -55,5 +58,6 @@ pub fn run(cli: Cli) -> crate::Result<()> {
         Command::Calibrate(a) => calibrate::run(a),
         Command::Prepare(a) => prepare::run(a),
         Command::Distance(a) => distance::run(a),
+        Command::Views(a) => views::run(a),
     }
 }

@@ -30,6 +30,7 @@ pub mod test_source;
 pub mod tmds;
 pub mod video_pipe;
 pub mod video_timing;
+pub mod views;
 
 pub use anchor::Anchor;
 pub use bound::{exact_error_bound, linear_lut_error_bound, lut_error_bound};
