@@ -6,6 +6,7 @@ pub mod clocks;
 pub mod distance;
 pub mod focal_stack;
 pub mod generate;
+pub mod image_out;
 pub mod prepare;
 pub mod refocus;
 pub mod render;

@@ -3,7 +3,7 @@
 use super::render::{check_png_path, shift_name};
 use crate::error::{Error, Result};
 use crate::imageio;
-use crate::reference::{self, Interp, ModelKind};
+use crate::reference::{self, Frame, Interp, Model, ModelKind};
 use std::path::PathBuf;
 
 /// Refocus a raw micro-image frame (PNG or TIFF, 8 or 16 bit, gray or RGB) with
@@ -50,6 +50,70 @@ pub struct Args {
     /// also gets `distance.toml` and a 16-bit `depth_mm.png` (1 mm a level).
     #[arg(long)]
     pub optics: Option<PathBuf>,
+    /// Bits per sample of the images written: 8, or 16 (the float model's
+    /// fraction kept: level = round(S/m² · 257); exact and lut are 8-bit
+    /// results, written ×257). `-o X.tif` writes TIFF (float32 for --model float).
+    #[arg(long, default_value_t = 8)]
+    pub bits: u32,
+    /// With a shift range: also an animated PNG of the slices in shift order
+    /// (250 ms each, looping).
+    #[arg(long, value_name = "STACK.png")]
+    pub animate: Option<PathBuf>,
+}
+
+/// One refocused image, encoded as `-o`, `--bits` and the model ask.
+fn encode_slice(
+    frame: &Frame,
+    m: usize,
+    a: i64,
+    args: &Args,
+    model: Model,
+    tiff: bool,
+) -> Result<Vec<u8>> {
+    use super::image_out::{encode_png, encode_tiff, Samples};
+    let anchor = "first"; // eq. 13 as written: what this reference computes
+    let p = super::image_out::Provenance::new(&args.input)
+        .with("m", m)
+        .with("shift", a)
+        .with("anchor", anchor)
+        .with("model", args.model)
+        .with("interp", args.interp)
+        .with(
+            "frac_bits",
+            match model {
+                Model::Lut { frac_bits } => frac_bits.to_string(),
+                _ => "-".into(),
+            },
+        )
+        .with(
+            "bits",
+            if tiff && model.kind() == ModelKind::Float {
+                32
+            } else {
+                args.bits
+            },
+        );
+    let (w, h, c) = (frame.width, frame.height, frame.channels);
+    let wide = |v: &[u8]| v.iter().map(|&x| x as u16 * 257).collect::<Vec<u16>>();
+    if model.kind() == ModelKind::Float && (tiff || args.bits == 16) {
+        let v = match args.interp {
+            Interp::Nearest => reference::refocus_float(frame, m, a)?,
+            Interp::Linear => reference::refocus_linear_float(frame, m, a)?,
+        };
+        if tiff {
+            let f: Vec<f32> = v.iter().map(|&x| x as f32).collect();
+            return encode_tiff(w, h, c, Samples::F32(&f), &p);
+        }
+        let q: Vec<u16> = v.iter().map(|&x| (x * 257.0).round() as u16).collect();
+        return encode_png(w, h, c, Samples::U16(&q), &p);
+    }
+    let o = reference::refocus_interp(frame, m, a, model, args.interp)?;
+    match (tiff, args.bits) {
+        (false, 8) => encode_png(w, h, c, Samples::U8(&o.data), &p),
+        (false, _) => encode_png(w, h, c, Samples::U16(&wide(&o.data)), &p),
+        (true, 8) => encode_tiff(w, h, c, Samples::U8(&o.data), &p),
+        (true, _) => encode_tiff(w, h, c, Samples::U16(&wide(&o.data)), &p),
+    }
 }
 
 pub use super::args::parse_shifts;
@@ -63,6 +127,24 @@ pub fn run(args: Args) -> Result<()> {
             "--m {} is out of range 2..=16",
             args.m
         )));
+    }
+    if args.bits != 8 && args.bits != 16 {
+        return Err(Error::usage(format!("--bits {}: 8 or 16", args.bits)));
+    }
+    let tiff = super::image_out::is_tiff(&args.output);
+    if args.all_in_focus && args.bits != 8 {
+        return Err(Error::usage(
+            "--bits 16 is not available with --all-in-focus (its slices are 8-bit)",
+        ));
+    }
+    if let Some(p) = &args.animate {
+        if !is_range || args.all_in_focus {
+            return Err(Error::usage(
+                "--animate needs a shift range A0..=A1 without --all-in-focus",
+            ));
+        }
+        check_png_path(p)?;
+        crate::output::check_not_input(p, &[&args.input])?;
     }
     let names: Vec<PathBuf> = shifts
         .iter()
@@ -84,7 +166,14 @@ pub fn run(args: Args) -> Result<()> {
             "--all-in-focus needs a shift range A0..=A1 (and -o a directory)",
         ));
     } else {
-        check_png_path(&args.output)?;
+        if !tiff {
+            check_png_path(&args.output)?;
+        } else if args.output.is_dir() {
+            return Err(Error::usage(format!(
+                "{}: is a directory",
+                args.output.display()
+            )));
+        }
         crate::output::check_not_input(&args.output, &[&args.input])?;
     }
     let optics = match &args.optics {
@@ -110,8 +199,8 @@ pub fn run(args: Args) -> Result<()> {
     let limit = (args.m * (frame.width.max(frame.height) / args.m)) as u64;
     super::args::check_shift_limit(&shifts, limit, "--shift", "this image")?;
     if !is_range {
-        let o = reference::refocus_interp(&frame, args.m, shifts[0], model, args.interp)?;
-        imageio::save_png(&o, &args.output)?;
+        let bytes = encode_slice(&frame, args.m, shifts[0], &args, model, tiff)?;
+        imageio::write_atomic(&args.output, &bytes)?;
         eprintln!(
             "refocused {} at a' = {} ({model}, {}) -> {}",
             args.input.display(),
@@ -132,11 +221,36 @@ pub fn run(args: Args) -> Result<()> {
     }
     // All or nothing: each image is staged as it is made, then all move in.
     let mut stack = crate::output::Staged::begin(&args.output, "-o", &names)?;
+    let mut frames = vec![];
     for (&a, n) in shifts.iter().zip(&names) {
-        let o = reference::refocus_interp(&frame, args.m, a, model, args.interp)?;
-        stack.put(n, &imageio::encode_png(&o)?)?;
+        stack.put(n, &encode_slice(&frame, args.m, a, &args, model, false)?)?;
+        if args.animate.is_some() {
+            frames.push(reference::refocus_interp(
+                &frame,
+                args.m,
+                a,
+                model,
+                args.interp,
+            )?);
+        }
     }
-    stack.commit()?;
+    if let Some(p) = &args.animate {
+        let prov = super::image_out::Provenance::new(&args.input)
+            .with("m", args.m)
+            .with(
+                "shift",
+                format!("{}..={}", shifts[0], shifts[shifts.len() - 1]),
+            )
+            .with("model", args.model)
+            .with("interp", args.interp);
+        // Staged with the slices' bytes ready, written just before they move in.
+        let bytes = super::image_out::encode_apng(&frames, 250, &prov)?;
+        stack.commit()?;
+        imageio::write_atomic(p, &bytes)?;
+        eprintln!("animated PNG of {} slices -> {}", frames.len(), p.display());
+    } else {
+        stack.commit()?;
+    }
     eprintln!(
         "focal stack of {} shifts ({}..={}, {model}, {}) -> {}",
         shifts.len(),

@@ -73,8 +73,15 @@ pub fn run(args: Args) -> Result<()> {
     for &l in &lines {
         images.push(epi(&frame, m, l));
     }
-    for (n, img) in names.iter().zip(&images) {
-        tree.add(n, imageio::encode_png(img)?);
+    let prov = super::image_out::Provenance::new(&args.input).with("m", m);
+    for (i, (n, img)) in names.iter().zip(&images).enumerate() {
+        let p = if i < m * m {
+            prov.clone()
+                .with("view", format!("u={} v={}", i % m, i / m))
+        } else {
+            prov.clone().with("image", n.display())
+        };
+        tree.add(n, super::image_out::frame_png(img, &p)?);
     }
     tree.commit()?;
     eprintln!(
