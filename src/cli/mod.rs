@@ -3,14 +3,17 @@
 pub mod args;
 pub mod calibrate;
 pub mod clocks;
+pub mod distance;
 pub mod focal_stack;
 pub mod generate;
+pub mod image_out;
 pub mod prepare;
 pub mod refocus;
 pub mod render;
 pub mod simulate;
 pub mod stack_list;
 pub mod tradeoff;
+pub mod views;
 
 use clap::{Parser, Subcommand};
 
@@ -40,6 +43,10 @@ pub enum Command {
     Calibrate(calibrate::Args),
     /// Align a raw with its calibration into m × m micro images (SPEC §8).
     Prepare(prepare::Args),
+    /// At what distance is slice a' sharp, and how deep (SPEC §13).
+    Distance(distance::Args),
+    /// Write the m × m sub-aperture views, their mosaic and epipolar images (SPEC §1).
+    Views(views::Args),
 }
 
 pub fn run(cli: Cli) -> crate::Result<()> {
@@ -52,5 +59,7 @@ pub fn run(cli: Cli) -> crate::Result<()> {
         Command::Simulate(a) => simulate::run(a),
         Command::Calibrate(a) => calibrate::run(a),
         Command::Prepare(a) => prepare::run(a),
+        Command::Distance(a) => distance::run(a),
+        Command::Views(a) => views::run(a),
     }
 }

@@ -1,10 +1,10 @@
 //! `refocus-hdl refocus IN -o OUT --m M --shift A [--model M] [--frac-bits F] [--interp I]`.
 
-use super::render::check_png_path;
 use super::stack_list::{slice_names, stack_toml, STACK_TOML};
 use crate::error::{Error, Result};
 use crate::imageio;
-use crate::reference::{self, Interp, ModelKind};
+use crate::output::check_png_path;
+use crate::reference::{self, Frame, Interp, Model, ModelKind};
 use std::path::PathBuf;
 
 /// Refocus a raw micro-image frame (PNG or TIFF, 8 or 16 bit, gray or RGB) with
@@ -54,6 +54,74 @@ pub struct Args {
     /// With --calibration: dark frame subtracted first, as `prepare --dark`.
     #[arg(long)]
     pub dark: Option<PathBuf>,
+    /// With --all-in-focus: the optics file (SPEC §13); the stack directory
+    /// also gets `distance.toml` and a 16-bit `depth_mm.png` (1 mm a level).
+    #[arg(long)]
+    pub optics: Option<PathBuf>,
+    /// Bits per sample of the images written: 8, or 16 (the float model's
+    /// fraction kept: level = round(S/m² · 257); exact and lut are 8-bit
+    /// results, written ×257). `-o X.tif` writes TIFF (float32 for --model float).
+    #[arg(long, default_value_t = 8)]
+    pub bits: u32,
+    /// With a shift range: also an animated PNG of the slices in shift order
+    /// (250 ms each, looping).
+    #[arg(long, value_name = "STACK.png")]
+    pub animate: Option<PathBuf>,
+}
+
+/// One refocused image, encoded as `-o`, `--bits` and the model ask.
+fn encode_slice(
+    frame: &Frame,
+    m: usize,
+    a: i64,
+    args: &Args,
+    model: Model,
+    tiff: bool,
+) -> Result<Vec<u8>> {
+    use super::image_out::{encode_png, encode_tiff, Samples};
+    let anchor = "first"; // eq. 13 as written: what this reference computes
+    let p = super::image_out::Provenance::new(&args.input)
+        .with("m", m)
+        .with("shift", a)
+        .with("anchor", anchor)
+        .with("model", args.model)
+        .with("interp", args.interp)
+        .with(
+            "frac_bits",
+            match model {
+                Model::Lut { frac_bits } => frac_bits.to_string(),
+                _ => "-".into(),
+            },
+        )
+        .with(
+            "bits",
+            if tiff && model.kind() == ModelKind::Float {
+                32
+            } else {
+                args.bits
+            },
+        );
+    let (w, h, c) = (frame.width, frame.height, frame.channels);
+    let wide = |v: &[u8]| v.iter().map(|&x| x as u16 * 257).collect::<Vec<u16>>();
+    if model.kind() == ModelKind::Float && (tiff || args.bits == 16) {
+        let v = match args.interp {
+            Interp::Nearest => reference::refocus_float(frame, m, a)?,
+            Interp::Linear => reference::refocus_linear_float(frame, m, a)?,
+        };
+        if tiff {
+            let f: Vec<f32> = v.iter().map(|&x| x as f32).collect();
+            return encode_tiff(w, h, c, Samples::F32(&f), &p);
+        }
+        let q: Vec<u16> = v.iter().map(|&x| (x * 257.0).round() as u16).collect();
+        return encode_png(w, h, c, Samples::U16(&q), &p);
+    }
+    let o = reference::refocus_interp(frame, m, a, model, args.interp)?;
+    match (tiff, args.bits) {
+        (false, 8) => encode_png(w, h, c, Samples::U8(&o.data), &p),
+        (false, _) => encode_png(w, h, c, Samples::U16(&wide(&o.data)), &p),
+        (true, 8) => encode_tiff(w, h, c, Samples::U8(&o.data), &p),
+        (true, _) => encode_tiff(w, h, c, Samples::U16(&wide(&o.data)), &p),
+    }
 }
 
 pub use super::args::parse_shifts;
@@ -72,6 +140,24 @@ pub fn run(args: Args) -> Result<()> {
             "--m {} is out of range 2..=16",
             args.m
         )));
+    }
+    if args.bits != 8 && args.bits != 16 {
+        return Err(Error::usage(format!("--bits {}: 8 or 16", args.bits)));
+    }
+    let tiff = super::image_out::is_tiff(&args.output);
+    if args.all_in_focus && args.bits != 8 {
+        return Err(Error::usage(
+            "--bits 16 is not available with --all-in-focus (its slices are 8-bit)",
+        ));
+    }
+    if let Some(p) = &args.animate {
+        if !is_range || args.all_in_focus {
+            return Err(Error::usage(
+                "--animate needs a shift range A0..=A1 without --all-in-focus",
+            ));
+        }
+        check_png_path(p)?;
+        crate::output::check_not_input(p, &[&args.input])?;
     }
     let mut names: Vec<PathBuf> = slice_names(&shifts)
         .into_iter()
@@ -94,9 +180,31 @@ pub fn run(args: Args) -> Result<()> {
             "--all-in-focus needs a shift range A0..=A1 (and -o a directory)",
         ));
     } else {
-        check_png_path(&args.output)?;
+        if !tiff {
+            check_png_path(&args.output)?;
+        } else if args.output.is_dir() {
+            return Err(Error::usage(format!(
+                "{}: is a directory",
+                args.output.display()
+            )));
+        }
         crate::output::check_not_input(&args.output, &[&args.input])?;
     }
+    let optics = match &args.optics {
+        Some(_) if !args.all_in_focus => {
+            return Err(Error::usage(
+                "--optics needs --all-in-focus (see also `refocus-hdl distance`)",
+            ))
+        }
+        Some(o) => Some(super::distance::setup(
+            o,
+            args.m,
+            args.calibration.as_deref(),
+            false,
+            super::distance::DofAperture::Views,
+        )?),
+        None => None,
+    };
     let frame = match &args.calibration {
         Some(cal) => super::prepare::aligned_default(
             &args.input,
@@ -111,8 +219,8 @@ pub fn run(args: Args) -> Result<()> {
     let limit = (args.m * (frame.width.max(frame.height) / args.m)) as u64;
     super::args::check_shift_limit(&shifts, limit, "--shift", "this image")?;
     if !is_range {
-        let o = reference::refocus_interp(&frame, args.m, shifts[0], model, args.interp)?;
-        imageio::save_png(&o, &args.output)?;
+        let bytes = encode_slice(&frame, args.m, shifts[0], &args, model, tiff)?;
+        imageio::write_atomic(&args.output, &bytes)?;
         eprintln!(
             "refocused {} at a' = {} ({model}, {}) -> {}",
             args.input.display(),
@@ -130,23 +238,43 @@ pub fn run(args: Args) -> Result<()> {
             radius: args.focus_radius,
             anchor: crate::reference::Anchor::Centre,
         };
-        return super::focal_stack::run(&frame, args.m, &cfg, &args.output);
+        return super::focal_stack::run(&frame, args.m, &cfg, &args.output, optics.as_ref());
     }
     // All or nothing: each image is staged as it is made, then all move in.
     let mut stack = crate::output::Staged::begin(&args.output, "-o", &names)?;
+    let mut frames = vec![];
     for (&a, n) in shifts.iter().zip(&names) {
-        let o = reference::refocus_interp(&frame, args.m, a, model, args.interp)?;
-        stack.put(n, &imageio::encode_png(&o)?)?;
+        stack.put(n, &encode_slice(&frame, args.m, a, &args, model, false)?)?;
+        if args.animate.is_some() {
+            frames.push(reference::refocus_interp(
+                &frame,
+                args.m,
+                a,
+                model,
+                args.interp,
+            )?);
+        }
     }
-    let list = stack_toml(
-        args.m,
-        &shifts,
-        model,
-        args.interp,
-        reference::Anchor::First,
-    );
+    // The index → shift list beside the slices (SPEC §11).
+    let list = stack_toml(args.m, &shifts, model, args.interp, reference::Anchor::First);
     stack.put(&names[shifts.len()], list.as_bytes())?;
-    stack.commit()?;
+    if let Some(p) = &args.animate {
+        let prov = super::image_out::Provenance::new(&args.input)
+            .with("m", args.m)
+            .with(
+                "shift",
+                format!("{}..={}", shifts[0], shifts[shifts.len() - 1]),
+            )
+            .with("model", args.model)
+            .with("interp", args.interp);
+        // Staged with the slices' bytes ready, written just before they move in.
+        let bytes = super::image_out::encode_apng(&frames, 250, &prov)?;
+        stack.commit()?;
+        imageio::write_atomic(p, &bytes)?;
+        eprintln!("animated PNG of {} slices -> {}", frames.len(), p.display());
+    } else {
+        stack.commit()?;
+    }
     eprintln!(
         "focal stack of {} shifts ({}..={}, {model}, {}) -> {}",
         shifts.len(),

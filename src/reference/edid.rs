@@ -7,7 +7,7 @@
 //! modes, the monitor name, checksum 0 mod 256. No extension block: the PC sees a
 //! DVI sink and sends DVI (no HDMI data islands).
 
-use super::video_timing::VideoMode;
+use super::video_timing::{default_format, VideoFormat, VideoMode};
 use crate::error::{Error, Result};
 
 /// A mode as EDID lists it: the raster and its pixel clock.
@@ -210,6 +210,22 @@ pub fn edid_hex(bytes: &[u8; 128], header: &[String]) -> String {
         s.push_str(&format!("{b:02x}\n"));
     }
     s
+}
+
+/// The modes the EDID lists: exactly the mode the top is built for (`--video`),
+/// the only one it takes (`InputRaster::mode_ok` checks the generated raster), so
+/// a source sends that mode. The tiny simulation raster is never served (a board
+/// refuses `--input hdmi --video tiny`); its EDID only feeds the simulations.
+pub fn edid_modes_for(video: &VideoFormat) -> Vec<EdidMode> {
+    vec![EdidMode {
+        mode: video.mode,
+        pixel_10khz: (video.pixel_mhz * 100.0).round() as u16,
+    }]
+}
+
+/// The modes of the default generation (720p60).
+pub fn edid_modes() -> Vec<EdidMode> {
+    edid_modes_for(&default_format())
 }
 
 #[cfg(test)]
