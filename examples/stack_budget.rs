@@ -9,8 +9,8 @@
 //!     cargo run --release --example stack_budget [-- --synth [--only 3,lut]]
 
 use refocus_hdl::gen::stack::{centred_shifts, largest_k, stack_verilog};
+use refocus_hdl::hdl::core::plan::VPlan;
 use refocus_hdl::hdl::core::{bram_estimate, CoreConfig};
-use refocus_hdl::hdl::plan::VPlan;
 use refocus_hdl::hdl::stack::{plan, ram_halves, StackHwConfig, STACK_TOP};
 use refocus_hdl::reference::{Interp, Model};
 

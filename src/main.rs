@@ -33,7 +33,13 @@ fn clap_one_line(text: &str) -> String {
         .find(|l| l.starts_with("error: "))
         .map(|l| l.trim_start_matches("error: ").trim().to_string())
         .unwrap_or_else(|| {
-            "no subcommand given (refocus, render, generate, clocks, tradeoff, simulate)".into()
+            // the list from clap, so a new command is named without an edit here
+            let names: Vec<String> = refocus_hdl::cli::Cli::command()
+                .get_subcommands()
+                .filter(|c| !c.is_hide_set())
+                .map(|c| c.get_name().to_string())
+                .collect();
+            format!("no subcommand given ({})", names.join(", "))
         });
     // The subcommand's own help when one was named.
     let sub = std::env::args().nth(1).filter(|a| {

@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 #[allow(unused_imports)]
 use std::process::Command;
 
-use refocus_hdl::hdl::test_source::{TestSource, TEST_SOURCE_LATENCY};
+use refocus_hdl::hdl::video::test_source::{TestSource, TEST_SOURCE_LATENCY};
 use refocus_hdl::reference::test_source::TestSourceConfig;
 
 #[test]
@@ -89,7 +89,7 @@ use refocus_hdl::boards::atlys::{ATLYS, TOP};
 use refocus_hdl::boards::BoardConfig;
 use refocus_hdl::gen::atlys;
 use refocus_hdl::hdl::core::CoreConfig;
-use refocus_hdl::hdl::video_pipe::VideoPipe;
+use refocus_hdl::hdl::video::video_pipe::VideoPipe;
 
 use refocus_hdl::reference::tmds::Decoded;
 use refocus_hdl::reference::video_timing::{video_format, VideoMode};
@@ -458,8 +458,8 @@ fn window_refusal_names_top_active_area_and_parameters() {
 // ---------------------------------------------------------------- top level, UCF, ISE, Yosys
 
 use refocus_hdl::gen::ucf;
-use refocus_hdl::hdl::tmds::{tmds_header, TmdsEncoder};
-use refocus_hdl::hdl::video_timing::VideoTiming;
+use refocus_hdl::hdl::video::tmds::{tmds_header, TmdsEncoder};
+use refocus_hdl::hdl::video::video_timing::VideoTiming;
 
 const REGEN: &str = "cargo test --release --test atlys (tests/atlys.rs, atlys_project)";
 

@@ -1,4 +1,4 @@
-//! The HDMI-input top's pixel domain (`hdl::hdmi_pipe`): a light field sent as
+//! The HDMI-input top's pixel domain (`hdl::video::hdmi_pipe`): a light field sent as
 //! TMDS by the software DVI encoder (`reference::video_pipe::expected_symbols`,
 //! the frame centred in the raster), captured at a bit phase with lane skew
 //! (`reference::dvi_rx::capture`), received, refocused and sent; the output
@@ -11,7 +11,7 @@ mod common;
 use common::hdmi::*;
 use common::test_frame;
 use refocus_hdl::boards::BoardConfig;
-use refocus_hdl::hdl::hdmi_pipe::HdmiPipe;
+use refocus_hdl::hdl::video::hdmi_pipe::HdmiPipe;
 use refocus_hdl::reference::dvi_rx::capture;
 use refocus_hdl::reference::tmds::{decode, Decoded, TmdsEncoder};
 use refocus_hdl::reference::Frame;

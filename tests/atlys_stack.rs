@@ -11,9 +11,9 @@
 mod common;
 
 use refocus_hdl::boards::BoardConfig;
-use refocus_hdl::hdl::pipe_core::expected_board_view;
 use refocus_hdl::hdl::stack::expected::{expected_view, reference_stack};
-use refocus_hdl::hdl::video_pipe::VideoPipe;
+use refocus_hdl::hdl::video::pipe_core::expected_board_view;
+use refocus_hdl::hdl::video::video_pipe::VideoPipe;
 use refocus_hdl::reference::tmds::{self as swtmds, Decoded};
 use refocus_hdl::reference::{Frame, Interp};
 use refocus_hdl::sim::verilog_sim::Simulator;

@@ -171,7 +171,7 @@ fn recover_words(ev: &[Event], pixel_ps: f64) -> Vec<Option<[u16; 3]>> {
         }
         assert_eq!(
             word[0],
-            refocus_hdl::hdl::serializer::CLOCK_LANE_WORD,
+            refocus_hdl::hdl::video::serializer::CLOCK_LANE_WORD,
             "clock lane word at {} ps",
             w[0]
         );

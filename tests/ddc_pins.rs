@@ -19,7 +19,7 @@ fn root() -> PathBuf {
 }
 
 /// Quarter SCL period (ps): SCL = 833 kHz, 89 local clocks (74.25 MHz) a bit —
-/// the slave is specified for a clock ≥ 64× SCL (`hdl/i2c_slave.rs`); a real DDC
+/// the slave is specified for a clock ≥ 64× SCL (`hdl/video/i2c_slave.rs`); a real DDC
 /// master runs at 100 kHz, 8× slower.
 const Q_PS: u64 = 300_000;
 

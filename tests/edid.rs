@@ -6,7 +6,7 @@
 //! read past 127 (wrap), a current-address read, a wrong device address (no ACK),
 //! and spikes on SCL and SDA shorter than the glitch filter.
 
-use refocus_hdl::hdl::edid_rom::EdidRom;
+use refocus_hdl::hdl::video::edid_rom::EdidRom;
 use refocus_hdl::reference::edid::{edid_bytes, EdidMode};
 use refocus_hdl::sim::tools::{require, run, scratch};
 use rust_hdl::prelude::*;

@@ -10,8 +10,8 @@ use std::path::{Path, PathBuf};
 #[allow(unused_imports)]
 use std::process::Command;
 
-use refocus_hdl::hdl::serializer::{TmdsLane, CLOCK_LANE_WORD};
-use refocus_hdl::hdl::tmds::TmdsEncoder;
+use refocus_hdl::hdl::video::serializer::{TmdsLane, CLOCK_LANE_WORD};
+use refocus_hdl::hdl::video::tmds::TmdsEncoder;
 use refocus_hdl::hdl::xilinx::BufPll;
 use refocus_hdl::reference::tmds::{self as swtmds, Decoded};
 

@@ -1,4 +1,4 @@
-//! The fast linear focal stack (`reference::stack_linear`) against the plain
+//! The fast linear focal stack (`reference::stack::linear`) against the plain
 //! path written out here: every slice from `refocus_linear` (the SPEC §9
 //! reference), the focus measure of `focus_measure`, and the strict-greater
 //! scan (ties → the lower index). Exact, float and lut (F = 8 overflows the

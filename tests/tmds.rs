@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 #[allow(unused_imports)]
 use std::process::Command;
 
-use refocus_hdl::hdl::tmds::{tmds_header, TmdsEncoder, TMDS_LATENCY};
+use refocus_hdl::hdl::video::tmds::{tmds_header, TmdsEncoder, TMDS_LATENCY};
 
 /// One TMDS input per pixel clock.
 #[derive(Clone, Copy, Debug)]

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 #[allow(unused_imports)]
 use std::process::Command;
 
-use refocus_hdl::hdl::video_timing::VideoTiming;
+use refocus_hdl::hdl::video::video_timing::VideoTiming;
 use refocus_hdl::reference::video_timing::{RasterPixel, VideoMode};
 
 /// Runs a `VideoTiming` in rust-hdl for `cycles` clocks after a reset and returns

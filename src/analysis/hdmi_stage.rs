@@ -4,7 +4,7 @@
 //!
 //! The block ([`HdmiStage`]) is the same DVI transmitter ([`DviTx`], the sink of
 //! the Atlys top) behind one register for the frame buffer's read (a dual-port
-//! RAM with registered output): a [`VideoTiming`](crate::hdl::video_timing)
+//! RAM with registered output): a [`VideoTiming`](crate::hdl::video::video_timing)
 //! raster for [`stage_mode`] (the frame as the active area, short porches), its
 //! position `x`, `y` on output ports for the frame buffer, which returns the
 //! pixel combinationally; encoders 0 = blue (c0 = hsync, c1 = vsync), 1 = green,
@@ -15,8 +15,8 @@
 //! software twin symbol by symbol in every run).
 
 use crate::error::{Error, Result};
-use crate::hdl::dvi_tx::{DviTx, SINK_TMDS_DELAY};
-use crate::hdl::video_timing::TIMING_BITS;
+use crate::hdl::video::dvi_tx::{DviTx, SINK_TMDS_DELAY};
+use crate::hdl::video::video_timing::TIMING_BITS;
 use crate::reference::video_timing::VideoMode;
 use crate::reference::Frame;
 use crate::sim::tools::{scratch, CxxEffort};

@@ -11,6 +11,7 @@ use super::calibration::Calibration;
 use super::grid::Grid;
 use crate::error::{Error, Result};
 use crate::imageio::RawImage;
+use crate::reference::refocus::{M_MAX, M_MIN};
 use crate::reference::Frame;
 
 /// How a raw is sampled between pixel centres.
@@ -58,8 +59,10 @@ fn same_size(what: &str, img: &RawImage, size: [usize; 2]) -> Result<()> {
 
 /// Checks `m` against SPEC §1 and the calibration's pitch.
 pub fn check_m(m: usize, grid: &Grid) -> Result<()> {
-    if !(2..=16).contains(&m) {
-        return Err(Error::usage(format!("--m {m} is out of range 2..=16")));
+    if !(M_MIN..=M_MAX).contains(&m) {
+        return Err(Error::usage(format!(
+            "--m {m} is out of range {M_MIN}..={M_MAX}"
+        )));
     }
     let pmin = grid.pitch[0].min(grid.pitch[1]);
     if m as f64 > pmin.floor() {

@@ -155,12 +155,8 @@ pub fn model(kind: ModelKind, frac_bits: Option<u32>) -> Result<Model> {
     match (kind, frac_bits) {
         (ModelKind::Lut, f) => {
             let f = f.unwrap_or(4);
-            if f > Model::MAX_FRAC_BITS {
-                return Err(Error::usage(format!(
-                    "--frac-bits {f} is out of range 0..={}",
-                    Model::MAX_FRAC_BITS
-                )));
-            }
+            Model::frac_bits_in_range(f.into(), &format!("--frac-bits {f}"))
+                .map_err(Error::usage)?;
             Ok(Model::Lut { frac_bits: f })
         }
         (k, Some(f)) => Err(Error::usage(format!(

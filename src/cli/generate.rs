@@ -10,7 +10,7 @@ use crate::gen::testbench::{core_testbench, write_tb_data};
 use crate::gen::Generated;
 use crate::hdl::core::{plan, CoreConfig};
 use crate::hdl::stack::{StackHwConfig, STACK_TOP};
-use crate::hdl::tmds::{tmds_header, TmdsEncoder};
+use crate::hdl::video::tmds::{tmds_header, TmdsEncoder};
 use crate::outln;
 use crate::reference::video_timing::video_format;
 use crate::reference::{Interp, Model, ModelKind};
@@ -263,7 +263,7 @@ pub fn generate_files(args: &Args) -> Result<Vec<Generated>> {
             ],
         )?,
     });
-    // HDMI input (issue 10, dvirx): the receiver's decoder and the EDID.
+    // HDMI input: the receiver's decoder and the EDID.
     files.extend(crate::gen::dvi_rx::dvi_rx_files(
         &video_format(&args.video)?,
         &regen,

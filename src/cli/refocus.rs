@@ -57,8 +57,10 @@ pub fn run(args: Args) -> Result<()> {
     let model = super::args::model(args.model, args.frac_bits)?;
     if !(reference::refocus::M_MIN..=reference::refocus::M_MAX).contains(&args.m) {
         return Err(Error::usage(format!(
-            "--m {} is out of range 2..=16",
-            args.m
+            "--m {} is out of range {}..={}",
+            args.m,
+            reference::refocus::M_MIN,
+            reference::refocus::M_MAX
         )));
     }
     let names: Vec<PathBuf> = shifts

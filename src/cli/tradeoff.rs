@@ -59,11 +59,8 @@ pub fn parse_frac_bits(s: &str) -> Result<Vec<u32>> {
                 "--frac-bits {s}: {p:?} is not a number of fraction bits"
             ))
         })?;
-        if f > 12 {
-            return Err(Error::usage(format!(
-                "--frac-bits {s}: F = {f} is out of range 0..=12"
-            )));
-        }
+        Model::frac_bits_in_range(f.into(), &format!("--frac-bits {s}: F = {f}"))
+            .map_err(Error::usage)?;
         if out.contains(&f) {
             return Err(Error::usage(format!("--frac-bits {s}: F = {f} repeated")));
         }

@@ -17,7 +17,7 @@
 //!
 //! Why this measure: summed absolute gradients of luminance are cheap (two
 //! subtractions, no multiplier beyond the luma weights) and were measured on a
-//! rendered three-layer scene (issue 12) to pick a depth within one step of the
+//! rendered three-layer scene to pick a depth within one step of the
 //! truth on 76–100 % of each layer with linear interpolation; the box makes the
 //! per-pixel decision stable across the texture's flat patches.
 

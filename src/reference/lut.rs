@@ -1,7 +1,7 @@
 //! The "sorted product" table of SPEC §3: `1/m` products with `F` fraction bits.
 //!
 //! This one function fills both the software model and the hardware ROMs
-//! (`hdl::lut_rom`), so the two can never disagree about the table itself.
+//! (`hdl::core::lut_rom`), so the two can never disagree about the table itself.
 
 /// Half-up rounding division `floor((2n + d) / (2d))`, for `n ≥ 0`, `d > 0`.
 pub fn rdiv(n: u64, d: u64) -> u64 {

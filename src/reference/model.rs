@@ -62,6 +62,19 @@ impl Model {
     }
     /// Largest fraction-bit count SPEC §3 allows.
     pub const MAX_FRAC_BITS: u32 = 12;
+
+    /// The one check of `F`'s range: `f` as a `u32`, or the message
+    /// "`what` is out of range 0..=12" for the caller's error kind.
+    pub fn frac_bits_in_range(f: i64, what: &str) -> std::result::Result<u32, String> {
+        if (0..=Self::MAX_FRAC_BITS as i64).contains(&f) {
+            Ok(f as u32)
+        } else {
+            Err(format!(
+                "{what} is out of range 0..={}",
+                Self::MAX_FRAC_BITS
+            ))
+        }
+    }
 }
 
 impl fmt::Display for Model {

@@ -44,12 +44,8 @@ pub fn check_geometry(width: usize, height: usize, m: usize) -> Result<()> {
 /// Checks a model's parameter.
 pub fn check_model(model: Model) -> Result<()> {
     if let Model::Lut { frac_bits } = model {
-        if frac_bits > Model::MAX_FRAC_BITS {
-            return Err(Error::usage(format!(
-                "frac-bits = {frac_bits} is out of range 0..={}",
-                Model::MAX_FRAC_BITS
-            )));
-        }
+        Model::frac_bits_in_range(frac_bits.into(), &format!("frac-bits = {frac_bits}"))
+            .map_err(Error::usage)?;
     }
     Ok(())
 }

@@ -1,4 +1,4 @@
-//! Software twin of the built-in plenoptic test source (`hdl::test_source`): two
+//! Software twin of the built-in plenoptic test source (`hdl::video::test_source`): two
 //! textured planes seen through the micro lenses with the SPEC §7 forward model
 //! `X = m·s − (m−1−u)·a` (likewise `Y` with `v, t`), integer shifts `a`.
 //!
@@ -8,6 +8,7 @@
 //! back plane there. Coordinates are computed modulo 4096 with a bias of
 //! [`BIAS`] (a multiple of every period), exactly as the hardware does.
 
+use crate::reference::refocus::{M_MAX, M_MIN};
 use crate::reference::Frame;
 
 /// Added to every fine-grid coordinate so that it stays non-negative in 12 bits.
@@ -70,8 +71,11 @@ impl TestSourceConfig {
 
     pub fn validate(&self) -> crate::Result<()> {
         let bad = |s: String| Err(crate::Error::usage(s));
-        if !(2..=16).contains(&self.m) {
-            return bad(format!("test source: m = {} outside 2..=16", self.m));
+        if !(M_MIN..=M_MAX).contains(&self.m) {
+            return bad(format!(
+                "test source: m = {} outside {M_MIN}..={M_MAX}",
+                self.m
+            ));
         }
         if self.n_s == 0 || self.n_s > 4095 || self.n_t == 0 || self.n_t > 4095 {
             return bad(format!(
@@ -128,7 +132,7 @@ impl TestSourceConfig {
     }
 
     /// The sensor frame as a core with `channels` sees it: RGB, or mono = the
-    /// green byte (as `hdl::stream::RgbToBus` takes it).
+    /// green byte (as `hdl::video::stream::RgbToBus` takes it).
     pub fn frame_channels(&self, channels: usize) -> Frame {
         Frame::from_fn(self.width(), self.height(), channels, |x, y, c| {
             let rgb = self.pixel(x, y);

@@ -1,5 +1,5 @@
 //! Software TMDS (DVI 1.0 §3.2) encoder and decoder, written from the spec's flow chart
-//! independently of the RustHDL block in `hdl::tmds`; the two are compared in the tests.
+//! independently of the RustHDL block in `hdl::video::tmds`; the two are compared in the tests.
 //!
 //! Conventions: a 10-bit symbol is a `u16` whose bit 0 is sent first on the wire
 //! (q_out[0]). The control tokens, written bit 9 first, are 1101010100, 0010101011,

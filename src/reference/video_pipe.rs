@@ -1,4 +1,4 @@
-//! Software twin of a board's pixel domain (`hdl::video_pipe`): the refocused
+//! Software twin of a board's pixel domain (`hdl::video::video_pipe`): the refocused
 //! test-source frame the display shows, and the TMDS symbols for each raster
 //! position, from the software models only (reference refocus, video timing,
 //! DVI 1.0 encoder).

@@ -36,6 +36,7 @@ use super::texture::{Direction, Texture};
 use super::{Camera, Effects, Engine, Layer, Noise, Region, Scene, Simulate, Stage, Vignetting};
 use crate::error::{Error, Result};
 use crate::reference::focus::{DEFAULT_RADIUS, MAX_RADIUS};
+use crate::reference::refocus::{M_MAX, M_MIN};
 use crate::reference::{Interp, Model, ModelKind};
 use std::ops::Range;
 use std::path::Path;
@@ -61,10 +62,10 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
     // [camera]
     let cam = raw.camera.get_ref();
     let m = *cam.m.get_ref();
-    if !(2..=16).contains(&m) {
+    if !(M_MIN as i64..=M_MAX as i64).contains(&m) {
         return Err(cx.err(
             Some(cam.m.span()),
-            format!("m = {m} is out of range 2..=16"),
+            format!("m = {m} is out of range {M_MIN}..={M_MAX}"),
         ));
     }
     let m = m as usize;
@@ -199,16 +200,8 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         }
         if let Some(f) = &s.frac_bits {
             let v = *f.get_ref();
-            if !(0..=Model::MAX_FRAC_BITS as i64).contains(&v) {
-                return Err(cx.err(
-                    Some(f.span()),
-                    format!(
-                        "frac_bits = {v} is out of range 0..={}",
-                        Model::MAX_FRAC_BITS
-                    ),
-                ));
-            }
-            simulate.frac_bits = v as u32;
+            simulate.frac_bits = Model::frac_bits_in_range(v, &format!("frac_bits = {v}"))
+                .map_err(|e| cx.err(Some(f.span()), e))?;
         }
         if let Some(i) = &s.interp {
             simulate.interp = *i.get_ref();

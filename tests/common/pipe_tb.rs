@@ -1,4 +1,4 @@
-//! The board pixel domain (`hdl::video_pipe::VideoPipe`: test source → core or
+//! The board pixel domain (`hdl::video::video_pipe::VideoPipe`: test source → core or
 //! stack → DVI transmitter words) exported and run as Verilog: one testbench
 //! builder for `tests/atlys.rs` and `tests/atlys_stack.rs`. The testbench clocks
 //! the pipe from reset, moves the slide switches at given cycles and records the
@@ -8,7 +8,7 @@
 
 use super::hdmi::{export, run_iverilog, run_verilator_skip, work_dir};
 use refocus_hdl::boards::BoardConfig;
-use refocus_hdl::hdl::video_pipe::VideoPipe;
+use refocus_hdl::hdl::video::video_pipe::VideoPipe;
 use refocus_hdl::sim::verilog_sim::Simulator;
 use rust_hdl::prelude::*;
 

@@ -9,10 +9,10 @@
 use super::hdmi_clocking::HdmiClocking;
 use super::{bind_pins, periodic};
 use crate::boards::BoardConfig;
-use crate::hdl::dvi_phy::DviPhy;
 use crate::hdl::dvi_rx_phy::phy::DviRxPhy;
-use crate::hdl::edid_rom::EdidRom;
-use crate::hdl::hdmi_pipe::HdmiPipe;
+use crate::hdl::video::dvi_phy::DviPhy;
+use crate::hdl::video::edid_rom::EdidRom;
+use crate::hdl::video::hdmi_pipe::HdmiPipe;
 use crate::hdl::xilinx::IobufOd;
 use rust_hdl::prelude::*;
 

@@ -13,9 +13,9 @@ pub mod hdmi_in;
 pub mod pins;
 
 use crate::boards::{Board, BoardConfig};
-use crate::hdl::clocking::Clocking;
-use crate::hdl::dvi_phy::DviPhy;
-use crate::hdl::video_pipe::VideoPipe;
+use crate::hdl::video::clocking::Clocking;
+use crate::hdl::video::dvi_phy::DviPhy;
+use crate::hdl::video::video_pipe::VideoPipe;
 use rust_hdl::prelude::*;
 
 /// Name of the exported top module.

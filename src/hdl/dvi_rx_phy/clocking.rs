@@ -5,7 +5,7 @@
 //!
 //! `reset` (asynchronous, active high) resets the PLL. The lock (PLL locked and
 //! BUFPLL synchronised) releases `rst_pclk2x` / `rst_pclk` through two flip-flops
-//! per domain, as in the transmitter's `hdl::clocking`. One PLL: the Atlys design
+//! per domain, as in the transmitter's `hdl::video::clocking`. One PLL: the Atlys design
 //! with receiver and transmitter uses two of the four.
 
 use crate::hdl::xilinx::{bufio2::Bufio2, ibufds::Ibufds};

@@ -5,7 +5,7 @@
 //! halves pair up, and where a TMDS word starts inside them, is arbitrary: the
 //! decoder's word alignment takes care of it.
 
-use crate::hdl::resize::Resize;
+use crate::hdl::video::resize::Resize;
 use rust_hdl::prelude::*;
 
 #[derive(LogicBlock)]

@@ -1,6 +1,6 @@
 //! A fixed delay of `n ≥ 0` clock cycles on a datapath word.
 
-use crate::hdl::lut_rom::WORD;
+use crate::hdl::core::lut_rom::WORD;
 use rust_hdl::prelude::*;
 
 #[derive(LogicBlock)]

@@ -22,8 +22,8 @@
 //! `r + 4` and the same address read back (read-first: row `ρ − r − 1`), so
 //! at stage `r + 5` it meets `F` of the same pixel.
 
-use crate::hdl::lut_rom::WORD;
-use crate::hdl::row_ram::RowRam;
+use crate::hdl::core::lut_rom::WORD;
+use crate::hdl::core::row_ram::RowRam;
 use rust_hdl::prelude::*;
 
 /// One slice's focus measure and pixel delay.

@@ -17,11 +17,11 @@
 //! one-pass loop variables (`for cc in C..C + 1`), which the generator
 //! evaluates as it does loop indices.
 
-use super::super::adder_tree::TREE;
+use super::super::core::adder_tree::TREE;
 use super::sigs;
-use crate::hdl::hfir::stage_rounding;
-use crate::hdl::lut_rom::{lut_rom, WORD};
-use crate::hdl::plan::HPlan;
+use crate::hdl::core::hfir::stage_rounding;
+use crate::hdl::core::lut_rom::{lut_rom, WORD};
+use crate::hdl::core::plan::HPlan;
 use crate::reference::Model;
 use rust_hdl::prelude::*;
 
@@ -38,7 +38,7 @@ pub struct HShared {
     /// The input pixel (all channels, R in the top byte).
     pub data_in: Signal<In, Bits<WORD>>,
     /// `data_out[j·C + c]`: slice `j`, channel `c` (8 bits for `lut`, the
-    /// exact sum for `exact`), [`crate::hdl::hfir::H_PIPE`] after its step.
+    /// exact sum for `exact`), [`crate::hdl::core::hfir::H_PIPE`] after its step.
     pub data_out: Vec<Signal<Out, Bits<WORD>>>,
     /// Per channel.
     rom: Vec<ROM<Bits<WORD>, 8>>,
@@ -265,7 +265,7 @@ impl Logic for HShared {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::hdl::hfir::{HCtl, H_PIPE};
+    use crate::hdl::core::hfir::{HCtl, H_PIPE};
     use crate::reference::lut::{lut_stage, lut_table};
     use crate::reference::shift::src_index;
 

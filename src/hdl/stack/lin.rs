@@ -1,6 +1,6 @@
 //! One slice of a linear stack (SPEC §9, §11): per channel a
-//! [`LinChannel`] (the single core's [`crate::hdl::hlin::HLin`] and
-//! [`crate::hdl::vlin_chan::VLinChan`]), built from the slice's own plans
+//! [`LinChannel`] (the single core's [`crate::hdl::core::hlin::HLin`] and
+//! [`crate::hdl::core::vlin_chan::VLinChan`]), built from the slice's own plans
 //! ([`super::slice_hplan`], [`super::slice_vplan`]: the shared leads, its own
 //! shift's sub-taps and banks), its shift select tied to 0, and its channels'
 //! bytes packed as the bus.
@@ -12,9 +12,9 @@
 //! exports correctly (rust-hdl 0.46, see `hshare`).
 
 use crate::error::Result;
-use crate::hdl::channel::LinChannel;
-use crate::hdl::lut_rom::WORD;
-use crate::hdl::plan::{HPlan, VPlan};
+use crate::hdl::core::channel::LinChannel;
+use crate::hdl::core::lut_rom::WORD;
+use crate::hdl::core::plan::{HPlan, VPlan};
 use crate::reference::Model;
 use rust_hdl::prelude::*;
 

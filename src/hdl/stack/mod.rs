@@ -4,7 +4,7 @@
 //! [`crate::reference::stack`].
 //!
 //! Shared by all slices: the input registers, the horizontal and vertical
-//! control ([`super::hfir::HCtl`], [`super::vfir::VCtl`] built from the plan of
+//! control ([`super::core::hfir::HCtl`], [`super::core::vfir::VCtl`] built from the plan of
 //! the whole shift list, so every slice has the same leads and comes out in
 //! the same cycle), the product ROM and horizontal delay line of each channel
 //! and tap 0's hold ([`hshare::HShared`]: each slice's taps read their own
@@ -35,8 +35,8 @@ pub mod top;
 
 pub use budget::*;
 
+use super::core::plan::{sub_src, HPlan, VPlan};
 use super::core::{bram_estimate, CoreConfig, XC6SLX45_RAMB16};
-use super::plan::{sub_src, HPlan, VPlan};
 use crate::error::{Error, Result};
 use crate::reference::focus::MAX_RADIUS;
 use crate::reference::{Interp, Model};
@@ -159,7 +159,7 @@ pub fn slice_vplan(shared: &VPlan, j: usize) -> VPlan {
 
 /// The horizontal plan of slice `j` alone: the shared plan's lead and delay
 /// line (so its positions and the shared control stay valid), shift `j`'s taps.
-/// A linear slice's [`super::hlin::HLin`] is built from it (shift select 0).
+/// A linear slice's [`super::core::hlin::HLin`] is built from it (shift select 0).
 pub fn slice_hplan(shared: &HPlan, j: usize) -> HPlan {
     HPlan {
         shifts: vec![shared.shifts[j]],

@@ -9,7 +9,7 @@
 //! meet stage `s`.
 
 use super::delay::Delay;
-use crate::hdl::lut_rom::WORD;
+use crate::hdl::core::lut_rom::WORD;
 use rust_hdl::prelude::*;
 
 #[derive(LogicBlock)]

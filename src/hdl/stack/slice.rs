@@ -8,9 +8,9 @@
 
 use super::sigs;
 use crate::error::Result;
-use crate::hdl::lut_rom::WORD;
-use crate::hdl::plan::VPlan;
-use crate::hdl::vfir::VChan;
+use crate::hdl::core::lut_rom::WORD;
+use crate::hdl::core::plan::VPlan;
+use crate::hdl::core::vfir::VChan;
 use crate::reference::Model;
 use rust_hdl::prelude::*;
 

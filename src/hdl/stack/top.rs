@@ -13,11 +13,11 @@ use super::select::Select;
 use super::slice::VSlices;
 use super::{plan, slice_hplan, StackHwConfig, StackPlan};
 use crate::error::Result;
-use crate::hdl::hfir::HCtl;
-use crate::hdl::lut_rom::WORD;
-use crate::hdl::plan::HPlan;
-use crate::hdl::resize::Resize;
-use crate::hdl::vfir::VCtl;
+use crate::hdl::core::hfir::HCtl;
+use crate::hdl::core::lut_rom::WORD;
+use crate::hdl::core::plan::HPlan;
+use crate::hdl::core::vfir::VCtl;
+use crate::hdl::video::resize::Resize;
 use crate::reference::Interp;
 use rust_hdl::prelude::*;
 

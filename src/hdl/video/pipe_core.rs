@@ -13,11 +13,11 @@
 
 use crate::error::{Error, Result};
 use crate::hdl::core::RefocusCore;
-use crate::hdl::pipe_config::PipeConfig;
 use crate::hdl::stack::expected::expected_view;
 use crate::hdl::stack::top::StackCore;
 use crate::hdl::stack::StackHwConfig;
-use crate::hdl::stream::Latency;
+use crate::hdl::video::pipe_config::PipeConfig;
+use crate::hdl::video::stream::Latency;
 use crate::reference::Frame;
 use rust_hdl::prelude::*;
 

@@ -19,9 +19,9 @@
 use super::hlin::weight_table;
 use super::lut_rom::WORD;
 use super::plan::{weight_parity, VPlan};
-use super::resize::{Mul16, Resize};
 use super::row_ram::RowRam;
 use super::vfir::k16w;
+use crate::hdl::video::resize::{Mul16, Resize};
 use crate::reference::Model;
 use rust_hdl::prelude::*;
 

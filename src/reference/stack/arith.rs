@@ -1,9 +1,9 @@
-//! The integer steps of the fast nearest slices ([`super::stack_slices`]):
+//! The integer steps of the fast nearest slices ([`super::slices`]):
 //! the final division and the `lut` stages, in forms that vectorise, each
 //! verified against the exact rule for every reachable input when the slicer
 //! is made (so a wrong constant makes the fast path refuse, not differ).
 
-use super::lut::rdiv;
+use crate::reference::lut::rdiv;
 
 /// How a sum becomes an output byte: `⌊x·inv + bias⌋` with `x = mul·s + add`,
 /// then clamped to `max` (verified against the exact rule for every reachable `s`).
@@ -109,7 +109,7 @@ impl Quot {
     }
 }
 
-/// [`super::lut::lut_stage`] in 16 bits (so that it vectorises 16 lanes wide): the views
+/// [`crate::reference::lut::lut_stage`] in 16 bits (so that it vectorises 16 lanes wide): the views
 /// are only made when every sum plus the rounding half fits.
 #[inline(always)]
 pub(crate) fn stage16(a: u16, frac_bits: u32) -> u16 {

@@ -17,12 +17,12 @@
 //! The core's own `out_valid`/`out_sof` are compared with the display window every
 //! cycle; a mismatch sets the sticky `sync_error` (LED 1 on the Atlys).
 
-use crate::hdl::dvi_tx::{DviTx, SINK_PIXEL_DELAY, SINK_TMDS_DELAY};
-use crate::hdl::pipe_config::PipeConfig;
-use crate::hdl::pipe_core::PipeCore;
-use crate::hdl::stream::{BusToRgb, Latency, RgbToBus};
-use crate::hdl::test_source::TestSource;
-use crate::hdl::video_timing::{VideoTiming, TIMING_BITS};
+use crate::hdl::video::dvi_tx::{DviTx, SINK_PIXEL_DELAY, SINK_TMDS_DELAY};
+use crate::hdl::video::pipe_config::PipeConfig;
+use crate::hdl::video::pipe_core::PipeCore;
+use crate::hdl::video::stream::{BusToRgb, Latency, RgbToBus};
+use crate::hdl::video::test_source::TestSource;
+use crate::hdl::video::video_timing::{VideoTiming, TIMING_BITS};
 use rust_hdl::prelude::*;
 
 /// The pixel-clock domain of a board top; `DW = 8·C` is the core's bus width.

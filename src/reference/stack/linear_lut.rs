@@ -1,4 +1,4 @@
-//! The `lut` model of the fast linear focal stack ([`super::stack_linear`]),
+//! The `lut` model of the fast linear focal stack ([`super::linear`]),
 //! bit-exact to the reference's `lut_rows` (SPEC §9): each tap's table `L_w` is
 //! not linear, so nothing slides; instead every table is applied once.
 //!
@@ -7,17 +7,17 @@
 //!   `2m` taps' shifted rows, then the 8-bit stage.
 //! - Vertical: each staged row is mapped through every used `L_w` as it enters
 //!   the ring (a verified 16-bit multiply-high or f32 division, not a gather:
-//!   [`super::stack_arith`]), so output row `q` is again a plain sum of `2m`
+//!   [`super::arith`]), so output row `q` is again a plain sum of `2m`
 //!   ring rows, then the final stage.
 //! - All sums are `u16`: made only when every sum plus the rounding half fits.
 
-use super::frame::Frame;
-use super::linear::linear_lut_table;
-use super::stack_arith::{stage16, Div, Quot};
-use super::stack_linear::{reach, span, taps};
-use super::stack_linear_exact::SLACK;
-use super::stack_slices::RowSink;
-use super::stack_views::split;
+use super::arith::{stage16, Div, Quot};
+use super::linear::{reach, span, taps};
+use super::linear_exact::SLACK;
+use super::slices::RowSink;
+use super::views::split;
+use crate::reference::frame::Frame;
+use crate::reference::linear::linear_lut_table;
 
 /// `L_w` of a staged 8-bit value, verified against the table for `0..=255`.
 #[derive(Clone, Copy, Debug)]

@@ -1,18 +1,32 @@
 //! `refocus_core`: the SPEC §4 streaming core — input registers, the shared
 //! horizontal and vertical control, and one [`Channel`] per colour channel.
 
-use super::channel::{Channel, LinChannel};
-use super::hfir::{HCtl, H_PIPE};
-use super::hlin::H_PIPE_LIN;
-use super::lut_rom::WORD;
-use super::plan::{HPlan, VPlan};
-use super::resize::Resize;
-use super::vfir::{VCtl, V_PIPE};
-use super::vlin::{lin_word_bits, V_PIPE_LIN};
+pub mod adder_tree;
+pub mod channel;
+pub mod divider;
+pub mod hfir;
+pub mod hlin;
+pub mod input_raster;
+pub mod lut_rom;
+pub mod plan;
+pub mod row_ram;
+pub mod vctl;
+pub mod vfir;
+pub mod vlin;
+pub mod vlin_chan;
+
 use crate::error::{Error, Result};
+use crate::hdl::video::resize::Resize;
 use crate::reference::refocus::{M_MAX, M_MIN};
 use crate::reference::{Interp, Model};
+use channel::{Channel, LinChannel};
+use hfir::{HCtl, H_PIPE};
+use hlin::H_PIPE_LIN;
+use lut_rom::WORD;
+use plan::{HPlan, VPlan};
 use rust_hdl::prelude::*;
+use vfir::{VCtl, V_PIPE};
+use vlin::{lin_word_bits, V_PIPE_LIN};
 
 /// Generation-time parameters of a core.
 #[derive(Clone, Debug, PartialEq)]
@@ -77,11 +91,9 @@ impl CoreConfig {
                     "the float model is the accuracy yardstick and is never synthesised: use exact or lut",
                 ))
             }
-            Model::Lut { frac_bits } if frac_bits > Model::MAX_FRAC_BITS => {
-                return Err(Error::usage(format!(
-                    "frac-bits = {frac_bits} is out of range 0..={}",
-                    Model::MAX_FRAC_BITS
-                )))
+            Model::Lut { frac_bits } => {
+                Model::frac_bits_in_range(frac_bits.into(), &format!("frac-bits = {frac_bits}"))
+                    .map_err(Error::usage)?;
             }
             _ => {}
         }

@@ -1,12 +1,12 @@
 //! The `exact`/`float` model of the fast linear focal stack
-//! ([`super::stack_linear`]): the phase-slid sums of [`Plan`] on whole rows,
+//! ([`super::linear`]): the phase-slid sums of [`Plan`] on whole rows,
 //! `u16` horizontally, `u32` vertically, then the verified f32 `rdiv(T, 4m⁴)`.
 
-use super::frame::Frame;
-use super::stack_arith::Div;
-use super::stack_linear::{span, Plan};
-use super::stack_slices::RowSink;
-use super::stack_views::split;
+use super::arith::Div;
+use super::linear::{span, Plan};
+use super::slices::RowSink;
+use super::views::split;
+use crate::reference::frame::Frame;
 
 /// Extra lenses of padding so that the horizontal pass runs whole 16-lane
 /// vectors past `n_s` (into scratch rows; the extra lanes are dropped) instead
@@ -195,7 +195,7 @@ fn hpass(
 mod tests {
     use super::*;
     use crate::reference::lut::rdiv;
-    use crate::reference::stack_linear::MAX_LINEAR_FAST_M;
+    use crate::reference::stack::linear::MAX_LINEAR_FAST_M;
 
     #[test]
     fn the_f32_division_is_found_for_every_fast_m_and_is_exact() {

@@ -1,9 +1,9 @@
 //! The DVI transmitter's serial half: four [`TmdsLane`]s (blue, green, red and
 //! the clock lane sending [`CLOCK_LANE_WORD`]) driven by the pixel, 2× and
 //! BUFPLL I/O clocks, out through OBUFDS pairs. Pixel-domain words come from
-//! `hdl::dvi_tx::DviTx`.
+//! `hdl::video::dvi_tx::DviTx`.
 
-use crate::hdl::serializer::{TmdsLane, CLOCK_LANE_WORD};
+use crate::hdl::video::serializer::{TmdsLane, CLOCK_LANE_WORD};
 use rust_hdl::prelude::*;
 
 #[derive(LogicBlock)]

@@ -2,7 +2,7 @@
 //! SPEC §5): a display [`VideoTiming`] raster shown on `raster`, the pixel for
 //! each position taken [`SINK_PIXEL_DELAY`] cycle later on `pixel`, and three
 //! TMDS encoders (0 = blue with c0 = hsync, c1 = vsync; 1 = green; 2 = red). The
-//! serial half (OSERDES2 lanes in other clock domains) is `hdl::dvi_phy`, as in
+//! serial half (OSERDES2 lanes in other clock domains) is `hdl::video::dvi_phy`, as in
 //! litevideo's split of the video core from its PHY.
 //!
 //! Schedule: the raster shows position `(x, y)` during cycle `n`; `de` and the
@@ -11,12 +11,12 @@
 //! reset, so the encoders leave reset in blanking with a cleared disparity.
 //! The symbols for `(x, y)` are on `tmds*` after edge `n + SINK_TMDS_DELAY`.
 //!
-//! Used by the Atlys top (`hdl::video_pipe`) and by the scenes' HDMI stage
+//! Used by the Atlys top (`hdl::video::video_pipe`) and by the scenes' HDMI stage
 //! (`analysis::hdmi_stage`): one display half, not two.
 
-use crate::hdl::stream::RasterOut;
-use crate::hdl::tmds::{TmdsEncoder, TMDS_LATENCY};
-use crate::hdl::video_timing::VideoTiming;
+use crate::hdl::video::stream::RasterOut;
+use crate::hdl::video::tmds::{TmdsEncoder, TMDS_LATENCY};
+use crate::hdl::video::video_timing::VideoTiming;
 use crate::reference::video_timing::VideoMode;
 use rust_hdl::prelude::*;
 

@@ -1,12 +1,12 @@
-//! The slice-by-slice path of the focal stack ([`super::stack`]): each slice
+//! The slice-by-slice path of the focal stack ([`super`]): each slice
 //! refocused by the reference, measured with [`Focus`] and folded into a
 //! running per-pixel [`Choice`] (strictly greater measure replaces: ties → the
 //! lower index). Used for linear stacks and windows too wide for the fused path.
 
-use super::focus::Focus;
-use super::frame::Frame;
-use super::stack::{slice, AllInFocus, StackConfig};
+use super::{slice, AllInFocus, StackConfig};
 use crate::error::Result;
+use crate::reference::focus::Focus;
+use crate::reference::frame::Frame;
 
 /// The running per-pixel choice: best measure so far, its slice index, its pixel.
 pub(super) struct Choice {

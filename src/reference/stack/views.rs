@@ -1,13 +1,14 @@
 //! The view split shared by every slice of a nearest focal stack
-//! ([`super::stack_slices`]): each input row cut once into its `m` view rows per
+//! ([`super::slices`]): each input row cut once into its `m` view rows per
 //! channel, padded with the edge lens on both sides (SPEC §2's clamp), with the
 //! `lut` model's input table `L[x]` applied on the way.
 
-use super::frame::Frame;
-use super::lut::lut_table;
-use super::model::Model;
-use super::shift::floor_div;
-use super::stack_arith::{Div, Quot};
+use super::arith::{Div, Quot};
+use crate::reference::frame::Frame;
+use crate::reference::lut::lut_table;
+use crate::reference::model::Model;
+use crate::reference::refocus::{M_MAX, M_MIN};
+use crate::reference::shift::floor_div;
 
 /// What the slicer computes.
 #[derive(Clone, Copy, Debug)]
@@ -59,7 +60,7 @@ pub(super) fn span(m: usize, shift: i64) -> (i64, i64) {
 impl Views {
     /// The split of `frame` for every shift in `shifts`; `None` where the fast
     /// path does not apply (another model, sums beyond `u16`, a shift far beyond
-    /// the frame), and the caller uses [`super::refocus`].
+    /// the frame), and the caller uses [`crate::reference::refocus`].
     pub fn new(frame: &Frame, m: usize, shifts: &[i64], model: Model) -> Option<Self> {
         Self::new_threads(frame, m, shifts, model, 1)
     }
@@ -73,7 +74,7 @@ impl Views {
         threads: usize,
     ) -> Option<Self> {
         let (w, h, c) = (frame.width, frame.height, frame.channels);
-        if !(2..=16).contains(&m)
+        if !(M_MIN..=M_MAX).contains(&m)
             || w % m != 0
             || h % m != 0
             || w == 0
@@ -139,7 +140,7 @@ impl Views {
 /// Each row of `frame` cut into its `m` view rows per channel (`[y][u][ch][q]`,
 /// `n_s + 2·pad` samples each, `map[x]` of the sample), the edge lenses
 /// replicated into `pad` lenses on both sides (the clamp); rows split among
-/// `threads`. Shared with the linear stack ([`super::stack_linear`]).
+/// `threads`. Shared with the linear stack ([`super::linear`]).
 pub(super) fn split(frame: &Frame, m: usize, pad: usize, map: &[u16], threads: usize) -> Vec<u16> {
     let (w, h, c) = (frame.width, frame.height, frame.channels);
     let ns = w / m;

@@ -14,7 +14,7 @@
 //! registered: `valid`, `sof` (pixel (0, 0)) and `data` (RGB, R in the top byte)
 //! follow `valid` by [`TEST_SOURCE_LATENCY`] cycle.
 
-use crate::hdl::stream::{Latency, PixelOut};
+use crate::hdl::video::stream::{Latency, PixelOut};
 use crate::reference::test_source::{TestSourceConfig, BIAS};
 use rust_hdl::prelude::*;
 

@@ -1,6 +1,6 @@
 //! The received raster's position and mode check, from the decoder's `de`,
 //! `hsync`, `vsync` (SPEC §10): the HDMI source's equivalent of the display
-//! [`VideoTiming`](crate::hdl::video_timing::VideoTiming) counters.
+//! [`VideoTiming`](crate::hdl::video::video_timing::VideoTiming) counters.
 //!
 //! - `x` is the cycle offset from the last rising `de` (0 = first active pixel
 //!   of a line, through the blanking up to `h_total - 1`), `y` the index of the
@@ -14,7 +14,7 @@
 //!   `h_active` (a dead link decodes as data) is a bad line in that cycle.
 //! - `frame_start` pulses at the first active pixel of a frame.
 
-use crate::hdl::video_timing::TIMING_BITS;
+use crate::hdl::video::video_timing::TIMING_BITS;
 use crate::reference::video_timing::VideoMode;
 use rust_hdl::prelude::*;
 

@@ -3,7 +3,7 @@
 //! e.g. the board's 100 MHz), `reset`, `scl`, `sda` (pin levels), `sda_oe` (drive
 //! SDA low; the board top makes the open-drain tristate).
 
-use crate::hdl::i2c_slave::I2cSlave;
+use crate::hdl::video::i2c_slave::I2cSlave;
 use rust_hdl::prelude::*;
 
 /// The DDC address of an EDID.

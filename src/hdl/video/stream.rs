@@ -11,7 +11,7 @@
 //!   sources and sinks and a core's `8·C`-bit bus (mono = the green byte; shown as
 //!   gray, R = G = B).
 
-use crate::hdl::video_timing::TIMING_BITS;
+use crate::hdl::video::video_timing::TIMING_BITS;
 use rust_hdl::prelude::*;
 
 /// A pixel stream, driving side.

@@ -5,7 +5,7 @@
 //! decoder, the core and the transmitter, so there is no frame buffer and the
 //! display raster is *locked* to the received one.
 //!
-//! Schedule (as [`VideoPipe`](crate::hdl::video_pipe::VideoPipe), with the
+//! Schedule (as [`VideoPipe`](crate::hdl::video::video_pipe::VideoPipe), with the
 //! input raster in place of the source raster): input pixel (i, j) is the
 //! received active pixel (x0 + i, y0 + j) (the window centred as on the output),
 //! registered once onto the core's input; the sink raster runs `lead =
@@ -24,13 +24,13 @@
 //! cut's detection on, and after a re-lock the refocused picture is back from
 //! the display frame of the first live input frame.
 
+use crate::hdl::core::input_raster::InputRaster;
 use crate::hdl::dvi_rx::core::DviRxCore;
-use crate::hdl::dvi_tx::{DviTx, SINK_PIXEL_DELAY, SINK_TMDS_DELAY};
-use crate::hdl::input_raster::InputRaster;
-use crate::hdl::pipe_config::PipeConfig;
-use crate::hdl::pipe_core::PipeCore;
-use crate::hdl::stream::{BusToRgb, Latency, RgbToBus};
-use crate::hdl::video_timing::TIMING_BITS;
+use crate::hdl::video::dvi_tx::{DviTx, SINK_PIXEL_DELAY, SINK_TMDS_DELAY};
+use crate::hdl::video::pipe_config::PipeConfig;
+use crate::hdl::video::pipe_core::PipeCore;
+use crate::hdl::video::stream::{BusToRgb, Latency, RgbToBus};
+use crate::hdl::video::video_timing::TIMING_BITS;
 use rust_hdl::prelude::*;
 
 /// Cycles from the decoder's output to the core's input (one register).

@@ -1,6 +1,6 @@
 //! The slices of a linear focal stack (SPEC §9), fast and bit-exact to
-//! [`super::refocus_linear`] under `exact` and `float` (`tests/stack_linear.rs`
-//! compares them). The same layout as the nearest slices ([`super::stack_slices`]):
+//! [`crate::reference::refocus_linear`] under `exact` and `float` (`tests/stack_linear.rs`
+//! compares them). The same layout as the nearest slices ([`super::slices`]):
 //!
 //! - Output column `k = L·m + p` (lens `L`, phase `p`), view `i`, has two taps:
 //!   view row `u = m−1−i` at lens `L + d` with weight `2m − w` and at `L + d + 1`
@@ -19,11 +19,11 @@
 //!   it when the views are made (exact for `m ≤ 9`; larger `m`: the plain path).
 //! - Rows go to the planar focus measure and selection as the nearest ones do.
 
-use super::frame::Frame;
-use super::model::Model;
-use super::stack_linear_exact::{ExactSlicer, ExactViews};
-use super::stack_linear_lut::{LutSlicer, LutViews};
-use super::stack_slices::{RowSink, SliceRows};
+use super::linear_exact::{ExactSlicer, ExactViews};
+use super::linear_lut::{LutSlicer, LutViews};
+use super::slices::{RowSink, SliceRows};
+use crate::reference::frame::Frame;
+use crate::reference::model::Model;
 
 /// Largest `m` of the fast path: the horizontal sums `255·2m²` fit `u16` up to
 /// 11, the f32 `rdiv(T, 4m⁴)` is exact up to 9 (larger `m`: the plain path).

@@ -1,5 +1,5 @@
 //! The slices of a nearest-neighbour focal stack, fast and bit-exact to
-//! [`super::refocus`] (`exact` and `lut`; `tests/stack.rs` and the unit tests
+//! [`crate::reference::refocus`] (`exact` and `lut`; `tests/stack.rs` and the unit tests
 //! below compare them).
 //!
 //! What is shared between the slices, and why it is faster than `K` refocus calls:
@@ -16,17 +16,17 @@
 //!   view, one row in and one out: about 2 adds a sample instead of `m`. The
 //!   vertical pass does the same from output row `q − 1` to `q` of a lens row.
 //! - Rows stay phase-major and channel-planar (`p`, channel, `L`) through both
-//!   passes, the division and the focus measure ([`super::stack_select`]); only a
+//!   passes, the division and the focus measure ([`super::select`]); only a
 //!   slice somebody wants to see is interleaved back to sensor order.
 //! - The horizontal pass is streamed through a ring of the few lens rows the
 //!   vertical pass of one output lens row reads, so it stays in cache; all
 //!   buffers are made once per stack, none per slice.
 
-use super::frame::Frame;
-use super::lut::lut_stage;
-use super::shift::floor_div;
-use super::stack_arith::stage16;
-use super::stack_views::{reach, span, Kind, Views};
+use super::arith::stage16;
+use super::views::{reach, span, Kind, Views};
+use crate::reference::frame::Frame;
+use crate::reference::lut::lut_stage;
+use crate::reference::shift::floor_div;
 
 /// Per phase (or output row) `p ≥ 1`, the terms that change from `p − 1`:
 /// `(view, old lens offset, new lens offset)`; phase 0's full list apart.
@@ -96,7 +96,7 @@ pub trait RowSink {
 }
 
 /// Makes a stack's slices one planar output row at a time (the nearest
-/// [`RowSlicer`], the linear [`super::stack_linear::LinSlicer`]).
+/// [`RowSlicer`], the linear [`super::linear::LinSlicer`]).
 pub trait SliceRows {
     fn slice_rows(&mut self, shift: i64, sink: &mut impl RowSink);
 }
@@ -370,7 +370,7 @@ mod tests {
                 let mut out = Frame::filled(1, 1, 1, 0);
                 for &a in &shifts {
                     slice_frame(&mut s, a, &mut out);
-                    let want = super::super::refocus(&f, m, a, model).unwrap();
+                    let want = crate::reference::refocus(&f, m, a, model).unwrap();
                     assert_eq!(out, want, "m = {m}, c = {c}, a' = {a}, {model}");
                 }
             }

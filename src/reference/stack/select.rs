@@ -1,9 +1,9 @@
-//! The focus measure and the selection of SPEC §11 ([`super::focus`],
-//! [`super::stack`]) on nearest slices as [`super::stack_slices`] streams them:
+//! The focus measure and the selection of SPEC §11 ([`crate::reference::focus`],
+//! [`super`]) on nearest slices as [`super::slices`] streams them:
 //! rows phase-major and channel-planar (`(p·C + ch)·n_s + L` for column
 //! `L·m + p`), so that no slice is interleaved back to sensor order and every
 //! step is a contiguous, vectorisable pass over rows. Bit-exact to
-//! [`super::focus::Focus`] and the strict-greater selection (tests below).
+//! [`crate::reference::focus::Focus`] and the strict-greater selection (tests below).
 //!
 //! In `u16` throughout: `g ≤ 510`, a window sum `≤ 510·(2r+1)²`, which fits
 //! for `r ≤` [`MAX_FAST_RADIUS`]; larger windows take the plain path.
@@ -16,8 +16,8 @@
 //!   in full, each later phase from the one before (one in, one out) — over
 //!   column sums padded with zero lenses, which is the clipping.
 
-use super::frame::Frame;
-use super::stack_slices::interleave;
+use super::slices::interleave;
+use crate::reference::frame::Frame;
 
 /// Largest radius the `u16` measure holds (`510·11² < 2^16`).
 pub const MAX_FAST_RADIUS: usize = 5;

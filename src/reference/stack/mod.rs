@@ -2,7 +2,7 @@
 //!
 //! For the shift list `a'_0 < … < a'_{K−1}`: every slice `I_j` is the reference
 //! refocus at `a'_j` (the stack's model and interpolation), `F_j` its focus measure
-//! ([`super::focus`]), and per pixel
+//! ([`crate::reference::focus`]), and per pixel
 //!
 //! ```text
 //!   depth(x, y) = the smallest j with F_j(x, y) = max_i F_i(x, y)   (ties → lower index)
@@ -25,17 +25,26 @@
 //! each slice with the reference and measures it (`stack_choice`). Checked against a
 //! brute-force model in `tests/stack.rs` and the plain path in `tests/stack_linear.rs`.
 
-pub use super::depth_colour::depth_colour;
-use super::focus::MAX_RADIUS;
-use super::frame::Frame;
-use super::interp::Interp;
-use super::model::Model;
-use super::stack_choice::{finish, run, Choice};
-use super::stack_linear::{LinSlicer, LinViews};
-use super::stack_select::{PlanarChoice, PlanarMeasure, MAX_FAST_RADIUS};
-use super::stack_slices::{interleave, RowSink, RowSlicer, SliceRows};
-use super::stack_views::Views;
+pub mod arith;
+pub mod choice;
+pub mod linear;
+pub mod linear_exact;
+pub mod linear_lut;
+pub mod select;
+pub mod slices;
+pub mod views;
+
 use crate::error::{Error, Result};
+pub use crate::reference::depth_colour::depth_colour;
+use crate::reference::focus::MAX_RADIUS;
+use crate::reference::frame::Frame;
+use crate::reference::interp::Interp;
+use crate::reference::model::Model;
+use choice::{finish, run, Choice};
+use linear::{LinSlicer, LinViews};
+use select::{PlanarChoice, PlanarMeasure, MAX_FAST_RADIUS};
+use slices::{interleave, RowSink, RowSlicer, SliceRows};
+use views::Views;
 
 /// Most slices a depth map can index in 8 bits.
 pub const MAX_SLICES: usize = 256;
@@ -80,7 +89,7 @@ impl StackConfig {
 
 /// One slice: the reference refocus under the stack's model and interpolation.
 pub fn slice(frame: &Frame, m: usize, shift: i64, model: Model, interp: Interp) -> Result<Frame> {
-    super::refocus_interp(frame, m, shift, model, interp)
+    crate::reference::refocus_interp(frame, m, shift, model, interp)
 }
 
 /// The shared view split of the fused path (nearest or linear).
@@ -94,8 +103,8 @@ fn fast_views(frame: &Frame, m: usize, cfg: &StackConfig, threads: usize) -> Res
     if cfg.radius > MAX_FAST_RADIUS {
         return Ok(None);
     }
-    super::refocus::check_geometry(frame.width, frame.height, m)?;
-    super::refocus::check_model(cfg.model)?;
+    crate::reference::refocus::check_geometry(frame.width, frame.height, m)?;
+    crate::reference::refocus::check_model(cfg.model)?;
     let (s, model) = (&cfg.shifts, cfg.model);
     Ok(match cfg.interp {
         Interp::Nearest => Views::new_threads(frame, m, s, model, threads).map(Fast::Nearest),

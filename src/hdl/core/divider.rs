@@ -4,8 +4,8 @@
 //! [`Reciprocal::new`] (it checks them all). Two pipeline stages.
 
 use super::lut_rom::WORD;
-use super::resize::{Mul16, Resize};
 use crate::error::{Error, Result};
+use crate::hdl::video::resize::{Mul16, Resize};
 use crate::reference::lut::rdiv;
 use rust_hdl::prelude::*;
 
