@@ -10,7 +10,10 @@
 // cycles (also for odd divides) and rising edges aligned to each other at start-up
 // (phase 0). LOCKED rises after 32 CLKFBIN rising edges, so it only rises when the
 // feedback loop is wired (CLK_FEEDBACK "CLKFBOUT": CLKFBIN driven by CLKFBOUT).
-// RST (asynchronous) stops the outputs and drops LOCKED.
+// RST (asynchronous) stops the outputs and drops LOCKED; so does a stopped CLKIN
+// (no edge for 4 periods), after which the next clock is measured afresh.
+// Once running, the VCO follows the input's frequency when its stable period moves
+// by more than 0.2 %.
 // Simplified: open loop (outputs are not phase-aligned to CLKIN, no jitter, no
 // lock-acquisition transient: outputs are clean from the first edge); only phase 0,
 // duty 0.5, CLK_FEEDBACK "CLKFBOUT" and COMPENSATION "INTERNAL" are modelled, any
@@ -115,6 +118,13 @@ module PLL_BASE (CLKFBOUT, CLKOUT0, CLKOUT1, CLKOUT2, CLKOUT3, CLKOUT4, CLKOUT5,
         t_in = $realtime - t_last;
       end
       t_last = $realtime;
+      // a locked PLL follows its input's frequency (a clock mux switching to a
+      // source 0.5 % off): the VCO period is re-derived when the input's stable
+      // period moves by more than 0.2 % (edge jitter stays below that)
+      if (stable >= 3 && run
+          && ((t_in * DIVCLK_DIVIDE / CLKFBOUT_MULT / 2.0 - half) > 0.002 * half
+              || (half - t_in * DIVCLK_DIVIDE / CLKFBOUT_MULT / 2.0) > 0.002 * half))
+        half = t_in * DIVCLK_DIVIDE / CLKFBOUT_MULT / 2.0;
       if (stable == 3 && !run) begin
         if ((t_in - CLKIN_PERIOD * 1000.0) > 0.01 * t_in
             || (CLKIN_PERIOD * 1000.0 - t_in) > 0.01 * t_in) begin
@@ -150,6 +160,14 @@ module PLL_BASE (CLKFBOUT, CLKOUT0, CLKOUT1, CLKOUT2, CLKOUT3, CLKOUT4, CLKOUT5,
     if (run) begin
       set_outputs;
       #(half) h = h + 64'd1;
+      // loss of the input clock (no CLKIN edge for 4 periods): LOCKED drops, the
+      // outputs stop and the next clock is measured afresh (a cable pulled and
+      // a source at another frequency plugged in)
+      if (run && t_last >= 0.0 && $realtime - t_last > 4.0 * t_in) begin
+        run = 1'b0;
+        stable = 0;
+        t_last = -1.0;
+      end
       if (!run) h = 64'd0;
     end else begin
       {CLKOUT0, CLKOUT1, CLKOUT2, CLKOUT3, CLKOUT4, CLKOUT5, CLKFBOUT} = 7'd0;
