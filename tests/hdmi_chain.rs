@@ -151,12 +151,12 @@ fn testbench(fc: u64) -> String {
         7,
         fc,
     );
-    for l in 0..3 {
+    for (l, (pa, pb)) in PHASES[0].iter().zip(&PHASES[1]).enumerate() {
         lanes.push_str(&lane_process(
             &format!("lane_d{l}"),
             &format!("d{l}"),
             &format!("sym{l}[(k / 10) % {fc}][k % 10]"),
-            [PHASES[0][l], PHASES[1][l]],
+            [*pa, *pb],
             JIT_DATA,
             100 + l as u32,
             fc,
