@@ -1,13 +1,13 @@
 //! Generated files of the DVI receiver (SPEC §10): `hdl_out/dvi_rx_decoder.v`, the
 //! pixel-domain decoder exported alone, and `hdl_out/edid.hex`.
 
-use crate::cli::generate::Generated;
 use crate::error::Result;
 use crate::gen::header::regenerate_line;
+use crate::gen::Generated;
 use crate::hdl::dvi_rx::decoder::DviRxDecoder;
 use crate::hdl::dvi_rx::decoder_header;
-use crate::reference::edid::{edid_bytes, edid_hex, EdidMode};
-use crate::reference::video_timing::{default_format, VideoFormat};
+use crate::reference::edid::{edid_bytes, edid_hex, edid_modes_for, EdidMode};
+use crate::reference::video_timing::VideoFormat;
 use rust_hdl::prelude::*;
 use std::path::PathBuf;
 
@@ -27,22 +27,6 @@ fn decoder_verilog_with(regen: &str) -> Result<String> {
         *last = regenerate_line(regen);
     }
     crate::gen::verilog::export_verilog(&uut, DECODER_TOP, &header)
-}
-
-/// The modes the EDID lists: exactly the mode the top is built for (`--video`),
-/// the only one it takes (`InputRaster::mode_ok` checks the generated raster), so
-/// a source sends that mode. The tiny simulation raster is never served (a board
-/// refuses `--input hdmi --video tiny`); its EDID only feeds the simulations.
-pub fn edid_modes_for(video: &VideoFormat) -> Vec<EdidMode> {
-    vec![EdidMode {
-        mode: video.mode,
-        pixel_10khz: (video.pixel_mhz * 100.0).round() as u16,
-    }]
-}
-
-/// The modes of the default generation (720p60).
-pub fn edid_modes() -> Vec<EdidMode> {
-    edid_modes_for(&default_format())
 }
 
 /// `hdl_out/edid.hex` for `modes`.
