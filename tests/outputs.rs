@@ -187,7 +187,7 @@ fn stack_slices_views_and_animation_carry_provenance() {
     let (_, depth, frames, n) = read_png(&anim);
     assert_eq!((depth, n), (8, 4));
     for (j, a) in (-1i64..=2).enumerate() {
-        let (text, _, slice, _) = read_png(&st.join(format!("shift_{a:+03}.png")));
+        let (text, _, slice, _) = read_png(&st.join(format!("slice_{j}_a{a:+}.png")));
         provenance_ok(&text, &raw, &a.to_string(), "lut");
         assert_eq!(frames[j], slice[0], "frame {j} is slice a' = {a}");
     }

@@ -33,6 +33,8 @@ pub fn reference_stack(
         model: cfg.model,
         interp: cfg.interp,
         radius: cfg.radius,
+        // The hardware stack is still eq. 13's (first) until its plan follows the anchor.
+        anchor: crate::reference::Anchor::First,
     };
     all_in_focus(frame, cfg.m, &sc, 1)
 }
