@@ -11,6 +11,7 @@ pub mod prepare;
 pub mod refocus;
 pub mod render;
 pub mod simulate;
+pub mod stack_list;
 pub mod tradeoff;
 pub mod views;
 

@@ -40,12 +40,12 @@ pub struct PipeRunSpec<'a> {
 /// for mono) and its lead.
 pub fn export_pipe(cfg: &BoardConfig) -> (String, usize) {
     if cfg.core.channels == 3 {
-        let mut uut = VideoPipe::<24>::new(cfg).unwrap();
+        let mut uut = VideoPipe::<24>::new(&cfg.pipe().unwrap()).unwrap();
         uut.connect_all();
         let lead = uut.lead();
         (export(&uut, "video_pipe", "// board pixel domain"), lead)
     } else {
-        let mut uut = VideoPipe::<8>::new(cfg).unwrap();
+        let mut uut = VideoPipe::<8>::new(&cfg.pipe().unwrap()).unwrap();
         uut.connect_all();
         let lead = uut.lead();
         (export(&uut, "video_pipe", "// board pixel domain"), lead)
