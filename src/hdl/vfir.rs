@@ -29,8 +29,11 @@ use crate::error::Result;
 use crate::reference::Model;
 use rust_hdl::prelude::*;
 
-/// Cycles from a step to the stage output: RAM read, ROM, 4 tree levels, 2 rounding.
-pub const V_PIPE: usize = 8;
+/// Cycles from a step to the stage output: RAM read, word register, ROM, 4 tree
+/// levels, 2 rounding. The word register (`wq`) cuts the path from a bank's
+/// block-RAM output through its part and bypass multiplexers into the product
+/// ROM's address: without it the ECP5 placed at 64–75 MHz (issue 19).
+pub const V_PIPE: usize = 9;
 
 /// One bank's row bases: where its view's next row is written, and which row
 /// slot the tap reads for the current output row.
@@ -222,6 +225,8 @@ pub struct VChan {
     wreg: DFF<Bits<WORD>>,
     byp: Vec<DFF<Bit>>,
     word: Vec<Signal<Local, Bits<WORD>>>,
+    /// The tap's word, registered before the ROM (see [`V_PIPE`]).
+    wq: Vec<DFF<Bits<WORD>>>,
     prod: Vec<DFF<Bits<WORD>>>,
     tree: AdderTree,
     rounded: Signal<Local, Bits<WORD>>,
@@ -271,6 +276,7 @@ impl VChan {
             wreg: Default::default(),
             byp: (0..plan.m).map(|_| DFF::default()).collect(),
             word: (0..plan.m).map(|_| Default::default()).collect(),
+            wq: regs(plan.m),
             prod: regs(TREE),
             tree: AdderTree::default(),
             rounded: Default::default(),
@@ -320,8 +326,10 @@ impl Logic for VChan {
             if self.byp[g].q.val() {
                 self.word[g].next = self.wreg.q.val();
             }
+            self.wq[g].clock.next = self.clock.val();
+            self.wq[g].d.next = self.word[g].val();
             self.roms[g].address.next =
-                self.word[g].val().get_bits::<8>(self.c_zero5.val().index());
+                self.wq[g].q.val().get_bits::<8>(self.c_zero5.val().index());
         }
         for i in 0..TREE {
             self.prod[i].clock.next = self.clock.val();
@@ -329,7 +337,7 @@ impl Logic for VChan {
         }
         for g in 0..self._m {
             if self.c_exact.val() {
-                self.prod[g].d.next = self.word[g].val();
+                self.prod[g].d.next = self.wq[g].q.val();
             } else {
                 self.prod[g].d.next = self.roms[g].data.val();
             }

@@ -25,9 +25,13 @@ use super::vfir::k16w;
 use crate::reference::Model;
 use rust_hdl::prelude::*;
 
-/// Cycles from a step to the stage output: RAM read, pair of products, 4 tree
-/// levels, 2 rounding (the same as nearest's).
-pub const V_PIPE_LIN: usize = 8;
+/// Cycles from a step to the stage output: RAM read, word register, pair of
+/// products, 4 tree levels, 2 rounding (the same as nearest's). The word
+/// registers (`wqe`, `wqo`, after the bypass) cut the block-RAM output → bypass
+/// and parity multiplexers → ROM → adder path, as `vfir::V_PIPE`'s does (issue
+/// 19). They sit before the parity multiplexer, not on the ROM address, so
+/// that Yosys still cannot turn the `{ρ, x}` ROMs into block RAM.
+pub const V_PIPE_LIN: usize = 9;
 
 /// Bits of a stored row word: the 8-bit `lut` stage output, or the exact
 /// horizontal sum `Σ w·x ≤ 510·m²`.
@@ -75,8 +79,8 @@ pub struct VLinTap {
     pub sel: Signal<In, Bits<4>>,
     pub sel_in: Signal<In, Bits<4>>,
     pub data_in: Signal<In, Bits<WORD>>,
-    /// `L_{2m−w}[x0] + L_w[x1]` of the column read two cycles before (the
-    /// products are formed combinationally from the RAM word and summed).
+    /// `L_{2m−w}[x0] + L_w[x1]` of the column read three cycles before (the
+    /// products are formed combinationally from the registered RAM word and summed).
     pub sum: Signal<Out, Bits<WORD>>,
     wen: Signal<Local, Bit>,
     wpar: DFF<Bit>,
@@ -121,6 +125,12 @@ pub struct VLinTap {
     word_o: Signal<Local, Bits<WORD>>,
     x0: Signal<Local, Bits<WORD>>,
     x1: Signal<Local, Bits<WORD>>,
+    wqe: DFF<Bits<WORD>>,
+    wqo: DFF<Bits<WORD>>,
+    epar0: DFF<Bit>,
+    epar1: DFF<Bit>,
+    erho0: DFF<Bits<5>>,
+    erho1: DFF<Bits<5>>,
     a0: Resize<5, 12>,
     a1: Resize<5, 12>,
     xa0: Resize<8, 12>,
@@ -252,6 +262,12 @@ impl VLinTap {
             a1: Default::default(),
             xa0: Default::default(),
             xa1: Default::default(),
+            wqe: Default::default(),
+            wqo: Default::default(),
+            epar0: Default::default(),
+            epar1: Default::default(),
+            erho0: Default::default(),
+            erho1: Default::default(),
             rom0: weight_rom(m, model),
             rom1: weight_rom(m, model),
             w0: Default::default(),
@@ -305,7 +321,8 @@ impl Logic for VLinTap {
     fn update(&mut self) {
         dff_setup!(
             self, clock, wpar, whb, rpar0, rhb0, rpar1, rhb1, fhb, bq0, bt0, np0, s10, d10, ge0,
-            bq1, bt1, np1, s11, d11, ge1, wreg, byp_e, byp_o, dpar0, dpar1, drho0, drho1, rsum
+            bq1, bt1, np1, s11, d11, ge1, wreg, byp_e, byp_o, dpar0, dpar1, drho0, drho1, rsum,
+            wqe, wqo, epar0, epar1, erho0, erho1
         );
         self.bank_e.clock.next = self.clock.val();
         self.bank_o.clock.next = self.clock.val();
@@ -464,23 +481,30 @@ impl Logic for VLinTap {
         if self.byp_o.q.val() {
             self.word_o.next = self.wreg.q.val();
         }
-        self.x0.next = self.word_e.val();
-        if self.dpar0.q.val() {
-            self.x0.next = self.word_o.val();
+        // One cycle later again (registered words): the pair and its products.
+        self.wqe.d.next = self.word_e.val();
+        self.wqo.d.next = self.word_o.val();
+        self.epar0.d.next = self.dpar0.q.val();
+        self.epar1.d.next = self.dpar1.q.val();
+        self.erho0.d.next = self.drho0.q.val();
+        self.erho1.d.next = self.drho1.q.val();
+        self.x0.next = self.wqe.q.val();
+        if self.epar0.q.val() {
+            self.x0.next = self.wqo.q.val();
         }
-        self.x1.next = self.word_e.val();
-        if self.dpar1.q.val() {
-            self.x1.next = self.word_o.val();
+        self.x1.next = self.wqe.q.val();
+        if self.epar1.q.val() {
+            self.x1.next = self.wqo.q.val();
         }
-        self.a0.din.next = self.drho0.q.val();
-        self.a1.din.next = self.drho1.q.val();
+        self.a0.din.next = self.erho0.q.val();
+        self.a1.din.next = self.erho1.q.val();
         self.xa0.din.next = self.x0.val().get_bits::<8>(self.c_zero5.val().index());
         self.xa1.din.next = self.x1.val().get_bits::<8>(self.c_zero5.val().index());
         self.rom0.address.next = (self.a0.dout.val() << self.c_8.val()) | self.xa0.dout.val();
         self.rom1.address.next = (self.a1.dout.val() << self.c_8.val()) | self.xa1.dout.val();
         // exact: the weight 2ρ + e times the exact row sum.
-        self.w0.din.next = self.drho0.q.val();
-        self.w1.din.next = self.drho1.q.val();
+        self.w0.din.next = self.erho0.q.val();
+        self.w1.din.next = self.erho1.q.val();
         self.mul0.a.next = self.x0.val().get_bits::<16>(self.c_zero5.val().index());
         self.mul1.a.next = self.x1.val().get_bits::<16>(self.c_zero5.val().index());
         self.mul0.b.next = (self.w0.dout.val() << self.c_one16.val()) + self.c_e16.val();
