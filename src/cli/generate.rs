@@ -64,6 +64,11 @@ pub struct Args {
     /// Board top level to generate as well.
     #[arg(long, value_enum, default_value = "atlys")]
     pub board: Board,
+    /// The part: for --board ulx3s 85k (default), 45k, 25k or 12k; for --board
+    /// none the part the core's plan is checked against (xc6slx45, lfe5u-85f, ...;
+    /// default xc6slx45); the Atlys carries only the xc6slx45.
+    #[arg(long)]
+    pub device: Option<String>,
     /// Shifts the board's slide switches choose among (index = switch value;
     /// default 0,2,4,6; not with --stack, whose views the switches choose).
     #[arg(long, allow_hyphen_values = true)]
@@ -290,6 +295,17 @@ fn tree(out: &Path, files: &[Generated]) -> crate::output::Tree {
 }
 
 pub fn run(args: Args) -> Result<()> {
+    // Until the board plug-ins land, generate plans for the XC6SLX45 only
+    // (`build --board none --device lfe5u-85f` places the core on an ECP5).
+    if let Some(d) = args
+        .device
+        .as_deref()
+        .filter(|d| !d.eq_ignore_ascii_case("xc6slx45"))
+    {
+        return Err(Error::usage(format!(
+            "--device {d}: generate checks plans against the xc6slx45 only; use `build --board none --device {d}`"
+        )));
+    }
     let cfg = args.core_config()?;
     // Checked even when no board uses them: a bad value is never ignored.
     super::args::shifts(

@@ -1,6 +1,7 @@
 //! The `refocus-hdl` command line: one file per subcommand.
 
 pub mod args;
+pub mod build;
 pub mod calibrate;
 pub mod clocks;
 pub mod focal_stack;
@@ -39,6 +40,8 @@ pub enum Command {
     Calibrate(calibrate::Args),
     /// Align a raw with its calibration into m × m micro images (SPEC §8).
     Prepare(prepare::Args),
+    /// Place, route, time and pack a design on the open ECP5 flow.
+    Build(build::Args),
 }
 
 pub fn run(cli: Cli) -> crate::Result<()> {
@@ -51,5 +54,6 @@ pub fn run(cli: Cli) -> crate::Result<()> {
         Command::Simulate(a) => simulate::run(a),
         Command::Calibrate(a) => calibrate::run(a),
         Command::Prepare(a) => prepare::run(a),
+        Command::Build(a) => build::run(a),
     }
 }
