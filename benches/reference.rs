@@ -1,9 +1,10 @@
 //! Speed of the software reference on the paper's frame (1140 × 720 RGB, m = 6,
-//! shift 4), nearest (SPEC §2) and linear (SPEC §9): `cargo bench --bench reference`.
+//! shift 4), nearest (SPEC §2) and linear (SPEC §9), both anchors (SPEC §2) in the
+//! same run: `cargo bench --bench reference`.
 //! Single thread; prints the median of N timed runs after a warm-up, in ms/frame
 //! and frames per second.
 
-use refocus_hdl::reference::{refocus_interp, Frame, Interp, Model};
+use refocus_hdl::reference::{refocus_interp, Anchor, Frame, Interp, Model};
 use std::time::Instant;
 
 fn main() {
@@ -24,11 +25,15 @@ fn main() {
     println!(
         "reference refocus, {w} x {h} x 3, m = {m}, shift = {shift}, one thread, median of {runs}"
     );
-    let cases = [Interp::Nearest, Interp::Linear]
-        .into_iter()
-        .flat_map(|i| [Model::Exact, Model::Lut { frac_bits: 4 }, Model::Float].map(|m| (i, m)));
-    for (interp, model) in cases {
-        let refocus = |f: &Frame, m, s, model| refocus_interp(f, m, s, model, interp);
+    let cases = Anchor::ALL.into_iter().flat_map(|a| {
+        [Interp::Nearest, Interp::Linear]
+            .into_iter()
+            .flat_map(move |i| {
+                [Model::Exact, Model::Lut { frac_bits: 4 }, Model::Float].map(|m| (a, i, m))
+            })
+    });
+    for (anchor, interp, model) in cases {
+        let refocus = |f: &Frame, m, s, model| refocus_interp(f, m, s, model, interp, anchor);
         for _ in 0..3 {
             std::hint::black_box(refocus(&frame, m, shift, model).unwrap());
         }
@@ -44,7 +49,8 @@ fn main() {
         t.sort_by(|a, b| a.partial_cmp(b).unwrap());
         let med = t[runs / 2];
         println!(
-            "{:>8} {:>10}: {med:7.2} ms/frame ({:6.1} fps; min {:.2} ms, max {:.2} ms)",
+            "{:>6} {:>8} {:>10}: {med:7.2} ms/frame ({:6.1} fps; min {:.2} ms, max {:.2} ms)",
+            anchor.to_string(),
             interp.to_string(),
             model.to_string(),
             1e3 / med,

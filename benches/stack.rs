@@ -6,6 +6,7 @@
 
 use refocus_hdl::reference::focus::{Focus, DEFAULT_RADIUS};
 use refocus_hdl::reference::stack::{all_in_focus, StackConfig};
+use refocus_hdl::reference::Anchor;
 use refocus_hdl::reference::{refocus, Frame, Interp, Model};
 use std::time::Instant;
 
@@ -116,7 +117,7 @@ fn main() {
         }
         let (med, _, _, cpu, _) = median(runs, || {
             for &a in &shifts {
-                std::hint::black_box(refocus(&frame, m, a, model).unwrap());
+                std::hint::black_box(refocus(&frame, m, a, model, Anchor::First).unwrap());
             }
         });
         println!(
@@ -127,7 +128,7 @@ fn main() {
     if !wanted("focus") {
         return;
     }
-    let slice = refocus(&frame, m, 3, Model::Exact).unwrap();
+    let slice = refocus(&frame, m, 3, Model::Exact, Anchor::First).unwrap();
     let mut focus = Focus::new(DEFAULT_RADIUS);
     let mut out = vec![];
     let (med, _, _, cpu, _) = median(runs, || {

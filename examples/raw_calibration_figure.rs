@@ -8,6 +8,7 @@
 
 use refocus_hdl::calib::{self, plot, AlignOptions, Calibration, Plane, Resample};
 use refocus_hdl::imageio;
+use refocus_hdl::reference::Anchor;
 use refocus_hdl::reference::{refocus, Frame, Model};
 use std::path::Path;
 
@@ -93,7 +94,13 @@ fn main() -> refocus_hdl::Result<()> {
     )];
     panels.push(rgb(&a.frame));
     for &s in &shifts {
-        panels.push(rgb(&refocus(&a.frame, m, s, Model::Lut { frac_bits: 4 })?));
+        panels.push(rgb(&refocus(
+            &a.frame,
+            m,
+            s,
+            Model::Lut { frac_bits: 4 },
+            Anchor::First,
+        )?));
     }
     let side = panels.iter().map(|p| p.height).max().unwrap();
     let panels: Vec<Frame> = panels

@@ -4,6 +4,7 @@
 //!
 //! `cargo run --release --example readme_figure [OUT.png]`
 
+use refocus_hdl::reference::Anchor;
 use refocus_hdl::reference::{refocus, Frame, Model};
 use refocus_hdl::{imageio, scene};
 
@@ -21,7 +22,7 @@ fn main() -> refocus_hdl::Result<()> {
     let (x0, y0, w, h) = (186, 96, 288, 192);
     let mut panels = vec![crop(&r.raw, x0, y0, w, h)];
     for a in [-5, 5] {
-        let o = refocus(&r.raw, m, a, Model::Lut { frac_bits: 4 })?;
+        let o = refocus(&r.raw, m, a, Model::Lut { frac_bits: 4 }, Anchor::First)?;
         panels.push(crop(&o, x0, y0, w, h));
     }
     let gap = 8;

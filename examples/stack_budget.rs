@@ -75,7 +75,7 @@ fn main() -> refocus_hdl::error::Result<()> {
     // Per-slice banks against one raw-row buffer shared by all slices.
     let shifts = centred_shifts(5, 2);
     println!("\n## Vertical storage of a' in {shifts:?}, RGB, m = 6, 1140 x 720\n");
-    let vp = VPlan::new(6, 120, 1140, &shifts)?;
+    let vp = VPlan::new(6, 120, 1140, &shifts, refocus_hdl::reference::Anchor::First)?;
     for model in [Model::Lut { frac_bits: 4 }, Model::Exact] {
         let core = CoreConfig {
             m: 6,
@@ -84,13 +84,19 @@ fn main() -> refocus_hdl::error::Result<()> {
             shifts: vec![0],
             model,
             interp: Interp::Nearest,
+            anchor: refocus_hdl::reference::Anchor::First,
         };
         let per_slice: Vec<f64> = (0..shifts.len())
             .map(|j| bram_estimate(&refocus_hdl::hdl::stack::slice_vplan(&vp, j), &core))
             .collect();
         let own: Vec<f64> = shifts
             .iter()
-            .map(|&a| bram_estimate(&VPlan::new(6, 120, 1140, &[a]).unwrap(), &core))
+            .map(|&a| {
+                bram_estimate(
+                    &VPlan::new(6, 120, 1140, &[a], refocus_hdl::reference::Anchor::First).unwrap(),
+                    &core,
+                )
+            })
             .collect();
         println!(
             "{model}: per-slice banks at the shared lead dv = {}: {:?} = {:.1} RAMB16 (each slice at its own lead: {:?} = {:.1}, but then the slices leave {} rows apart and need that many rows of delay)",

@@ -93,7 +93,7 @@ use refocus_hdl::hdl::video_pipe::VideoPipe;
 use refocus_hdl::reference::tmds::Decoded;
 use refocus_hdl::reference::video_pipe::{expected_frame, expected_symbols};
 use refocus_hdl::reference::video_timing::{video_format, VideoMode};
-use refocus_hdl::reference::Model;
+use refocus_hdl::reference::{Anchor, Model};
 
 /// Checks recorded TMDS words (index = cycles after reset) against the software
 /// models for display frame `frame_no`, and decodes the window back to the
@@ -192,7 +192,8 @@ fn video_pipe_rusthdl_tiny_mode_matches_reference() {
 fn video_pipe_rusthdl_tiny_mode_linear_core() {
     let mut cfg = BoardConfig::tiny().unwrap();
     cfg.core.interp = refocus_hdl::reference::Interp::Linear;
-    cfg.core.shifts = vec![1, 2];
+    // Odd shifts at even m under centre: the weight parity e = 0 case.
+    cfg.core.shifts = vec![1, 3];
     cfg.validate().unwrap();
     let mut near = cfg.clone();
     near.core.interp = refocus_hdl::reference::Interp::Nearest;
@@ -369,6 +370,7 @@ fn m4_mono_config() -> BoardConfig {
         shifts: vec![-4, 1, 3],
         model: Model::Exact,
         interp: Default::default(),
+        anchor: Default::default(),
     };
     BoardConfig::new(&ATLYS, video_format("720p60").unwrap(), core).unwrap()
 }
@@ -406,19 +408,37 @@ fn refusal(cfg: &refocus_hdl::Result<()>) -> String {
     }
 }
 
+/// The paper's Atlys top at 720p60 with these switch shifts and anchor.
+fn paper_top(shifts: &[i64], anchor: Anchor) -> BoardConfig {
+    let core = CoreConfig {
+        shifts: shifts.to_vec(),
+        anchor,
+        ..CoreConfig::paper()
+    };
+    BoardConfig::new(&ATLYS, video_format("720p60").unwrap(), core).unwrap()
+}
+
 /// Shifts past the vertical blank are taken at either mode: every shift whose
-/// banks fit block RAM (720p RGB: up to +11, whose vertical lead of 55 lines
-/// is almost twice the 30 blank lines).
+/// banks fit block RAM (720p RGB, `first`: up to +11, whose vertical lead of 55
+/// lines is almost twice the 30 blank lines; `centre`: −16 … +17, leads 45, 43).
 #[test]
 fn atlys_takes_shifts_past_the_vertical_blank() {
-    for shifts in [vec![0, 2, 4, 7], vec![0, 4, 8], vec![11]] {
-        let cfg = BoardConfig::paper(&shifts).unwrap();
-        cfg.validate().unwrap();
-        let (_, _, t) = refocus_hdl::hdl::core::plan(&cfg.core).unwrap();
-        assert!(
-            t.dv > 30 && t.min_frame_idle_lines == 0,
-            "{shifts:?}: {t:?}"
-        );
+    for (anchor, lists) in [
+        (
+            Anchor::First,
+            vec![vec![0, 2, 4, 7], vec![0, 4, 8], vec![11]],
+        ),
+        (Anchor::Centre, vec![vec![0, 4, 17], vec![-16, 0], vec![17]]),
+    ] {
+        for shifts in lists {
+            let cfg = paper_top(&shifts, anchor);
+            cfg.validate().unwrap();
+            let (_, _, t) = refocus_hdl::hdl::core::plan(&cfg.core).unwrap();
+            assert!(
+                t.dv > 30 && t.min_frame_idle_lines == 0,
+                "{anchor} {shifts:?}: {t:?}"
+            );
+        }
     }
     let core = CoreConfig {
         shifts: vec![0, 4, 8],
@@ -430,19 +450,26 @@ fn atlys_takes_shifts_past_the_vertical_blank() {
         .unwrap();
 }
 
-/// Past +11 the 720p RGB top's banks no longer fit: the refusal names the top,
-/// block RAM with its numbers, the largest fitting shift and the parameter.
+/// Past +11 (`first`) or +17 / −16 (`centre`) the 720p RGB top's banks no
+/// longer fit: the refusal names the top, block RAM with its numbers, the
+/// largest fitting shift of that sign and the parameter.
 #[test]
 fn atlys_refuses_positive_shift_past_block_ram_with_numbers() {
-    let msg = refusal(&BoardConfig::paper(&[0, 4, 12]).unwrap().validate());
-    for part in [
-        "refocus_atlys (720p60)'s multi-shift core",
-        "RAMB16",
-        "the XC6SLX45 has 116",
-        "largest shift of this sign that fits is 11",
-        "--board-shifts",
+    for (anchor, shifts, largest) in [
+        (Anchor::First, [0, 4, 12], 11),
+        (Anchor::Centre, [0, 4, 18], 17),
+        (Anchor::Centre, [0, 4, -17], -16),
     ] {
-        assert!(msg.contains(part), "'{part}' missing: {msg}");
+        let msg = refusal(&paper_top(&shifts, anchor).validate());
+        for part in [
+            "refocus_atlys (720p60)'s multi-shift core".to_string(),
+            "RAMB16".into(),
+            "the XC6SLX45 has 116".into(),
+            format!("largest shift of this sign that fits is {largest}"),
+            "--board-shifts".into(),
+        ] {
+            assert!(msg.contains(&part), "{anchor}: '{part}' missing: {msg}");
+        }
     }
 }
 
@@ -648,7 +675,7 @@ fn atlys_top_follows_the_core_options_and_mode() {
         "m = 4, 240 x 150 lenses, 1 channel(s), exact; shifts [-4, 1, 3]",
         "960 x 600 input at (160, 60) in 720p60 (1650 x 750)",
         "--m 4 --lenses 240,150 --channels 1",
-        "--model exact --board atlys --board-shifts=-4,1,3 --video 720p60",
+        "--model exact --anchor centre --board atlys --board-shifts=-4,1,3 --video 720p60",
     ] {
         assert!(head.contains(part), "'{part}' missing:\n{head}");
     }

@@ -173,8 +173,15 @@ fn tiny() -> (BoardConfig, Frame, Frame) {
     let cfg = BoardConfig::tiny().unwrap();
     let c = &cfg.core;
     let input = test_frame(c.width(), c.height(), 3, 0, 10);
-    let out = refocus_hdl::reference::refocus_interp(&input, c.m, c.shifts[0], c.model, c.interp)
-        .unwrap();
+    let out = refocus_hdl::reference::refocus_interp(
+        &input,
+        c.m,
+        c.shifts[0],
+        c.model,
+        c.interp,
+        c.anchor,
+    )
+    .unwrap();
     (cfg, input, out)
 }
 
@@ -302,8 +309,15 @@ fn hdmi_pipe_verilog_verilator_full_720p_frame() {
     let sw = 2;
     let c = &cfg.core;
     let input = test_frame(c.width(), c.height(), 3, 0, 720);
-    let out = refocus_hdl::reference::refocus_interp(&input, c.m, c.shifts[sw], c.model, c.interp)
-        .unwrap();
+    let out = refocus_hdl::reference::refocus_interp(
+        &input,
+        c.m,
+        c.shifts[sw],
+        c.model,
+        c.interp,
+        c.anchor,
+    )
+    .unwrap();
     let mode = cfg.video.mode;
     let fc = mode.frame_cycles() as usize;
     let line = mode.h_total() as usize;

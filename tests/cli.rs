@@ -3,6 +3,7 @@
 //! work.
 
 use refocus_hdl::imageio;
+use refocus_hdl::reference::Anchor;
 use refocus_hdl::reference::{refocus, Frame, Model};
 use std::path::{Path, PathBuf};
 use std::process::Output;
@@ -60,7 +61,7 @@ fn refocus_writes_one_image_and_a_focal_stack() {
         String::from_utf8_lossy(&out.stderr)
     );
     let o = imageio::load_quiet(&d.join("o.png")).unwrap().0;
-    assert_eq!(o, refocus(&f, 6, -3, Model::Exact).unwrap());
+    assert_eq!(o, refocus(&f, 6, -3, Model::Exact, Anchor::Centre).unwrap());
 
     let st = d.join("stack");
     let out = run(&[
@@ -82,7 +83,7 @@ fn refocus_writes_one_image_and_a_focal_stack() {
         let o = imageio::load_quiet(&p).unwrap().0;
         assert_eq!(
             o,
-            refocus(&f, 6, a, Model::Lut { frac_bits: 4 }).unwrap(),
+            refocus(&f, 6, a, Model::Lut { frac_bits: 4 }, Anchor::Centre).unwrap(),
             "{}",
             p.display()
         );
@@ -233,7 +234,10 @@ fn sixteen_bit_palette_and_gray_alpha_inputs_work() {
             .collect(),
     };
     let got = imageio::load_quiet(&d.join("o16.png")).unwrap().0;
-    assert_eq!(got, refocus(&want, 6, 1, Model::Exact).unwrap());
+    assert_eq!(
+        got,
+        refocus(&want, 6, 1, Model::Exact, Anchor::Centre).unwrap()
+    );
 
     // Palette PNG (written with the png crate): expanded to RGB.
     let palette: Vec<u8> = (0..16u8)
@@ -277,7 +281,7 @@ fn sixteen_bit_palette_and_gray_alpha_inputs_work() {
     );
     assert_eq!(
         imageio::load_quiet(&d.join("opal.png")).unwrap().0,
-        refocus(&want, 6, 2, Model::Lut { frac_bits: 4 }).unwrap()
+        refocus(&want, 6, 2, Model::Lut { frac_bits: 4 }, Anchor::Centre).unwrap()
     );
 
     // Gray + alpha: gray, alpha dropped (warned).
@@ -402,4 +406,68 @@ fn every_command_has_help() {
     }
     let out = run(&["refocus"]);
     assert_eq!(out.status.code(), Some(2));
+}
+
+/// `--anchor`: default centre, `first` is eq. 13, an unknown name is one line
+/// naming both, exit 2, nothing written — on refocus, generate and tradeoff.
+#[test]
+fn anchor_option_default_first_and_refusal() {
+    let d = dir("anchor");
+    let f = sample(5, 6, 4, 3);
+    imageio::save_png(&f, &d.join("in.png")).unwrap();
+    let refocus_to = |name: &str, extra: &[&str]| {
+        let o = d.join(name);
+        let input = d.join("in.png");
+        let mut args = vec!["refocus", s(&input), "-o", s(&o)];
+        args.extend(["--m", "5", "--shift", "-3", "--model", "exact"]);
+        args.extend(extra);
+        (run(&args), o)
+    };
+    for (name, extra, anchor) in [
+        ("c.png", &[][..], Anchor::Centre),
+        ("f.png", &["--anchor", "first"][..], Anchor::First),
+    ] {
+        let (out, o) = refocus_to(name, extra);
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let got = imageio::load_quiet(&o).unwrap().0;
+        assert_eq!(
+            got,
+            refocus(&f, 5, -3, Model::Exact, anchor).unwrap(),
+            "{anchor}"
+        );
+        assert!(String::from_utf8_lossy(&out.stderr).contains(&format!("anchor {anchor}")));
+    }
+    let (out, _) = refocus_to("bad.png", &["--anchor", "center"]);
+    fails(
+        &out,
+        "unknown anchor 'center' (centre or first)",
+        &d,
+        &["c.png", "f.png", "in.png"],
+    );
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr).trim().lines().count(),
+        1
+    );
+    for cmd in [
+        vec![
+            "generate",
+            "--no-synth",
+            "--out",
+            s(&d),
+            "--anchor",
+            "middle",
+        ],
+        vec!["tradeoff", "--out", s(&d), "--anchor", "middle"],
+    ] {
+        fails(
+            &run(&cmd),
+            "unknown anchor 'middle' (centre or first)",
+            &d,
+            &["c.png", "f.png", "in.png"],
+        );
+    }
 }

@@ -5,7 +5,7 @@ mod common;
 use common::linear_model::*;
 use common::*;
 use refocus_hdl::hdl::core::{plan, CoreConfig};
-use refocus_hdl::reference::Model;
+use refocus_hdl::reference::{Anchor, Model};
 use refocus_hdl::sim::engine::{Engine, Job};
 use refocus_hdl::sim::stimulus::StreamTiming;
 
@@ -35,23 +35,42 @@ pub fn back_to_back_job(cfg: &CoreConfig, seed: u32) -> Job {
 /// m not a power of 2: frame N + 1's rows must not corrupt frame N's tail.
 #[test]
 fn back_to_back_frames() {
-    let near = |m, lenses, channels, shifts: Vec<i64>, model| CoreConfig {
+    // The anchor alternates over the cases (the linear helper picks its own).
+    let near = |m, lenses, channels, shifts: Vec<i64>, model, anchor| CoreConfig {
         m,
         lenses,
         channels,
         shifts,
         model,
         interp: Default::default(),
+        anchor,
     };
     let cases = [
-        ("b2b_m5", near(5, (4, 3), 1, vec![-7, 3, 9], Model::Exact)),
+        (
+            "b2b_m5",
+            near(5, (4, 3), 1, vec![-7, 3, 9], Model::Exact, Anchor::Centre),
+        ),
         (
             "b2b_m6",
-            near(6, (5, 4), 3, vec![4, -6, 11], Model::Lut { frac_bits: 4 }),
+            near(
+                6,
+                (5, 4),
+                3,
+                vec![4, -6, 11],
+                Model::Lut { frac_bits: 4 },
+                Anchor::First,
+            ),
         ),
         (
             "b2b_m2",
-            near(2, (3, 2), 3, vec![0, 3, -2], Model::Lut { frac_bits: 0 }),
+            near(
+                2,
+                (3, 2),
+                3,
+                vec![0, 3, -2],
+                Model::Lut { frac_bits: 0 },
+                Anchor::Centre,
+            ),
         ),
         (
             "b2b_lin_m3",
@@ -85,6 +104,8 @@ fn sweep_single_shift_cores() {
                 shifts: vec![a],
                 model,
                 interp: Default::default(),
+                // both anchors at every m and both signs, the edge lenses too
+                anchor: Anchor::ALL[(a.rem_euclid(2)) as usize],
             };
             let job = frames_job(&cfg, (m * 100 + mi * 10) as u32 + a.unsigned_abs() as u32);
             run(Engine::RustHdl, &cfg, &job, &format!("m{m}_{mi}_{a}"));
@@ -107,6 +128,7 @@ fn sweep_multi_shift_cores() {
                     shifts,
                     model: *model,
                     interp: Default::default(),
+                    anchor: Anchor::ALL[(gi + mi) % 2],
                 };
                 let job = frames_job(&cfg, (m + mi + gi) as u32);
                 run(

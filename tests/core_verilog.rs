@@ -10,7 +10,7 @@ use common::*;
 use refocus_hdl::gen::core::{core_verilog, regenerate_command, CORE_TOP};
 use refocus_hdl::gen::testbench::{core_testbench, tb_raster, write_tb_data};
 use refocus_hdl::hdl::core::{plan, CoreConfig};
-use refocus_hdl::reference::Model;
+use refocus_hdl::reference::{Anchor, Model};
 use refocus_hdl::sim::engine::{Engine, Job};
 use refocus_hdl::sim::stimulus::StreamTiming;
 use refocus_hdl::sim::tools;
@@ -41,6 +41,7 @@ fn sweep(engine: Engine, ms: &[usize]) {
                     shifts,
                     model,
                     interp: Default::default(),
+                    anchor: Anchor::ALL[(gi + mi + m) % 2],
                 };
                 let job = frames_job(&cfg, (m * 7 + mi * 3 + gi) as u32);
                 run(engine, &cfg, &job, &format!("sweep_m{m}_{mi}_{gi}"));

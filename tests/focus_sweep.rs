@@ -7,6 +7,7 @@
 //! (docs/notes/lintrade.md), not asserted to improve.
 
 use refocus_hdl::analysis::focus_sweep::{focus_sweep, FocusSweep};
+use refocus_hdl::reference::Anchor;
 use refocus_hdl::reference::{Interp, Model};
 use refocus_hdl::scene::{parse_scene, render};
 use std::path::Path;
@@ -21,7 +22,15 @@ fn sweep(texture: &str, a: i64, interp: Interp) -> FocusSweep {
     let sc = parse_scene(&toml, "sweep.toml", Path::new(".")).unwrap();
     let raw = render(&sc).raw;
     let shifts: Vec<i64> = (-8..=8).collect();
-    focus_sweep(&raw, 6, &shifts, Model::Lut { frac_bits: 4 }, interp).unwrap()
+    focus_sweep(
+        &raw,
+        6,
+        &shifts,
+        Model::Lut { frac_bits: 4 },
+        interp,
+        Anchor::First,
+    )
+    .unwrap()
 }
 
 fn fmt(s: &FocusSweep) -> String {

@@ -78,7 +78,9 @@ fn generate_refuses_bad_configurations_with_exit_code_2() {
         vec!["--model", "float"],
         vec!["--frac-bits", "13"],
         vec!["--lenses", "190"],
-        vec!["--board-shifts", "0,12"],
+        vec!["--board-shifts", "0,18"],
+        vec!["--board-shifts", "0,12", "--anchor", "first"],
+        vec!["--anchor", "center"],
         vec!["--video", "4k"],
         vec!["--lenses", "320,180"],
         vec!["--board-shifts=0,-40"],
@@ -146,7 +148,7 @@ fn board_top_is_built_from_the_core_options() {
         &top[..600]
     );
     let cmd = "refocus-hdl generate --m 4 --lenses 20,12 --channels 1 --shifts=0,2 --model lut \
-               --frac-bits 4 --board atlys --board-shifts=0,2,4,6 --video 720p60";
+               --frac-bits 4 --anchor centre --board atlys --board-shifts=0,2,4,6 --video 720p60";
     for f in &files {
         assert!(
             f.text.lines().take(8).any(|l| l.contains(cmd)),
@@ -188,14 +190,14 @@ fn board_refusals_name_the_design_limit_and_parameter() {
         }
         Ok(_) => panic!("{extra:?} was not refused"),
     };
-    // shifts past the vertical blank are taken (a' = 8 leads by 40 lines, 720p
-    // blanks 30); past block RAM they are refused
-    generate_files(&args(&["--board-shifts", "0,4,8"])).unwrap();
-    let m = msg(&["--board-shifts", "0,4,12"]);
+    // shifts past the vertical blank are taken (centre: a' = 16 leads by 40
+    // lines, 720p blanks 30); past block RAM they are refused
+    generate_files(&args(&["--board-shifts", "0,4,16"])).unwrap();
+    let m = msg(&["--board-shifts", "0,4,18"]);
     assert!(
         m.contains("refocus_atlys (720p60)'s multi-shift core")
             && m.contains("RAMB16")
-            && m.contains("fits is 11")
+            && m.contains("fits is 17")
             && m.contains("--board-shifts"),
         "{m}"
     );
@@ -269,6 +271,7 @@ fn cores_are_lint_clean_for_width() {
         shifts: vec![-3, 0, 5],
         model: refocus_hdl::reference::Model::Exact,
         interp: Default::default(),
+        anchor: Default::default(),
     };
     let dir = tmp("lint_exact_src");
     let p = dir.join("core.v");
@@ -295,6 +298,7 @@ fn linear_cores_are_lint_clean_for_width() {
         shifts: vec![-4, 0, 3],
         model: refocus_hdl::reference::Model::Exact,
         interp: refocus_hdl::reference::Interp::Linear,
+        anchor: Default::default(),
     };
     for (name, cfg) in [("lint_linear_lut", paper), ("lint_linear_exact", exact)] {
         let dir = tmp(&format!("{name}_src"));
@@ -363,6 +367,7 @@ fn testbench_detects_a_wrong_pixel() {
         shifts: vec![2],
         model: refocus_hdl::reference::Model::Lut { frac_bits: 4 },
         interp: Default::default(),
+        anchor: Default::default(),
     };
     let dir = tmp("tb_fail");
     let (v, t) = core_verilog(&cfg).unwrap();

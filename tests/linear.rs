@@ -8,6 +8,7 @@ use refocus_hdl::reference::linear::{
     refocus_taps,
 };
 use refocus_hdl::reference::lut::lut_table;
+use refocus_hdl::reference::Anchor;
 use refocus_hdl::reference::{refocus, Frame, Interp, Model};
 
 // ---------------------------------------------------------------------------
@@ -15,8 +16,14 @@ use refocus_hdl::reference::{refocus, Frame, Interp, Model};
 
 /// `P = 2·(k + i·a') − (m − 1)`, `j = floor(P / 2m)`, `w = P − 2m·j`; the two
 /// sensor columns `(m−1−i) + m·clamp(j | j+1)` with weights `2m − w`, `w`.
-fn taps(k: usize, i: usize, m: usize, a: i64, n: usize) -> [(usize, u64); 2] {
-    let p = 2 * (k as i64 + i as i64 * a) - (m as i64 - 1);
+/// Anchor `centre` (SPEC §9): `P = 2·(k + i·a') − (m − 1)·a' − (m − 1)`.
+fn taps(k: usize, i: usize, m: usize, a: i64, n: usize, an: Anchor) -> [(usize, u64); 2] {
+    let centre = if an == Anchor::Centre {
+        (m as i64 - 1) * a
+    } else {
+        0
+    };
+    let p = 2 * (k as i64 + i as i64 * a) - (m as i64 - 1) - centre;
     let d = 2 * m as i64;
     let mut j = p / d;
     if p % d != 0 && p < 0 {
@@ -33,13 +40,13 @@ fn px(f: &Frame, x: usize, y: usize, c: usize) -> u64 {
 }
 
 /// `T = Σ_g Σ_i Σ_b Σ_c Wv_b(r,g)·Wh_c(k,i)·E[row_b][col_c]`.
-fn brute_t(f: &Frame, m: usize, a: i64, r: usize, k: usize, ch: usize) -> u64 {
+fn brute_t(f: &Frame, m: usize, a: i64, an: Anchor, r: usize, k: usize, ch: usize) -> u64 {
     let (ns, nt) = (f.width / m, f.height / m);
     let mut t = 0;
     for g in 0..m {
-        for (row, wv) in taps(r, g, m, a, nt) {
+        for (row, wv) in taps(r, g, m, a, nt, an) {
             for i in 0..m {
-                for (col, wh) in taps(k, i, m, a, ns) {
+                for (col, wh) in taps(k, i, m, a, ns, an) {
                     t += wv * wh * px(f, col, row, ch);
                 }
             }
@@ -49,12 +56,12 @@ fn brute_t(f: &Frame, m: usize, a: i64, r: usize, k: usize, ch: usize) -> u64 {
 }
 
 /// `T` of every sample, in `Frame::data` order.
-fn brute_ts(f: &Frame, m: usize, a: i64) -> Vec<u64> {
+fn brute_ts(f: &Frame, m: usize, a: i64, an: Anchor) -> Vec<u64> {
     let mut v = vec![];
     for r in 0..f.height {
         for k in 0..f.width {
             for c in 0..f.channels {
-                v.push(brute_t(f, m, a, r, k, c));
+                v.push(brute_t(f, m, a, an, r, k, c));
             }
         }
     }
@@ -63,7 +70,7 @@ fn brute_ts(f: &Frame, m: usize, a: i64) -> Vec<u64> {
 
 /// Each stage `min(255, (Σ_i (L_{2m−w}[x0] + L_w[x1]) + 2^(F−1)) >> F)`,
 /// `L_w[x] = rdiv(x·w·2^F, 2m²)`.
-fn brute_lut(f: &Frame, m: usize, a: i64, fb: u32) -> Frame {
+fn brute_lut(f: &Frame, m: usize, a: i64, an: Anchor, fb: u32) -> Frame {
     let d = 2 * (m * m) as u64;
     let l = |w: u64, x: u64| (2 * ((x * w) << fb) + d) / (2 * d);
     let stage = |sum: u64| -> u8 {
@@ -78,7 +85,7 @@ fn brute_lut(f: &Frame, m: usize, a: i64, fb: u32) -> Frame {
     let h = Frame::from_fn(f.width, f.height, f.channels, |k, y, c| {
         stage(
             (0..m)
-                .flat_map(|i| taps(k, i, m, a, ns))
+                .flat_map(|i| taps(k, i, m, a, ns, an))
                 .map(|(col, w)| l(w, px(f, col, y, c)))
                 .sum(),
         )
@@ -86,7 +93,7 @@ fn brute_lut(f: &Frame, m: usize, a: i64, fb: u32) -> Frame {
     Frame::from_fn(f.width, f.height, f.channels, |x, r, c| {
         stage(
             (0..m)
-                .flat_map(|g| taps(r, g, m, a, nt))
+                .flat_map(|g| taps(r, g, m, a, nt, an))
                 .map(|(row, w)| l(w, px(&h, x, row, c)))
                 .sum(),
         )
@@ -102,11 +109,14 @@ fn max_err(o: &Frame, truth: &[f64]) -> f64 {
 }
 
 /// Checks all three models and the bound on one frame; returns the lut error.
+/// The anchor alternates with `F` (even: centre), so both run every sweep.
 fn check_all(f: &Frame, m: usize, a: i64, fb: u32, what: &str) -> f64 {
-    let ts = brute_ts(f, m, a);
+    let an = Anchor::ALL[fb as usize % 2];
+    let what = &format!("{what} {an}");
+    let ts = brute_ts(f, m, a, an);
     let d = 4 * (m as u64).pow(4);
     let t: Vec<f64> = ts.iter().map(|&x| x as f64 / d as f64).collect();
-    let fl = refocus_linear_float(f, m, a).unwrap();
+    let fl = refocus_linear_float(f, m, a, an).unwrap();
     assert_eq!(fl.len(), t.len());
     for (x, y) in fl.iter().zip(&t) {
         assert!((x - y).abs() < 1e-9, "{what}: float {x} vs {y}");
@@ -116,20 +126,20 @@ fn check_all(f: &Frame, m: usize, a: i64, fb: u32, what: &str) -> f64 {
         ..f.clone()
     };
     assert_eq!(
-        refocus_linear(f, m, a, Model::Exact).unwrap(),
+        refocus_linear(f, m, a, Model::Exact, an).unwrap(),
         ex,
         "{what}: exact"
     );
     // float rounded half up equals exact (module docs of reference::linear).
     assert_eq!(
-        refocus_linear(f, m, a, Model::Float).unwrap(),
+        refocus_linear(f, m, a, Model::Float, an).unwrap(),
         ex,
         "{what}: float"
     );
     assert!(max_err(&ex, &t) <= 0.5, "{what}: exact error");
     let model = Model::Lut { frac_bits: fb };
-    let o = refocus_linear(f, m, a, model).unwrap();
-    assert_eq!(o, brute_lut(f, m, a, fb), "{what}: lut F={fb}");
+    let o = refocus_linear(f, m, a, model, an).unwrap();
+    assert_eq!(o, brute_lut(f, m, a, an, fb), "{what}: lut F={fb}");
     let e = max_err(&o, &t);
     let b = linear_lut_error_bound(m, fb);
     assert!(e <= b, "{what}: lut F={fb} error {e} > bound {b}");
@@ -240,18 +250,21 @@ fn hard_cases_every_m() {
                 let fb = ((a.unsigned_abs() as usize + 3 * i + m) % 13) as u32;
                 let e = check_all(f, m, a, fb, &format!("{name} m={m} a={a}"));
                 worst.push((e, m, fb));
-                let lut = refocus_linear(f, m, a, Model::Lut { frac_bits: 4 }).unwrap();
+                let lut =
+                    refocus_linear(f, m, a, Model::Lut { frac_bits: 4 }, Anchor::First).unwrap();
                 if *name == "all 0" {
                     assert!(lut.data.iter().all(|&v| v == 0));
                 }
                 if *name == "all 255" {
-                    let ex = refocus_linear(f, m, a, Model::Exact).unwrap();
+                    let ex = refocus_linear(f, m, a, Model::Exact, Anchor::First).unwrap();
                     assert!(ex.data.iter().all(|&v| v == 255));
                     // lut: each pair of entries errs by at most 1 (two half-up
                     // roundings), m pairs by at most m ≤ 16 < 2^F / 2 for F ≥ 6,
                     // so white stays white there (at lower F it need not).
                     for fb in [6, 12] {
-                        let o = refocus_linear(f, m, a, Model::Lut { frac_bits: fb }).unwrap();
+                        let o =
+                            refocus_linear(f, m, a, Model::Lut { frac_bits: fb }, Anchor::First)
+                                .unwrap();
                         assert!(o.data.iter().all(|&v| v == 255), "m={m} a={a} F={fb}");
                     }
                 }
@@ -281,8 +294,8 @@ fn weight_zero_is_spec3_lut() {
                 (s >> 56) as u8
             });
             for a in [-(m as i64) - 2, -1, 0, 1, 2 * m as i64 + 1] {
-                let ht = nearest_tap_table(m, a, w / m);
-                let vt = nearest_tap_table(m, a, h / m);
+                let ht = nearest_tap_table(m, a, w / m, Anchor::First);
+                let vt = nearest_tap_table(m, a, h / m, Anchor::First);
                 for model in [
                     Model::Exact,
                     Model::Float,
@@ -292,7 +305,7 @@ fn weight_zero_is_spec3_lut() {
                 ] {
                     assert_eq!(
                         refocus_taps(&f, m, &ht, &vt, model).unwrap(),
-                        refocus(&f, m, a, model).unwrap(),
+                        refocus(&f, m, a, model, Anchor::First).unwrap(),
                         "m={m} a={a} {model}"
                     );
                 }
@@ -300,7 +313,7 @@ fn weight_zero_is_spec3_lut() {
                     let model = Model::Lut { frac_bits: fb };
                     assert_eq!(
                         refocus_taps(&f, m, &ht, &vt, model).unwrap(),
-                        refocus(&f, m, a, model).unwrap()
+                        refocus(&f, m, a, model, Anchor::First).unwrap()
                     );
                 }
             }
@@ -314,17 +327,24 @@ fn dispatcher_and_bad_input() {
     let f = Frame::from_fn(18, 12, 3, |x, y, c| (x * 13 + y * 7 + c * 50) as u8);
     for model in [Model::Exact, Model::Lut { frac_bits: 4 }] {
         assert_eq!(
-            refocus_interp(&f, 6, 2, model, Interp::Nearest).unwrap(),
-            refocus(&f, 6, 2, model).unwrap()
+            refocus_interp(&f, 6, 2, model, Interp::Nearest, Anchor::First).unwrap(),
+            refocus(&f, 6, 2, model, Anchor::First).unwrap()
         );
         assert_eq!(
-            refocus_interp(&f, 6, 2, model, Interp::Linear).unwrap(),
-            refocus_linear(&f, 6, 2, model).unwrap()
+            refocus_interp(&f, 6, 2, model, Interp::Linear, Anchor::First).unwrap(),
+            refocus_linear(&f, 6, 2, model, Anchor::First).unwrap()
         );
     }
-    assert!(refocus_linear(&Frame::filled(13, 12, 1, 0), 6, 0, Model::Exact).is_err());
-    assert!(refocus_linear(&f, 17, 0, Model::Exact).is_err());
-    assert!(refocus_linear(&f, 6, 0, Model::Lut { frac_bits: 13 }).is_err());
+    assert!(refocus_linear(
+        &Frame::filled(13, 12, 1, 0),
+        6,
+        0,
+        Model::Exact,
+        Anchor::First
+    )
+    .is_err());
+    assert!(refocus_linear(&f, 17, 0, Model::Exact, Anchor::First).is_err());
+    assert!(refocus_linear(&f, 6, 0, Model::Lut { frac_bits: 13 }, Anchor::First).is_err());
     let bad = vec![[(0usize, 12u32), (0, 0)]; 17];
     assert!(refocus_taps(&f, 6, &bad, &bad, Model::Exact).is_err());
 }

@@ -4,6 +4,7 @@
 
 use refocus_hdl::analysis::simulate::{simulate_scene, Options};
 use refocus_hdl::imageio;
+use refocus_hdl::reference::Anchor;
 use refocus_hdl::reference::{refocus, refocus_linear, Frame, Interp, Model};
 use refocus_hdl::scene::parse_scene;
 use std::path::{Path, PathBuf};
@@ -53,10 +54,13 @@ fn refocus_interp_linear_single_and_stack() {
         a.extend(extra);
         ok(&run(&a));
         let got = imageio::load_quiet(&o).unwrap().0;
-        assert_eq!(got, refocus_linear(&f, 6, -3, model).unwrap());
+        assert_eq!(
+            got,
+            refocus_linear(&f, 6, -3, model, Anchor::Centre).unwrap()
+        );
         assert_ne!(
             got,
-            refocus(&f, 6, -3, model).unwrap(),
+            refocus(&f, 6, -3, model, Anchor::Centre).unwrap(),
             "linear must differ here"
         );
     }
@@ -65,7 +69,7 @@ fn refocus_interp_linear_single_and_stack() {
     let got = imageio::load_quiet(&o).unwrap().0;
     assert_eq!(
         got,
-        refocus(&f, 6, -3, Model::Lut { frac_bits: 4 }).unwrap()
+        refocus(&f, 6, -3, Model::Lut { frac_bits: 4 }, Anchor::Centre).unwrap()
     );
     // Focal stack.
     let st = d.join("stack");
@@ -86,7 +90,7 @@ fn refocus_interp_linear_single_and_stack() {
             .0;
         assert_eq!(
             got,
-            refocus_linear(&f, 6, a, Model::Lut { frac_bits: 4 }).unwrap()
+            refocus_linear(&f, 6, a, Model::Lut { frac_bits: 4 }, Anchor::Centre).unwrap()
         );
     }
     // A bad value: exit 2, one line naming the choices, no output.

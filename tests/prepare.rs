@@ -8,6 +8,7 @@ mod common;
 use refocus_hdl::calib::{self, AlignOptions, Calibration, Grid, Resample};
 use refocus_hdl::hdl::core::{plan, CoreConfig};
 use refocus_hdl::imageio::{self, RawImage};
+use refocus_hdl::reference::Anchor;
 use refocus_hdl::reference::{self, Frame, Model};
 use refocus_hdl::scene::raw_camera::{Aperture, RawCamera, EDGE};
 use refocus_hdl::sim::engine::{Engine, Job};
@@ -390,7 +391,8 @@ fn real_raw_aligns_refocuses_and_matches_the_verilog_core() {
         "-o",
         s(&one),
     ]));
-    let want = reference::refocus(&frame, m, 3, Model::Lut { frac_bits: 4 }).unwrap();
+    let want =
+        reference::refocus(&frame, m, 3, Model::Lut { frac_bits: 4 }, Anchor::Centre).unwrap();
     assert_eq!(imageio::load_quiet(&one).unwrap().0, want);
     let stack = d.join("stack");
     ok(&run(&[
@@ -413,7 +415,7 @@ fn real_raw_aligns_refocuses_and_matches_the_verilog_core() {
             .0;
         assert_eq!(
             got,
-            reference::refocus(&frame, m, a, Model::Exact).unwrap(),
+            reference::refocus(&frame, m, a, Model::Exact, Anchor::Centre).unwrap(),
             "a' = {a}"
         );
     }
@@ -446,6 +448,7 @@ fn real_raw_aligns_refocuses_and_matches_the_verilog_core() {
         shifts: vec![3],
         model: Model::Lut { frac_bits: 4 },
         interp: Default::default(),
+        anchor: Default::default(),
     };
     assert_eq!(cfg.lenses, (12, 10));
     let (_, _, t) = plan(&cfg).unwrap();

@@ -3,6 +3,7 @@
 use proptest::prelude::*;
 use refocus_hdl::reference::bound::{exact_error_bound, lut_error_bound};
 use refocus_hdl::reference::lut::lut_table;
+use refocus_hdl::reference::Anchor;
 use refocus_hdl::reference::{refocus, refocus_float, Frame, Model};
 
 // ---------------------------------------------------------------------------
@@ -131,26 +132,26 @@ proptest! {
 
     #[test]
     fn exact_equals_brute_force((f, m, a, _fb) in arb_frame()) {
-        let o = refocus(&f, m, a, Model::Exact).unwrap();
+        let o = refocus(&f, m, a, Model::Exact, Anchor::First).unwrap();
         prop_assert_eq!(o, brute_exact(&f, m, a));
     }
 
     #[test]
     fn lut_equals_brute_force((f, m, a, fb) in arb_frame()) {
-        let o = refocus(&f, m, a, Model::Lut { frac_bits: fb }).unwrap();
+        let o = refocus(&f, m, a, Model::Lut { frac_bits: fb }, Anchor::First).unwrap();
         prop_assert_eq!(o, brute_lut(&f, m, a, fb));
     }
 
     #[test]
     fn models_within_their_bounds_of_float((f, m, a, fb) in arb_frame()) {
         let t = real_mean(&f, m, a);
-        let fl = refocus_float(&f, m, a).unwrap();
+        let fl = refocus_float(&f, m, a, Anchor::First).unwrap();
         for (x, y) in fl.iter().zip(&t) {
             prop_assert!((x - y).abs() < 1e-9);
         }
-        let e = max_err(&refocus(&f, m, a, Model::Exact).unwrap(), &t);
+        let e = max_err(&refocus(&f, m, a, Model::Exact, Anchor::First).unwrap(), &t);
         prop_assert!(e <= exact_error_bound());
-        let e = max_err(&refocus(&f, m, a, Model::Lut { frac_bits: fb }).unwrap(), &t);
+        let e = max_err(&refocus(&f, m, a, Model::Lut { frac_bits: fb }, Anchor::First).unwrap(), &t);
         prop_assert!(e <= lut_error_bound(m, fb), "m={} F={} err={} bound={}", m, fb, e, lut_error_bound(m, fb));
     }
 }
@@ -194,7 +195,7 @@ fn hard_cases_every_m_and_f() {
             let lut = lut_table(m, fb);
             for a in [-(2 * m as i64) - 1, -1, 0, 1, m as i64, 2 * m as i64 + 1] {
                 for (name, f) in &frames {
-                    let o = refocus(f, m, a, Model::Lut { frac_bits: fb }).unwrap();
+                    let o = refocus(f, m, a, Model::Lut { frac_bits: fb }, Anchor::First).unwrap();
                     assert_eq!(o, brute_lut(f, m, a, fb), "{name} m={m} F={fb} a={a}");
                     let e = max_err(&o, &real_mean(f, m, a));
                     assert!(e <= bound, "{name} m={m} F={fb} a={a}: {e} > {bound}");
@@ -209,11 +210,11 @@ fn hard_cases_every_m_and_f() {
                         assert!(o.data.iter().all(|&v| v == 0));
                     }
                     if *name == "all 255" && fb == 0 {
-                        let e = refocus(f, m, a, Model::Exact).unwrap();
+                        let e = refocus(f, m, a, Model::Exact, Anchor::First).unwrap();
                         assert!(e.data.iter().all(|&v| v == 255));
                     }
                     if fb == 4 && a == 1 {
-                        let e = refocus(f, m, a, Model::Exact).unwrap();
+                        let e = refocus(f, m, a, Model::Exact, Anchor::First).unwrap();
                         assert_eq!(e, brute_exact(f, m, a), "{name} m={m} a={a}");
                     }
                 }
@@ -222,7 +223,7 @@ fn hard_cases_every_m_and_f() {
             // the value is predicted by applying one stage twice.
             for v in 0..=255u32 {
                 let f = Frame::filled(w, h, 1, v as u8);
-                let o = refocus(&f, m, 3, Model::Lut { frac_bits: fb }).unwrap();
+                let o = refocus(&f, m, 3, Model::Lut { frac_bits: fb }, Anchor::First).unwrap();
                 let stage = |x: u32| -> u32 {
                     let s = m as u32 * lut[x as usize];
                     (if fb == 0 {
@@ -236,7 +237,7 @@ fn hard_cases_every_m_and_f() {
                 assert!(o.data.iter().all(|&x| x == expect));
                 assert!((expect as f64 - v as f64).abs() <= bound);
                 if fb == 0 {
-                    assert_eq!(refocus(&f, m, 3, Model::Exact).unwrap(), f);
+                    assert_eq!(refocus(&f, m, 3, Model::Exact, Anchor::First).unwrap(), f);
                 }
             }
         }
@@ -260,7 +261,7 @@ fn lut_error_bound_holds_on_random_images() {
         for fb in 0..=12u32 {
             for a in [-7i64, 0, 2, 5, 13] {
                 let t = real_mean(&f, m, a);
-                let o = refocus(&f, m, a, Model::Lut { frac_bits: fb }).unwrap();
+                let o = refocus(&f, m, a, Model::Lut { frac_bits: fb }, Anchor::First).unwrap();
                 let e = max_err(&o, &t);
                 assert!(e <= lut_error_bound(m, fb), "m={m} F={fb} a={a}: {e}");
                 if m == 6 && fb >= 4 {
@@ -274,11 +275,11 @@ fn lut_error_bound_holds_on_random_images() {
 #[test]
 fn rejects_bad_geometry() {
     let f = Frame::filled(13, 12, 1, 0);
-    assert!(refocus(&f, 6, 0, Model::Exact).is_err());
-    assert!(refocus(&f, 1, 0, Model::Exact).is_err());
-    assert!(refocus(&f, 17, 0, Model::Exact).is_err());
+    assert!(refocus(&f, 6, 0, Model::Exact, Anchor::First).is_err());
+    assert!(refocus(&f, 1, 0, Model::Exact, Anchor::First).is_err());
+    assert!(refocus(&f, 17, 0, Model::Exact, Anchor::First).is_err());
     let f = Frame::filled(12, 12, 1, 0);
-    assert!(refocus(&f, 6, 0, Model::Lut { frac_bits: 13 }).is_err());
+    assert!(refocus(&f, 6, 0, Model::Lut { frac_bits: 13 }, Anchor::First).is_err());
 }
 
 /// `float` rounded to 8 bits is the correctly rounded mean, i.e. `exact`.
@@ -292,8 +293,8 @@ fn float_rounded_equals_exact() {
         });
         for a in [-5i64, 0, 3, 7] {
             assert_eq!(
-                refocus(&f, m, a, Model::Float).unwrap(),
-                refocus(&f, m, a, Model::Exact).unwrap()
+                refocus(&f, m, a, Model::Float, Anchor::First).unwrap(),
+                refocus(&f, m, a, Model::Exact, Anchor::First).unwrap()
             );
         }
     }
@@ -308,12 +309,12 @@ fn other_channel_counts_match_brute_force() {
         });
         for a in [-(m as i64) - 1, 0, 1, 2 * m as i64 + 1] {
             assert_eq!(
-                refocus(&f, m, a, Model::Exact).unwrap(),
+                refocus(&f, m, a, Model::Exact, Anchor::First).unwrap(),
                 brute_exact(&f, m, a)
             );
             for fb in [0, 4, 12] {
                 assert_eq!(
-                    refocus(&f, m, a, Model::Lut { frac_bits: fb }).unwrap(),
+                    refocus(&f, m, a, Model::Lut { frac_bits: fb }, Anchor::First).unwrap(),
                     brute_lut(&f, m, a, fb)
                 );
             }

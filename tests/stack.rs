@@ -4,6 +4,7 @@
 
 use refocus_hdl::reference::focus::luma_px;
 use refocus_hdl::reference::stack::{all_in_focus, all_in_focus_with, AllInFocus, StackConfig};
+use refocus_hdl::reference::Anchor;
 use refocus_hdl::reference::{refocus_interp, Frame, Interp, Model};
 use refocus_hdl::scene::{self, truth};
 use std::path::Path;
@@ -54,7 +55,7 @@ fn brute_stack(frame: &Frame, m: usize, cfg: &StackConfig) -> AllInFocus {
     let slices: Vec<Frame> = cfg
         .shifts
         .iter()
-        .map(|&a| refocus_interp(frame, m, a, cfg.model, cfg.interp).unwrap())
+        .map(|&a| refocus_interp(frame, m, a, cfg.model, cfg.interp, Anchor::First).unwrap())
         .collect();
     let f: Vec<Vec<u64>> = slices
         .iter()
@@ -163,7 +164,7 @@ fn fused_nearest_path_matches_the_brute_force_model() {
             let a = cfg.shifts[j];
             assert_eq!(
                 *s,
-                refocus_interp(&frame, m, a, cfg.model, cfg.interp).unwrap(),
+                refocus_interp(&frame, m, a, cfg.model, cfg.interp, Anchor::First).unwrap(),
                 "{what} slice {j}"
             );
             seen.push(j);
@@ -191,11 +192,11 @@ fn ties_go_to_the_lower_index() {
     assert!(got.depth.data.iter().all(|&d| d < 2));
     assert!(got.depth.data.contains(&0) && got.depth.data.contains(&1));
     let f0 = brute_measure(
-        &refocus_interp(&frame, 6, 2, Model::Exact, Interp::Nearest).unwrap(),
+        &refocus_interp(&frame, 6, 2, Model::Exact, Interp::Nearest, Anchor::First).unwrap(),
         1,
     );
     let f1 = brute_measure(
-        &refocus_interp(&frame, 6, -3, Model::Exact, Interp::Nearest).unwrap(),
+        &refocus_interp(&frame, 6, -3, Model::Exact, Interp::Nearest, Anchor::First).unwrap(),
         1,
     );
     for p in 0..f0.len() {
@@ -228,7 +229,7 @@ fn constant_frames_give_a_constant_depth() {
         // Every slice is the constant (lut maps it to itself or its rounding),
         // so every measure is 0 and the tie rule picks slice 0.
         assert!(a.depth.data.iter().all(|&d| d == 0), "C={c} v={v}");
-        let s0 = refocus_interp(&frame, 6, -4, cfg.model, cfg.interp).unwrap();
+        let s0 = refocus_interp(&frame, 6, -4, cfg.model, cfg.interp, Anchor::First).unwrap();
         assert_eq!(a.image, s0);
     }
 }
@@ -460,7 +461,7 @@ fn cli_writes_the_stack_all_or_nothing() {
         let s = load(&format!("shift_{a:+03}.png"));
         assert_eq!(
             s,
-            refocus_interp(&raw, 6, a, cfg.model, cfg.interp).unwrap(),
+            refocus_interp(&raw, 6, a, cfg.model, cfg.interp, Anchor::First).unwrap(),
             "a' = {a}"
         );
     }

@@ -10,6 +10,7 @@
 
 use refocus_hdl::reference::focus::focus_measure;
 use refocus_hdl::reference::stack::{all_in_focus, all_in_focus_with, AllInFocus, StackConfig};
+use refocus_hdl::reference::Anchor;
 use refocus_hdl::reference::{refocus_linear, Frame, Interp, Model};
 
 struct Lfsr(u32);
@@ -27,7 +28,7 @@ fn plain(frame: &Frame, m: usize, cfg: &StackConfig) -> (AllInFocus, Vec<Frame>)
     let slices: Vec<Frame> = cfg
         .shifts
         .iter()
-        .map(|&a| refocus_linear(frame, m, a, cfg.model).unwrap())
+        .map(|&a| refocus_linear(frame, m, a, cfg.model, Anchor::First).unwrap())
         .collect();
     let (w, h, c) = (frame.width, frame.height, frame.channels);
     let mut best = vec![0u32; w * h];

@@ -23,7 +23,7 @@
 //! the peak "above every shift ≥ 3 away").
 
 use crate::error::{Error, Result};
-use crate::reference::{refocus_interp, Frame, Interp, Model};
+use crate::reference::{refocus_interp, Anchor, Frame, Interp, Model};
 
 /// Gradient energy `G` of a region and the number `N` of differences in it.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -129,6 +129,7 @@ pub fn focus_sweep(
     shifts: &[i64],
     model: Model,
     interp: Interp,
+    anchor: Anchor,
 ) -> Result<FocusSweep> {
     let margin = sweep_margin(m, shifts);
     if shifts.is_empty() || 2 * margin + 2 > raw.width.min(raw.height) {
@@ -142,7 +143,9 @@ pub fn focus_sweep(
     }
     let sharpness = shifts
         .iter()
-        .map(|&a| Ok(gradient_energy(&refocus_interp(raw, m, a, model, interp)?, margin).value()))
+        .map(|&a| {
+            Ok(gradient_energy(&refocus_interp(raw, m, a, model, interp, anchor)?, margin).value())
+        })
         .collect::<Result<_>>()?;
     Ok(FocusSweep {
         shifts: shifts.to_vec(),

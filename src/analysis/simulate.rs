@@ -154,6 +154,7 @@ pub fn simulate_scene(sc: &Scene, opt: &Options) -> Result<Report> {
         shifts: shifts.clone(),
         model,
         interp,
+        anchor: sc.simulate.anchor,
     };
     check_scene(sc, &hw, &cfg, opt)?;
     let stem = Path::new(&sc.name)
@@ -178,7 +179,7 @@ pub fn simulate_scene(sc: &Scene, opt: &Options) -> Result<Report> {
     let expected: Vec<Frame> = if has_refocus {
         shifts
             .iter()
-            .map(|&a| reference::refocus_interp(raw, cam.m, a, model, interp))
+            .map(|&a| reference::refocus_interp(raw, cam.m, a, model, interp, sc.simulate.anchor))
             .collect::<Result<_>>()?
     } else {
         vec![raw.clone(); shifts.len()]
@@ -307,8 +308,8 @@ fn truth_errors(
     for t in &rendered.truth {
         if let Some(i) = cfg.shifts.iter().position(|&a| a == t.shift) {
             let fl = match cfg.interp {
-                Interp::Nearest => reference::refocus_float(raw, cfg.m, t.shift)?,
-                Interp::Linear => reference::refocus_linear_float(raw, cfg.m, t.shift)?,
+                Interp::Nearest => reference::refocus_float(raw, cfg.m, t.shift, cfg.anchor)?,
+                Interp::Linear => reference::refocus_linear_float(raw, cfg.m, t.shift, cfg.anchor)?,
             };
             truth.push(TruthError {
                 layer: t.layer,

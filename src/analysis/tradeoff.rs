@@ -48,7 +48,7 @@ use super::tradeoff_method;
 use super::tradeoff_sw::{self, Inputs};
 use crate::error::{Error, Result};
 use crate::hdl::core::{plan, CoreConfig};
-use crate::reference::{self, Interp, Model};
+use crate::reference::{self, Anchor, Interp, Model};
 use crate::scene::{self, Scene};
 use crate::sim::tools;
 use crate::sim::yosys::Resources;
@@ -84,6 +84,8 @@ pub struct Options {
     /// The interpolations whose cores Yosys synthesises (the slowest tool:
     /// `quick` leaves linear out, whose synthesis tests/core_verilog.rs checks).
     pub yosys_interps: Vec<Interp>,
+    /// Which view stays in place (SPEC §2), for every row.
+    pub anchor: Anchor,
     pub quick: bool,
     pub work: PathBuf,
     pub progress: bool,
@@ -106,6 +108,7 @@ impl Options {
             interps: vec![Interp::Nearest, Interp::Linear],
             hw_models: None,
             yosys_interps: vec![Interp::Nearest, Interp::Linear],
+            anchor: Anchor::Centre,
             quick: false,
             work: std::env::temp_dir().join("refocus-hdl-tradeoff"),
             progress: true,
@@ -134,6 +137,7 @@ impl Options {
             shifts: vec![self.shift],
             model,
             interp,
+            anchor: self.anchor,
         }
     }
     /// The reduced core rust-hdl simulates (and, with `quick`, every tool).

@@ -10,7 +10,7 @@ use super::tradeoff_hw::hw_config;
 use crate::error::Result;
 use crate::hdl::core::plan;
 use crate::reference::{
-    self, exact_error_bound, linear_lut_error_bound, lut_error_bound, Frame, Interp, Model,
+    self, exact_error_bound, linear_lut_error_bound, lut_error_bound, Anchor, Frame, Interp, Model,
 };
 use crate::scene::{self, Rendered, Scene};
 
@@ -66,7 +66,10 @@ pub struct Inputs {
 
 impl Inputs {
     pub fn new(opt: &Options, sc: &Scene) -> Result<Self> {
-        let rendered = scene::render(sc);
+        // The ground truth follows the anchor every row is refocused with.
+        let mut sc = sc.clone();
+        sc.simulate.anchor = opt.anchor;
+        let rendered = scene::render(&sc);
         let f = &rendered.raw;
         let noise = noise_frame(f.width, f.height, f.channels);
         let sweep_scene = sweep_scene(opt.m, opt.shift)?;
@@ -88,10 +91,10 @@ impl Inputs {
 }
 
 /// `T/4m⁴` or `S/m²` as reals.
-fn float_of(f: &Frame, m: usize, a: i64, interp: Interp) -> Result<Vec<f64>> {
+fn float_of(f: &Frame, m: usize, a: i64, interp: Interp, anchor: Anchor) -> Result<Vec<f64>> {
     match interp {
-        Interp::Nearest => reference::refocus_float(f, m, a),
-        Interp::Linear => reference::refocus_linear_float(f, m, a),
+        Interp::Nearest => reference::refocus_float(f, m, a, anchor),
+        Interp::Linear => reference::refocus_linear_float(f, m, a, anchor),
     }
 }
 
@@ -117,16 +120,16 @@ pub fn measure_row(opt: &Options, inp: &mut Inputs, v: Model, interp: Interp) ->
     let m = inp.m;
     let channels = inp.frame().channels;
     if !inp.floats.iter().any(|f| f.0 == interp) {
-        let fs = float_of(inp.frame(), m, opt.shift, interp)?;
-        let fn_ = float_of(&inp.noise, m, opt.shift, interp)?;
+        let fs = float_of(inp.frame(), m, opt.shift, interp, opt.anchor)?;
+        let fn_ = float_of(&inp.noise, m, opt.shift, interp, opt.anchor)?;
         inp.floats.push((interp, fs, fn_));
     }
     let inp = &*inp;
     let (_, float_scene, float_noise) = inp.floats.iter().find(|f| f.0 == interp).unwrap();
     let out8 = |f: &Frame, a: i64| -> Result<Vec<f64>> {
         Ok(match v {
-            Model::Float => float_of(f, m, a, interp)?,
-            _ => reference::refocus_interp(f, m, a, v, interp)?
+            Model::Float => float_of(f, m, a, interp, opt.anchor)?,
+            _ => reference::refocus_interp(f, m, a, v, interp, opt.anchor)?
                 .data
                 .iter()
                 .map(|&x| x as f64)
@@ -164,6 +167,7 @@ pub fn measure_row(opt: &Options, inp: &mut Inputs, v: Model, interp: Interp) ->
         &inp.sweep_shifts,
         sweep_model,
         interp,
+        opt.anchor,
     )?;
     // Latency is the full core's plan (no tool needed); a core too big for the
     // device has none, and the row says why.

@@ -12,7 +12,7 @@ use crate::hdl::stack::{StackHwConfig, STACK_TOP};
 use crate::hdl::tmds::{tmds_header, TmdsEncoder};
 use crate::outln;
 use crate::reference::video_timing::video_format;
-use crate::reference::{Interp, Model, ModelKind};
+use crate::reference::{Anchor, Interp, Model, ModelKind};
 use crate::sim::tools::available;
 use crate::sim::yosys::synth_xc6s;
 use rust_hdl::prelude::*;
@@ -61,6 +61,10 @@ pub struct Args {
     /// Upsampling between lenses: nearest (the paper's) or linear (SPEC §9).
     #[arg(long, default_value = "nearest")]
     pub interp: Interp,
+    /// Which view stays in place (SPEC §2): centre (the picture stays put when
+    /// the shift changes) or first (eq. 13 exactly).
+    #[arg(long, default_value = "centre")]
+    pub anchor: Anchor,
     /// Board top level to generate as well.
     #[arg(long, value_enum, default_value = "atlys")]
     pub board: Board,
@@ -125,6 +129,7 @@ impl Args {
             shifts: parse_shift_list(&self.shifts)?,
             model: self.model()?,
             interp: self.interp,
+            anchor: self.anchor,
         };
         cfg.validate()?;
         Ok(cfg)
@@ -199,6 +204,7 @@ impl Args {
             shifts: cfg.shifts,
             model: cfg.model,
             interp: cfg.interp,
+            anchor: cfg.anchor,
             board: (self.board == Board::Atlys).then(|| "atlys".to_string()),
             board_shifts: parse_shift_list(self.board_shifts())?,
             video: self.video.clone(),

@@ -1,9 +1,10 @@
-//! `refocus-hdl refocus IN -o OUT --m M --shift A [--model M] [--frac-bits F] [--interp I]`.
+//! `refocus-hdl refocus IN -o OUT --m M --shift A [--model M] [--frac-bits F] [--interp I]
+//! [--anchor centre|first]`.
 
 use super::render::{check_png_path, shift_name};
 use crate::error::{Error, Result};
 use crate::imageio;
-use crate::reference::{self, Interp, ModelKind};
+use crate::reference::{self, Anchor, Interp, ModelKind};
 use std::path::PathBuf;
 
 /// Refocus a raw micro-image frame (PNG or TIFF, 8 or 16 bit, gray or RGB) with
@@ -35,6 +36,10 @@ pub struct Args {
     /// Upsampling between lenses: nearest (the paper's, SPEC §2) or linear (SPEC §9).
     #[arg(long, default_value = "nearest")]
     pub interp: Interp,
+    /// Which view stays in place (SPEC §2): centre (registered slices) or
+    /// first (eq. 13 exactly, the paper's worked cases).
+    #[arg(long, default_value = "centre")]
+    pub anchor: Anchor,
     /// With a shift range: also write `all_in_focus.png`, `depth.png` (grey =
     /// slice index, 0 = A0) and `depth_colour.png` (SPEC §11).
     #[arg(long)]
@@ -91,13 +96,15 @@ pub fn run(args: Args) -> Result<()> {
     let limit = (args.m * (frame.width.max(frame.height) / args.m)) as u64;
     super::args::check_shift_limit(&shifts, limit, "--shift", "this image")?;
     if !is_range {
-        let o = reference::refocus_interp(&frame, args.m, shifts[0], model, args.interp)?;
+        let o =
+            reference::refocus_interp(&frame, args.m, shifts[0], model, args.interp, args.anchor)?;
         imageio::save_png(&o, &args.output)?;
         eprintln!(
-            "refocused {} at a' = {} ({model}, {}) -> {}",
+            "refocused {} at a' = {} ({model}, {}, anchor {}) -> {}",
             args.input.display(),
             shifts[0],
             args.interp,
+            args.anchor,
             args.output.display()
         );
         return Ok(());
@@ -114,16 +121,17 @@ pub fn run(args: Args) -> Result<()> {
     // All or nothing: each image is staged as it is made, then all move in.
     let mut stack = crate::output::Staged::begin(&args.output, "-o", &names)?;
     for (&a, n) in shifts.iter().zip(&names) {
-        let o = reference::refocus_interp(&frame, args.m, a, model, args.interp)?;
+        let o = reference::refocus_interp(&frame, args.m, a, model, args.interp, args.anchor)?;
         stack.put(n, &imageio::encode_png(&o)?)?;
     }
     stack.commit()?;
     eprintln!(
-        "focal stack of {} shifts ({}..={}, {model}, {}) -> {}",
+        "focal stack of {} shifts ({}..={}, {model}, {}, anchor {}) -> {}",
         shifts.len(),
         shifts[0],
         shifts[shifts.len() - 1],
         args.interp,
+        args.anchor,
         args.output.display()
     );
     Ok(())

@@ -1,8 +1,8 @@
-//! `refocus-hdl tradeoff [--m 6 --shift 4 --lenses 190,120] [--interp I] [--frac-bits 0,4] [--scene FILE] [--out DIR] [--quick]`.
+//! `refocus-hdl tradeoff [--m 6 --shift 4 --lenses 190,120] [--interp I] [--anchor A] [--frac-bits 0,4] [--scene FILE] [--out DIR] [--quick]`.
 
 use crate::analysis::tradeoff::{measure, Options};
 use crate::error::{Error, Result};
-use crate::reference::{Interp, Model};
+use crate::reference::{Anchor, Interp, Model};
 use std::path::PathBuf;
 
 /// Measure, for each arithmetic choice (lut F = 0..=8 and exact, with float as
@@ -36,6 +36,9 @@ pub struct Args {
     /// Only this interpolation (nearest or linear); default: both, side by side.
     #[arg(long)]
     pub interp: Option<Interp>,
+    /// Which view stays in place (SPEC §2): centre or first (eq. 13).
+    #[arg(long, default_value = "centre")]
+    pub anchor: Anchor,
     /// The lut rows' fraction bits, comma-separated (default 0..=8; float and
     /// exact rows are always measured). Fewer rows: a shorter run.
     #[arg(long, value_name = "F,F,..")]
@@ -112,6 +115,7 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(i) = args.interp {
         opt.interps = vec![i];
     }
+    opt.anchor = args.anchor;
     if let Some(list) = &args.frac_bits {
         let fs = parse_frac_bits(list)?;
         opt.variants.retain(|v| !matches!(v, Model::Lut { .. }));
@@ -147,6 +151,7 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(i) = args.interp {
         command.push_str(&format!(" --interp {i}"));
     }
+    command.push_str(&format!(" --anchor {}", args.anchor));
     if let Some(f) = &args.frac_bits {
         command.push_str(&format!(" --frac-bits {f}"));
     }

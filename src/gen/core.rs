@@ -18,14 +18,15 @@ pub fn regenerate_command(cfg: &CoreConfig) -> String {
         other => format!("--model {}", other.kind()),
     };
     format!(
-        "refocus-hdl generate --m {} --lenses {},{} --channels {} --shifts={} {} --interp {}",
+        "refocus-hdl generate --m {} --lenses {},{} --channels {} --shifts={} {} --interp {} --anchor {}",
         cfg.m,
         cfg.lenses.0,
         cfg.lenses.1,
         cfg.channels,
         shifts.join(","),
         model,
-        cfg.interp
+        cfg.interp,
+        cfg.anchor
     )
 }
 
@@ -38,8 +39,8 @@ pub fn header(cfg: &CoreConfig, t: &CoreTiming) -> Vec<String> {
         format!("  {}", regenerate_command(cfg)),
         String::new(),
         format!(
-            "m = {}, lenses = {} x {}, input = output = {} x {} pixels, channels = {}, model = {}, interp = {}",
-            cfg.m, cfg.lenses.0, cfg.lenses.1, cfg.width(), cfg.height(), cfg.channels, cfg.model, cfg.interp
+            "m = {}, lenses = {} x {}, input = output = {} x {} pixels, channels = {}, model = {}, interp = {}, anchor = {}",
+            cfg.m, cfg.lenses.0, cfg.lenses.1, cfg.width(), cfg.height(), cfg.channels, cfg.model, cfg.interp, cfg.anchor
         ),
         format!(
             "shifts a' = [{}]{}",

@@ -108,7 +108,7 @@ pub fn write_tb_data(cfg: &CoreConfig, dir: &Path) -> Result<()> {
     let frames = tb_frames(cfg);
     let golden = frames
         .iter()
-        .map(|f| refocus_interp(f, cfg.m, cfg.shifts[0], cfg.model, cfg.interp))
+        .map(|f| refocus_interp(f, cfg.m, cfg.shifts[0], cfg.model, cfg.interp, cfg.anchor))
         .collect::<Result<Vec<_>>>()?;
     for (name, fr) in [("input.hex", &frames), ("golden.hex", &golden)] {
         let p = dir.join(name);

@@ -5,13 +5,13 @@ use super::channel::{Channel, LinChannel};
 use super::hfir::{HCtl, H_PIPE};
 use super::hlin::H_PIPE_LIN;
 use super::lut_rom::WORD;
-use super::plan::{HPlan, VPlan};
+use super::plan::{design_weight_parity, HPlan, VPlan};
 use super::resize::Resize;
 use super::vfir::{VCtl, V_PIPE};
 use super::vlin::{lin_word_bits, V_PIPE_LIN};
 use crate::error::{Error, Result};
 use crate::reference::refocus::{M_MAX, M_MIN};
-use crate::reference::{Interp, Model};
+use crate::reference::{Anchor, Interp, Model};
 use rust_hdl::prelude::*;
 
 /// Generation-time parameters of a core.
@@ -27,6 +27,8 @@ pub struct CoreConfig {
     pub model: Model,
     /// Upsampling between lenses: nearest (SPEC §2, the paper's) or linear (§9).
     pub interp: Interp,
+    /// Which view stays in place (SPEC §2): `centre` (default) or `first` (eq. 13).
+    pub anchor: Anchor,
 }
 
 impl CoreConfig {
@@ -39,6 +41,7 @@ impl CoreConfig {
             shifts: vec![4],
             model: Model::Lut { frac_bits: 4 },
             interp: Interp::Nearest,
+            anchor: Anchor::Centre,
         }
     }
     pub fn width(&self) -> usize {
@@ -137,8 +140,12 @@ pub fn plan(cfg: &CoreConfig) -> Result<(HPlan, VPlan, CoreTiming)> {
 /// the parameter `param` that sets its shifts.
 pub fn plan_for(cfg: &CoreConfig, design: &str, param: &str) -> Result<(HPlan, VPlan, CoreTiming)> {
     cfg.validate()?;
-    let hp = HPlan::with_interp(cfg.m, cfg.lenses.0, &cfg.shifts, cfg.interp)?;
-    let vp = VPlan::with_interp(cfg.m, cfg.lenses.1, cfg.width(), &cfg.shifts, cfg.interp)?;
+    if cfg.interp == Interp::Linear {
+        design_weight_parity(cfg.m, &cfg.shifts, cfg.anchor, design)?;
+    }
+    let (m, a, i) = (cfg.m, cfg.anchor, cfg.interp);
+    let hp = HPlan::with_interp(m, cfg.lenses.0, &cfg.shifts, i, a)?;
+    let vp = VPlan::with_interp(m, cfg.lenses.1, cfg.width(), &cfg.shifts, i, a)?;
     if cfg.width() + hp.dh > 4095 || cfg.height() + vp.dv > 4095 {
         return Err(Error::DoesNotFit(format!(
             "{design}: {} x {} plus the filter leads ({} columns, {} rows) exceeds the 12-bit counters; change --lenses or {param}",
@@ -209,7 +216,15 @@ fn largest_fitting_shift(cfg: &CoreConfig) -> Option<i64> {
     let mut best = None;
     for mag in 0..=worst.abs() {
         let a = sign * mag;
-        let vp = VPlan::with_interp(cfg.m, cfg.lenses.1, cfg.width(), &[a], cfg.interp).ok()?;
+        let vp = VPlan::with_interp(
+            cfg.m,
+            cfg.lenses.1,
+            cfg.width(),
+            &[a],
+            cfg.interp,
+            cfg.anchor,
+        )
+        .ok()?;
         if bram_estimate(&vp, cfg) <= XC6SLX45_RAMB16 as f64 {
             best = Some(a);
         }
@@ -423,8 +438,16 @@ mod tests {
 
     #[test]
     fn paper_config_fits() {
-        let (_, vp, t) = plan(&CoreConfig::paper()).unwrap();
-        assert!(bram_estimate(&vp, &CoreConfig::paper()) < 116.0);
-        assert_eq!(t.dv, 20);
+        // Centre halves the vertical lead: the views reach ±(m − 1)·a'/2 = ±10
+        // around the output instead of 0 … 20.
+        for (anchor, dv) in [(Anchor::First, 20), (Anchor::Centre, 10)] {
+            let cfg = CoreConfig {
+                anchor,
+                ..CoreConfig::paper()
+            };
+            let (_, vp, t) = plan(&cfg).unwrap();
+            assert!(bram_estimate(&vp, &cfg) < 116.0);
+            assert_eq!(t.dv, dv, "{anchor}");
+        }
     }
 }

@@ -18,7 +18,7 @@
 
 use super::hfir::stage_rounding;
 use super::lut_rom::WORD;
-use super::plan::{weight_parity, HPlan, NEVER};
+use super::plan::{weight_parity, weight_roff, HPlan, NEVER};
 use crate::reference::linear::linear_lut_table;
 use crate::reference::Model;
 use rust_hdl::prelude::*;
@@ -49,7 +49,7 @@ struct SubK {
     phase: usize,
     lo: usize,
     hi: usize,
-    /// `(k + i·a' − ⌊m/2⌋) mod m = (u + roff) mod m`.
+    /// `(k + i·a' − c) mod m = (u + roff) mod m` (`c` of the anchor, see `plan`).
     roff: usize,
 }
 
@@ -66,6 +66,7 @@ pub struct HLin {
     pub data_out: Signal<Out, Bits<WORD>>,
     _m: usize,
     _np: usize,
+    _e: usize,
     _depth: usize,
     _tables: Vec<[u32; 256]>,
     /// `[shift][sub-tap]`.
@@ -93,21 +94,21 @@ const MASK: u64 = (1 << WORD) - 1;
 impl HLin {
     pub fn new(plan: &HPlan, model: Model) -> Self {
         let m = plan.m;
-        let e = weight_parity(m);
+        // One parity per design (`plan_for` refuses a mix).
+        let e = weight_parity(m, plan.shifts[0], plan.anchor);
         let np = m + 1 - e;
         let k = (0..plan.shifts.len())
             .map(|q| {
                 (0..2 * m)
                     .map(|t| {
                         let tp = &plan.taps[q][t];
-                        let ia = (t % m) as i64 * plan.shifts[q] - (m / 2) as i64;
                         SubK {
                             pos_event: plan.pos_event[q][t],
                             pos_start: plan.pos_start[q][t],
                             phase: tp.phase,
                             lo: tp.lo,
                             hi: tp.hi,
-                            roff: ia.rem_euclid(m as i64) as usize,
+                            roff: weight_roff(t % m, m, plan.shifts[q], plan.anchor),
                         }
                     })
                     .collect()
@@ -136,6 +137,7 @@ impl HLin {
             data_out: Default::default(),
             _m: m,
             _np: np,
+            _e: e,
             _depth: plan.depth,
             _tables: (0..np).map(|r| weight_table(m, 2 * r + e, model)).collect(),
             _k: k,
@@ -149,7 +151,7 @@ impl HLin {
         let m = self._m;
         let r = (u + k.roff) % m;
         if t < m {
-            m - weight_parity(m) - r
+            m - self._e - r
         } else {
             r
         }
@@ -280,7 +282,7 @@ impl HLin {
                 "wire [5:0] rr{t} = (rw{t} >= 6'd{m}) ? rw{t} - 6'd{m} : rw{t};"
             );
             if t < m {
-                let _ = writeln!(v, "wire [5:0] rx{t} = 6'd{} - rr{t};", m - weight_parity(m));
+                let _ = writeln!(v, "wire [5:0] rx{t} = 6'd{} - rr{t};", m - self._e);
             } else {
                 let _ = writeln!(v, "wire [5:0] rx{t} = rr{t};");
             }

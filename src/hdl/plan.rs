@@ -14,10 +14,16 @@
 //! paper's per-phase switch — and keeps its value otherwise. Edge lenses are
 //! replicated by not loading past the last lens, and by a line-start load that
 //! picks the clamped lens for `k = 0`.
+//!
+//! ## Anchor (SPEC §2)
+//! `centre` moves every view by `d = anchor.offset(m, a')` fine pixels (linear:
+//! `(m − 1)·a'` half pixels), which is one more constant lens offset per shift:
+//! the taps then reach `±(m − 1)·a'/2` around the output, some of them *behind*
+//! it (deeper in the delay line / older rows) and some ahead (the lead).
 
 use crate::error::{Error, Result};
 use crate::reference::shift::floor_div;
-use crate::reference::Interp;
+use crate::reference::{Anchor, Interp};
 
 /// Per-tap constants of one shift for a hold-register FIR stage.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -38,30 +44,49 @@ pub struct TapPlan {
 /// Sentinel for "never loads" (`lo > hi`).
 pub const NEVER: usize = 4095;
 
-/// Lens offsets `d` of the sub-taps of one view: tap `t` of `m·len` reads lens
-/// `clamp(floor((k + i·a' + d_t)/m))` of view `i = t mod m`. Nearest: `[0]`
-/// (SPEC §2). Linear (SPEC §9): `j = floor(P/2m) = floor((k + i·a' − c)/m)`
-/// with `c = ⌊m/2⌋`, so the pair is `[−c, m − c]` (lenses `j`, `j + 1`).
-pub fn lens_offsets(m: usize, interp: Interp) -> Vec<i64> {
+/// The linear centre term of SPEC §9: with `q = (m − 1) + anchor.half_offset`,
+/// `P = 2(k + i·a') − q`, so `j = floor(P/2m) = floor((k + i·a' − c)/m)` with
+/// `c = ⌈q/2⌉` and `w = 2·((k + i·a' − c) mod m) + (q mod 2)`.
+fn linear_q(m: usize, shift: i64, anchor: Anchor) -> i64 {
+    m as i64 - 1 + anchor.half_offset(m, shift)
+}
+
+fn linear_c(m: usize, shift: i64, anchor: Anchor) -> i64 {
+    (linear_q(m, shift, anchor) + 1).div_euclid(2)
+}
+
+/// Lens offsets of the sub-taps of one view: tap `t` of `m·len` reads lens
+/// `clamp(floor((k + i·a' + o_t)/m))` of view `i = t mod m`. Nearest: `[−d]`
+/// (SPEC §2, `d` the anchor's offset). Linear (SPEC §9): `[−c, m − c]`
+/// (lenses `j`, `j + 1`, see [`linear_c`]; `c = ⌊m/2⌋` for `first`).
+pub fn lens_offsets(m: usize, shift: i64, interp: Interp, anchor: Anchor) -> Vec<i64> {
     match interp {
-        Interp::Nearest => vec![0],
+        Interp::Nearest => vec![-anchor.offset(m, shift)],
         Interp::Linear => {
-            let c = (m / 2) as i64;
+            let c = linear_c(m, shift, anchor);
             vec![-c, m as i64 - c]
         }
     }
 }
 
 /// Sensor column (or row) sub-tap `t` reads for output position `k`.
-pub fn sub_src(k: usize, t: usize, m: usize, shift: i64, lenses: usize, interp: Interp) -> usize {
+pub fn sub_src(
+    k: usize,
+    t: usize,
+    m: usize,
+    shift: i64,
+    lenses: usize,
+    interp: Interp,
+    anchor: Anchor,
+) -> usize {
     let i = t % m;
-    let d = lens_offsets(m, interp)[t / m];
+    let d = lens_offsets(m, shift, interp, anchor)[t / m];
     let lens = floor_div(k as i64 + i as i64 * shift + d, m as i64).clamp(0, lenses as i64 - 1);
     (m - 1 - i) + m * lens as usize
 }
 
-fn tap_plans(m: usize, shift: i64, lenses: usize, interp: Interp) -> Vec<TapPlan> {
-    let offs = lens_offsets(m, interp);
+fn tap_plans(m: usize, shift: i64, lenses: usize, interp: Interp, anchor: Anchor) -> Vec<TapPlan> {
+    let offs = lens_offsets(m, shift, interp, anchor);
     (0..m * offs.len())
         .map(|t| {
             let (i, d) = (t % m, offs[t / m]);
@@ -81,7 +106,7 @@ fn tap_plans(m: usize, shift: i64, lenses: usize, interp: Interp) -> Vec<TapPlan
                 hi,
                 lens_offset,
                 lead_event: (m as i64 - 1 - i as i64) + ia,
-                src0: sub_src(0, t, m, shift, lenses, interp),
+                src0: sub_src(0, t, m, shift, lenses, interp, anchor),
             }
         })
         .collect()
@@ -92,6 +117,7 @@ fn tap_plans(m: usize, shift: i64, lenses: usize, interp: Interp) -> Vec<TapPlan
 pub struct HPlan {
     pub m: usize,
     pub interp: Interp,
+    pub anchor: Anchor,
     pub lenses: usize,
     pub shifts: Vec<i64>,
     /// Steps from an input column to the output column of the same index.
@@ -107,16 +133,22 @@ pub struct HPlan {
 }
 
 impl HPlan {
-    pub fn new(m: usize, lenses: usize, shifts: &[i64]) -> Result<Self> {
-        Self::with_interp(m, lenses, shifts, Interp::Nearest)
+    pub fn new(m: usize, lenses: usize, shifts: &[i64], anchor: Anchor) -> Result<Self> {
+        Self::with_interp(m, lenses, shifts, Interp::Nearest, anchor)
     }
 
     /// The plan of `m` taps (nearest) or `2m` sub-taps (linear: tap `t` reads
     /// lens `j` for `t < m`, lens `j + 1` of view `t − m` otherwise).
-    pub fn with_interp(m: usize, lenses: usize, shifts: &[i64], interp: Interp) -> Result<Self> {
+    pub fn with_interp(
+        m: usize,
+        lenses: usize,
+        shifts: &[i64],
+        interp: Interp,
+        anchor: Anchor,
+    ) -> Result<Self> {
         let taps: Vec<Vec<TapPlan>> = shifts
             .iter()
-            .map(|&a| tap_plans(m, a, lenses, interp))
+            .map(|&a| tap_plans(m, a, lenses, interp, anchor))
             .collect();
         // The hold register loads one step before its output needs it, from the
         // registered delay line, so every lead needs one more step.
@@ -162,6 +194,7 @@ impl HPlan {
         Ok(HPlan {
             m,
             interp,
+            anchor,
             lenses,
             shifts: shifts.to_vec(),
             dh,
@@ -213,6 +246,7 @@ pub const MAX_DELAY: usize = 1024;
 pub struct VPlan {
     pub m: usize,
     pub interp: Interp,
+    pub anchor: Anchor,
     pub lenses: usize,
     pub width: usize,
     pub shifts: Vec<i64>,
@@ -225,8 +259,14 @@ pub struct VPlan {
 }
 
 impl VPlan {
-    pub fn new(m: usize, lenses: usize, width: usize, shifts: &[i64]) -> Result<Self> {
-        Self::with_interp(m, lenses, width, shifts, Interp::Nearest)
+    pub fn new(
+        m: usize,
+        lenses: usize,
+        width: usize,
+        shifts: &[i64],
+        anchor: Anchor,
+    ) -> Result<Self> {
+        Self::with_interp(m, lenses, width, shifts, Interp::Nearest, anchor)
     }
 
     /// Banks stay one per view; with `linear` both sub-taps of view `g` read
@@ -239,18 +279,19 @@ impl VPlan {
         width: usize,
         shifts: &[i64],
         interp: Interp,
+        anchor: Anchor,
     ) -> Result<Self> {
         let h = m * lenses;
         let taps: Vec<Vec<TapPlan>> = shifts
             .iter()
-            .map(|&a| tap_plans(m, a, lenses, interp))
+            .map(|&a| tap_plans(m, a, lenses, interp, anchor))
             .collect();
         let nt = taps[0].len();
         let mut lead = 0i64;
         for &a in shifts {
             for r in 0..h {
                 for t in 0..nt {
-                    lead = lead.max(sub_src(r, t, m, a, lenses, interp) as i64 - r as i64);
+                    lead = lead.max(sub_src(r, t, m, a, lenses, interp, anchor) as i64 - r as i64);
                 }
             }
         }
@@ -262,7 +303,7 @@ impl VPlan {
             let mut last_use = vec![None::<usize>; h];
             for r in 0..h {
                 for t in 0..nt {
-                    let s = sub_src(r, t, m, a, lenses, interp);
+                    let s = sub_src(r, t, m, a, lenses, interp, anchor);
                     last_use[s] = Some(last_use[s].map_or(r, |x: usize| x.max(r)));
                 }
             }
@@ -290,6 +331,7 @@ impl VPlan {
         Ok(VPlan {
             m,
             interp,
+            anchor,
             lenses,
             width,
             shifts: shifts.to_vec(),
@@ -365,23 +407,48 @@ impl VPlan {
     }
 }
 
-/// Linear blend (SPEC §9): `e = 1` for even `m`, else 0, so every weight is
-/// `w = 2ρ + e` with `ρ` in `0..=m − e` (the products' table index).
-pub fn weight_parity(m: usize) -> usize {
-    usize::from(m.is_multiple_of(2))
+/// Linear blend (SPEC §9): every weight of one shift is `w = 2ρ + e` with `ρ` in
+/// `0..=m − e` (the products' table index), `e = q mod 2` (see [`linear_q`]):
+/// 1 for even `m` under `first`; under `centre` it follows the shift's parity.
+pub fn weight_parity(m: usize, shift: i64, anchor: Anchor) -> usize {
+    linear_q(m, shift, anchor).rem_euclid(2) as usize
+}
+
+/// The one weight parity of a design's shifts (the tables hold one parity),
+/// or a refusal naming `design`: a linear `centre` core with even `m` cannot
+/// mix odd and even shifts.
+pub fn design_weight_parity(
+    m: usize,
+    shifts: &[i64],
+    anchor: Anchor,
+    design: &str,
+) -> Result<usize> {
+    let e = weight_parity(m, shifts[0], anchor);
+    match shifts.iter().find(|&&a| weight_parity(m, a, anchor) != e) {
+        None => Ok(e),
+        Some(&a) => Err(Error::usage(format!(
+            "{design}: linear with anchor {anchor} and even m = {m} needs shifts of one parity              ({} and {a} differ; its weight tables hold one)",
+            shifts[0]
+        ))),
+    }
+}
+
+/// Offset `c` of `ρ` for view `i`: `ρ = (k + roff) mod m`, `roff = i·a' − c`.
+pub fn weight_roff(i: usize, m: usize, shift: i64, anchor: Anchor) -> usize {
+    (i as i64 * shift - linear_c(m, shift, anchor)).rem_euclid(m as i64) as usize
 }
 
 /// Table index `ρ` of lens `j + 1`'s weight `w` for output `k`, view `i`:
-/// `w = 2·((k + i·a' − ⌊m/2⌋) mod m) + e`; lens `j` has `2m − w`, index `m − e − ρ`.
-pub fn weight_index(k: usize, i: usize, m: usize, shift: i64) -> usize {
-    (k as i64 + i as i64 * shift - (m / 2) as i64).rem_euclid(m as i64) as usize
+/// `w = 2·((k + i·a' − c) mod m) + e`; lens `j` has `2m − w`, index `m − e − ρ`.
+pub fn weight_index(k: usize, i: usize, m: usize, shift: i64, anchor: Anchor) -> usize {
+    (k + weight_roff(i, m, shift, anchor)) % m
 }
 
 /// `ρ` of sub-tap `t` (lens `j` for `t < m`, lens `j + 1` otherwise).
-pub fn sub_weight_index(k: usize, t: usize, m: usize, shift: i64) -> usize {
-    let r = weight_index(k, t % m, m, shift);
+pub fn sub_weight_index(k: usize, t: usize, m: usize, shift: i64, anchor: Anchor) -> usize {
+    let r = weight_index(k, t % m, m, shift, anchor);
     if t < m {
-        m - weight_parity(m) - r
+        m - weight_parity(m, shift, anchor) - r
     } else {
         r
     }
@@ -397,18 +464,21 @@ mod tests {
 
     #[test]
     fn horizontal_schedule_reproduces_src() {
-        for m in 2..=9 {
+        for (an, m) in Anchor::ALL
+            .into_iter()
+            .flat_map(|an| (2..=9).map(move |m| (an, m)))
+        {
             for n in [1usize, 2, 3, 5, 8] {
                 let shifts: Vec<i64> = (-2 * m as i64..=2 * m as i64).collect();
-                let plan = HPlan::new(m, n, &shifts).unwrap();
+                let plan = HPlan::new(m, n, &shifts, an).unwrap();
                 for (si, &a) in shifts.iter().enumerate() {
                     let got = plan.simulate_sources(si);
                     for (k, taps) in got.iter().enumerate() {
                         for (i, &c) in taps.iter().enumerate() {
                             assert_eq!(
                                 c,
-                                src_index(k, i, m, a, n),
-                                "m={m} n={n} a={a} k={k} i={i}"
+                                src_index(k, i, m, a, n, an),
+                                "{an} m={m} n={n} a={a} k={k} i={i}"
                             );
                         }
                     }
@@ -419,29 +489,32 @@ mod tests {
 
     #[test]
     fn vertical_schedule_reproduces_srcv() {
-        for m in 2..=9 {
+        for (an, m) in Anchor::ALL
+            .into_iter()
+            .flat_map(|an| (2..=9).map(move |m| (an, m)))
+        {
             for n in [1usize, 2, 3, 5, 8] {
                 let shifts: Vec<i64> = (-2 * m as i64..=2 * m as i64).collect();
                 for &a in &shifts {
                     // Single-shift plans (the tightest banks) and the shared plan.
-                    let plan = VPlan::new(m, n, 4, &[a]).unwrap();
+                    let plan = VPlan::new(m, n, 4, &[a], an).unwrap();
                     let got = plan.simulate_sources(0).unwrap();
                     for (r, taps) in got.iter().enumerate() {
                         for (g, &row) in taps.iter().enumerate() {
                             assert_eq!(
                                 row,
-                                src_index(r, g, m, a, n),
-                                "m={m} n={n} a={a} r={r} g={g}"
+                                src_index(r, g, m, a, n, an),
+                                "{an} m={m} n={n} a={a} r={r} g={g}"
                             );
                         }
                     }
                 }
-                let plan = VPlan::new(m, n, 4, &shifts).unwrap();
+                let plan = VPlan::new(m, n, 4, &shifts, an).unwrap();
                 for (si, &a) in shifts.iter().enumerate() {
                     let got = plan.simulate_sources(si).unwrap();
                     for (r, taps) in got.iter().enumerate() {
                         for (g, &row) in taps.iter().enumerate() {
-                            assert_eq!(row, src_index(r, g, m, a, n));
+                            assert_eq!(row, src_index(r, g, m, a, n, an));
                         }
                     }
                 }
@@ -450,8 +523,13 @@ mod tests {
     }
 
     /// SPEC §9 written out: `(lens_j, lens_j+1, w)` for output `k`, view `i`.
-    fn spec9(k: usize, i: usize, m: usize, a: i64, n: usize) -> (usize, usize, usize) {
-        let p = 2 * (k as i64 + i as i64 * a) - (m as i64 - 1);
+    fn spec9(k: usize, i: usize, m: usize, a: i64, n: usize, an: Anchor) -> (usize, usize, usize) {
+        let centre = if an == Anchor::Centre {
+            (m as i64 - 1) * a
+        } else {
+            0
+        };
+        let p = 2 * (k as i64 + i as i64 * a) - (m as i64 - 1) - centre;
         let j = p.div_euclid(2 * m as i64);
         let w = (p - 2 * m as i64 * j) as usize;
         let col = |l: i64| (m - 1 - i) + m * l.clamp(0, n as i64 - 1) as usize;
@@ -460,20 +538,24 @@ mod tests {
 
     #[test]
     fn linear_sources_and_weights_follow_spec9() {
-        for m in 2..=16 {
+        for (an, m) in Anchor::ALL
+            .into_iter()
+            .flat_map(|an| (2..=16).map(move |m| (an, m)))
+        {
             for n in [1usize, 2, 5] {
                 for a in -3 * m as i64..=3 * m as i64 {
                     for k in 0..m * n {
                         for i in 0..m {
-                            let (c0, c1, w) = spec9(k, i, m, a, n);
+                            let (c0, c1, w) = spec9(k, i, m, a, n, an);
                             let l = Interp::Linear;
-                            assert_eq!(sub_src(k, i, m, a, n, l), c0, "m={m} a={a} k={k} i={i}");
-                            assert_eq!(sub_src(k, i + m, m, a, n, l), c1);
-                            let e = weight_parity(m);
-                            assert_eq!(2 * sub_weight_index(k, i + m, m, a) + e, w);
-                            assert_eq!(2 * sub_weight_index(k, i, m, a) + e, 2 * m - w);
+                            let msg = format!("{an} m={m} a={a} k={k} i={i}");
+                            assert_eq!(sub_src(k, i, m, a, n, l, an), c0, "{msg}");
+                            assert_eq!(sub_src(k, i + m, m, a, n, l, an), c1, "{msg}");
+                            let e = weight_parity(m, a, an);
+                            assert_eq!(2 * sub_weight_index(k, i + m, m, a, an) + e, w, "{msg}");
+                            assert_eq!(2 * sub_weight_index(k, i, m, a, an) + e, 2 * m - w);
                             // ... and the reference's own tap rule.
-                            let r = crate::reference::linear::linear_taps(k, i, m, a, n);
+                            let r = crate::reference::linear::linear_taps(k, i, m, a, n, an);
                             assert_eq!(r, [(c0, (2 * m - w) as u32), (c1, w as u32)]);
                         }
                     }
@@ -485,20 +567,23 @@ mod tests {
     #[test]
     fn linear_schedules_reproduce_spec9() {
         let l = Interp::Linear;
-        for m in 2..=9 {
+        for (an, m) in Anchor::ALL
+            .into_iter()
+            .flat_map(|an| (2..=9).map(move |m| (an, m)))
+        {
             for n in [1usize, 2, 3, 5, 8] {
                 let shifts: Vec<i64> = (-2 * m as i64..=2 * m as i64).collect();
-                let hp = HPlan::with_interp(m, n, &shifts, l).unwrap();
-                let vshared = VPlan::with_interp(m, n, 4, &shifts, l).unwrap();
+                let hp = HPlan::with_interp(m, n, &shifts, l, an).unwrap();
+                let vshared = VPlan::with_interp(m, n, 4, &shifts, l, an).unwrap();
                 for (si, &a) in shifts.iter().enumerate() {
-                    let vsingle = VPlan::with_interp(m, n, 4, &[a], l).unwrap();
+                    let vsingle = VPlan::with_interp(m, n, 4, &[a], l, an).unwrap();
                     assert!(vsingle.slots.iter().all(|s| s % 2 == 0));
                     let hs = hp.simulate_sources(si);
                     let v1 = vsingle.simulate_sources(0).unwrap();
                     let vs = vshared.simulate_sources(si).unwrap();
                     for k in 0..m * n {
                         for t in 0..2 * m {
-                            let want = sub_src(k, t, m, a, n, l);
+                            let want = sub_src(k, t, m, a, n, l, an);
                             assert_eq!(hs[k][t], want, "h m={m} n={n} a={a} k={k} t={t}");
                             assert_eq!(v1[k][t], want, "v m={m} n={n} a={a} r={k} t={t}");
                             assert_eq!(vs[k][t], want);
@@ -551,7 +636,7 @@ mod tests {
                     if r > 0 && u == tp.phase && s >= tp.lo && s <= tp.hi {
                         rslot[f][t] = (rslot[f][t] + 1) % plan.slots[t % m];
                     }
-                    let want = sub_src(r, t, m, a, n, plan.interp);
+                    let want = sub_src(r, t, m, a, n, plan.interp, plan.anchor);
                     let got = bank[t % m][rslot[f][t]];
                     if got != Some((f, want)) {
                         return Err(format!(
@@ -566,25 +651,29 @@ mod tests {
 
     #[test]
     fn back_to_back_frames_keep_the_previous_frames_rows() {
-        for interp in [Interp::Nearest, Interp::Linear] {
+        for (an, interp) in Anchor::ALL
+            .into_iter()
+            .flat_map(|an| [Interp::Nearest, Interp::Linear].map(|i| (an, i)))
+        {
             for m in 2..=9 {
                 for n in [1usize, 2, 3, 5] {
                     let shifts: Vec<i64> = (-2 * m as i64..=2 * m as i64).step_by(3).collect();
-                    let shared = VPlan::with_interp(m, n, 4, &shifts, interp).unwrap();
+                    let shared = VPlan::with_interp(m, n, 4, &shifts, interp, an).unwrap();
                     let k = shifts.len();
                     let sels: Vec<usize> = (0..k + 1).map(|i| (i * 5) % k).collect();
                     for gap in [0, 1, 2] {
-                        replay_frames(&shared, &sels, gap)
-                            .unwrap_or_else(|e| panic!("{interp:?} m={m} n={n} gap={gap}: {e}"));
+                        replay_frames(&shared, &sels, gap).unwrap_or_else(|e| {
+                            panic!("{an} {interp:?} m={m} n={n} gap={gap}: {e}")
+                        });
                     }
                     for &a in &shifts {
-                        let single = VPlan::with_interp(m, n, 4, &[a], interp).unwrap();
+                        let single = VPlan::with_interp(m, n, 4, &[a], interp, an).unwrap();
                         assert!(
                             single.dv < m * n,
                             "dv < h keeps two frames in flight at most"
                         );
                         replay_frames(&single, &[0, 0, 0], 0)
-                            .unwrap_or_else(|e| panic!("{interp:?} m={m} n={n} a={a}: {e}"));
+                            .unwrap_or_else(|e| panic!("{an} {interp:?} m={m} n={n} a={a}: {e}"));
                     }
                 }
             }
@@ -593,8 +682,10 @@ mod tests {
 
     #[test]
     fn paper_default_plan() {
-        let h = HPlan::new(6, 190, &[4]).unwrap();
-        let v = VPlan::new(6, 120, 1140, &[4]).unwrap();
-        assert!(h.dh <= 32 && v.dv <= 29, "dh={} dv={}", h.dh, v.dv);
+        for an in Anchor::ALL {
+            let h = HPlan::new(6, 190, &[4], an).unwrap();
+            let v = VPlan::new(6, 120, 1140, &[4], an).unwrap();
+            assert!(h.dh <= 32 && v.dv <= 29, "{an} dh={} dv={}", h.dh, v.dv);
+        }
     }
 }

@@ -18,7 +18,7 @@
 
 use super::hlin::weight_table;
 use super::lut_rom::WORD;
-use super::plan::{weight_parity, VPlan};
+use super::plan::{weight_parity, weight_roff, VPlan};
 use super::resize::{Mul16, Resize};
 use super::row_ram::RowRam;
 use super::vfir::k16w;
@@ -39,8 +39,7 @@ pub fn lin_word_bits(m: usize, model: Model) -> usize {
 }
 
 /// The `{ρ, x}`-addressed ROM of every weight table of `m`.
-fn weight_rom(m: usize, model: Model) -> ROM<Bits<WORD>, 12> {
-    let e = weight_parity(m);
+fn weight_rom(m: usize, e: usize, model: Model) -> ROM<Bits<WORD>, 12> {
     let mut map = std::collections::BTreeMap::new();
     for r in 0..=m - e {
         let t = weight_table(m, 2 * r + e, model);
@@ -174,7 +173,8 @@ impl VLinTap {
         let w = plan.width;
         let half = plan.slots[g] / 2;
         let bits = lin_word_bits(m, model);
-        let e = weight_parity(m);
+        // One parity per design (`plan_for` refuses a mix).
+        let e = weight_parity(m, plan.shifts[0], plan.anchor);
         let k5 = |v: usize| Constant::new(Bits::<5>::from(v as u64));
         let k12 = |v: usize| Constant::new(Bits::<12>::from(v as u64));
         let k16 = |v: usize| Constant::new(Bits::<16>::from(v as u64));
@@ -252,8 +252,8 @@ impl VLinTap {
             a1: Default::default(),
             xa0: Default::default(),
             xa1: Default::default(),
-            rom0: weight_rom(m, model),
-            rom1: weight_rom(m, model),
+            rom0: weight_rom(m, e, model),
+            rom1: weight_rom(m, e, model),
             w0: Default::default(),
             w1: Default::default(),
             mul0: Default::default(),
@@ -274,9 +274,7 @@ impl VLinTap {
             c_exact: Constant::new(matches!(model, Model::Exact)),
             c_sidx: (0..n).map(|q| Constant::new((q as u64).into())).collect(),
             c_roff: (0..n)
-                .map(|q| {
-                    k5((g as i64 * plan.shifts[q] - (m / 2) as i64).rem_euclid(m as i64) as usize)
-                })
+                .map(|q| k5(weight_roff(g, m, plan.shifts[q], plan.anchor)))
                 .collect(),
             c_ph0: (0..n).map(|q| k5(tp(q, 0).phase)).collect(),
             c_lo0: (0..n).map(|q| k12(tp(q, 0).lo)).collect(),

@@ -11,6 +11,7 @@
 //!
 //! The row passes behind [`refocus_taps`] are in [`super::linear_rows`].
 
+use super::anchor::Anchor;
 use super::frame::Frame;
 use super::interp::Interp;
 use super::linear_rows::{exact_rows, lut_rows};
@@ -32,11 +33,19 @@ pub fn linear_lut_table(m: usize, w: u32, frac_bits: u32) -> [u32; 256] {
 
 /// The two taps of output column (or row) `k`, view `i` (SPEC §9):
 /// `[(sensor column of lens clamp(j), 2m − w), (sensor column of lens clamp(j + 1), w)]`
-/// with `P = 2(k + i·a') − (m − 1)`, `j = floor(P / 2m)`, `w = P − 2m·j`.
-/// `lenses` is `n_s` (or `n_t`). The weights sum to `2m`; `w ≡ m − 1 (mod 2)`.
-pub fn linear_taps(k: usize, i: usize, m: usize, shift: i64, lenses: usize) -> [(usize, u32); 2] {
+/// with `P = 2(k + i·a') − (m − 1) − anchor.half_offset(m, a')` (`centre`:
+/// `− (m − 1)·a'`, exact), `j = floor(P / 2m)`, `w = P − 2m·j`. `lenses` is `n_s`
+/// (or `n_t`). The weights sum to `2m`; `w ≡ P (mod 2)`, one parity per shift.
+pub fn linear_taps(
+    k: usize,
+    i: usize,
+    m: usize,
+    shift: i64,
+    lenses: usize,
+    anchor: Anchor,
+) -> [(usize, u32); 2] {
     let two_m = 2 * m as i64;
-    let p = 2 * (k as i64 + i as i64 * shift) - (m as i64 - 1);
+    let p = 2 * (k as i64 + i as i64 * shift) - (m as i64 - 1) - anchor.half_offset(m, shift);
     let j = p.div_euclid(two_m);
     let w = p - two_m * j;
     let col = |l: i64| (m - 1 - i) + m * l.clamp(0, lenses as i64 - 1) as usize;
@@ -44,17 +53,27 @@ pub fn linear_taps(k: usize, i: usize, m: usize, shift: i64, lenses: usize) -> [
 }
 
 /// The taps of every output position `0..m·lenses`, flattened `[k][i]`.
-pub fn linear_tap_table(m: usize, shift: i64, lenses: usize) -> Vec<[(usize, u32); 2]> {
+pub fn linear_tap_table(
+    m: usize,
+    shift: i64,
+    lenses: usize,
+    anchor: Anchor,
+) -> Vec<[(usize, u32); 2]> {
     (0..m * lenses)
-        .flat_map(|k| (0..m).map(move |i| linear_taps(k, i, m, shift, lenses)))
+        .flat_map(|k| (0..m).map(move |i| linear_taps(k, i, m, shift, lenses, anchor)))
         .collect()
 }
 
 /// SPEC §2's nearest rule written as linear taps: `[(src(k, i), 2m), (src(k, i), 0)]`.
 /// Run through [`refocus_taps`] it must give exactly `refocus` (for `lut`, because
 /// `L_{2m} = L` and `L_0 = 0`).
-pub fn nearest_tap_table(m: usize, shift: i64, lenses: usize) -> Vec<[(usize, u32); 2]> {
-    super::shift::src_table(m, shift, lenses)
+pub fn nearest_tap_table(
+    m: usize,
+    shift: i64,
+    lenses: usize,
+    anchor: Anchor,
+) -> Vec<[(usize, u32); 2]> {
+    super::shift::src_table(m, shift, lenses, anchor)
         .into_iter()
         .map(|s| [(s, 2 * m as u32), (s, 0)])
         .collect()
@@ -62,18 +81,29 @@ pub fn nearest_tap_table(m: usize, shift: i64, lenses: usize) -> Vec<[(usize, u3
 
 /// Refocuses `frame` at shift `a'` with SPEC §9's linear blend under `model`;
 /// `float` is `T / 4m⁴` rounded half up to 8 bits (the same as `exact`).
-pub fn refocus_linear(frame: &Frame, m: usize, shift: i64, model: Model) -> Result<Frame> {
+pub fn refocus_linear(
+    frame: &Frame,
+    m: usize,
+    shift: i64,
+    model: Model,
+    anchor: Anchor,
+) -> Result<Frame> {
     check_frame(frame, m)?;
-    let h = linear_tap_table(m, shift, frame.width / m);
-    let v = linear_tap_table(m, shift, frame.height / m);
+    let h = linear_tap_table(m, shift, frame.width / m, anchor);
+    let v = linear_tap_table(m, shift, frame.height / m, anchor);
     refocus_taps(frame, m, &h, &v, model)
 }
 
 /// `T / 4m⁴` as real numbers, one `f64` per sample (same layout as `Frame::data`).
-pub fn refocus_linear_float(frame: &Frame, m: usize, shift: i64) -> Result<Vec<f64>> {
+pub fn refocus_linear_float(
+    frame: &Frame,
+    m: usize,
+    shift: i64,
+    anchor: Anchor,
+) -> Result<Vec<f64>> {
     check_frame(frame, m)?;
-    let h = linear_tap_table(m, shift, frame.width / m);
-    let v = linear_tap_table(m, shift, frame.height / m);
+    let h = linear_tap_table(m, shift, frame.width / m, anchor);
+    let v = linear_tap_table(m, shift, frame.height / m, anchor);
     check_taps(frame, m, &h, &v)?;
     let d = 4.0 * ((m * m) as f64).powi(2);
     let mut out = Vec::with_capacity(frame.data.len());
@@ -84,17 +114,18 @@ pub fn refocus_linear_float(frame: &Frame, m: usize, shift: i64) -> Result<Vec<f
 }
 
 /// Refocuses with the given interpolation: nearest is SPEC §2 ([`refocus`]),
-/// linear is SPEC §9 ([`refocus_linear`]).
+/// linear is SPEC §9 ([`refocus_linear`]), both registered to `anchor`.
 pub fn refocus_interp(
     frame: &Frame,
     m: usize,
     shift: i64,
     model: Model,
     interp: Interp,
+    anchor: Anchor,
 ) -> Result<Frame> {
     match interp {
-        Interp::Nearest => refocus(frame, m, shift, model),
-        Interp::Linear => refocus_linear(frame, m, shift, model),
+        Interp::Nearest => refocus(frame, m, shift, model, anchor),
+        Interp::Linear => refocus_linear(frame, m, shift, model, anchor),
     }
 }
 
@@ -192,13 +223,19 @@ mod tests {
     fn taps_by_hand() {
         // m = 3, a' = 0, k = 0, i = 0: P = 0 − 2 = −2, j = −1, w = 4: lens −1
         // (clamped to 0) weight 2, lens 0 weight 4; view i = 0 is column 2.
-        assert_eq!(linear_taps(0, 0, 3, 0, 4), [(2, 2), (2, 4)]);
+        assert_eq!(linear_taps(0, 0, 3, 0, 4, Anchor::First), [(2, 2), (2, 4)]);
         // k = 1: P = 0, j = 0, w = 0: lens 0 alone.
-        assert_eq!(linear_taps(1, 0, 3, 0, 4), [(2, 6), (5, 0)]);
+        assert_eq!(linear_taps(1, 0, 3, 0, 4, Anchor::First), [(2, 6), (5, 0)]);
         // m = 2, a' = 1, k = 2, i = 1: P = 2·3 − 1 = 5, j = 1, w = 1 → lenses 1, 2.
-        assert_eq!(linear_taps(2, 1, 2, 1, 4), [(2, 3), (4, 1)]);
+        assert_eq!(linear_taps(2, 1, 2, 1, 4, Anchor::First), [(2, 3), (4, 1)]);
         // Right edge, m = 3, a' = 3, k = 11, i = 2: P = 32, j = 5, w = 2; lenses 5
         // and 6 of 4 both clamp to lens 3 (column 9).
-        assert_eq!(linear_taps(11, 2, 3, 3, 4), [(9, 4), (9, 2)]);
+        assert_eq!(linear_taps(11, 2, 3, 3, 4, Anchor::First), [(9, 4), (9, 2)]);
+        // Centre, m = 3, a' = 1, k = 0, i = 1: P = 2 − 2 − 2 = −2, j = −1, w = 4:
+        // lens −1 (clamped to 0) weight 2, lens 0 weight 4, view 1 is column 1.
+        assert_eq!(linear_taps(0, 1, 3, 1, 4, Anchor::Centre), [(1, 2), (1, 4)]);
+        // Centre, m = 2, a' = 1 (odd: w even here): k = 2, i = 1: P = 6 − 1 − 1 = 4,
+        // j = 1, w = 0 → lens 1 alone, the central view's place.
+        assert_eq!(linear_taps(2, 1, 2, 1, 4, Anchor::Centre), [(2, 4), (4, 0)]);
     }
 }

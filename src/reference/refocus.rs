@@ -16,6 +16,7 @@
 //! threads. The brute-force tests in `tests/reference.rs` check all of it against
 //! the definitions.
 
+use super::anchor::Anchor;
 use super::frame::Frame;
 use super::lut::{lut_stage, lut_table, rdiv};
 use super::model::Model;
@@ -69,18 +70,18 @@ fn check_frame(frame: &Frame, m: usize) -> Result<()> {
 }
 
 /// `S / m²` as real numbers, one `f64` per sample (same layout as `Frame::data`).
-pub fn refocus_float(frame: &Frame, m: usize, shift: i64) -> Result<Vec<f64>> {
-    let sums = refocus_sums(frame, m, shift)?;
+pub fn refocus_float(frame: &Frame, m: usize, shift: i64, anchor: Anchor) -> Result<Vec<f64>> {
+    let sums = refocus_sums(frame, m, shift, anchor)?;
     let d = (m * m) as f64;
     Ok(sums.into_iter().map(|s| s as f64 / d).collect())
 }
 
 /// The exact double sums `S[r][k]` (SPEC §2) for every sample.
-pub fn refocus_sums(frame: &Frame, m: usize, shift: i64) -> Result<Vec<u32>> {
+pub fn refocus_sums(frame: &Frame, m: usize, shift: i64, anchor: Anchor) -> Result<Vec<u32>> {
     check_frame(frame, m)?;
     let n = frame.width * frame.channels;
     let mut out = vec![0u32; n * frame.height];
-    exact_rows(frame, m, shift, |y, row| {
+    exact_rows(frame, m, shift, anchor, |y, row| {
         for (o, &s) in out[y * n..(y + 1) * n].iter_mut().zip(row) {
             *o = s as u32;
         }
@@ -88,8 +89,9 @@ pub fn refocus_sums(frame: &Frame, m: usize, shift: i64) -> Result<Vec<u32>> {
     Ok(out)
 }
 
-/// Refocuses `frame` at shift `a'` under `model`; `float` is rounded half up to 8 bits.
-pub fn refocus(frame: &Frame, m: usize, shift: i64, model: Model) -> Result<Frame> {
+/// Refocuses `frame` at shift `a'` under `model`, registered to `anchor`; `float`
+/// is rounded half up to 8 bits.
+pub fn refocus(frame: &Frame, m: usize, shift: i64, model: Model, anchor: Anchor) -> Result<Frame> {
     check_frame(frame, m)?;
     check_model(model)?;
     let data = match model {
@@ -100,7 +102,7 @@ pub fn refocus(frame: &Frame, m: usize, shift: i64, model: Model) -> Result<Fram
             let d = (m * m) as f64;
             let n = frame.width * frame.channels;
             let mut out = vec![0u8; n * frame.height];
-            exact_rows(frame, m, shift, |y, row| {
+            exact_rows(frame, m, shift, anchor, |y, row| {
                 for (o, &s) in out[y * n..(y + 1) * n].iter_mut().zip(row) {
                     // Non-negative: truncation is floor; `as` saturates at 255.
                     *o = (s as f64 / d + 0.5) as u8;
@@ -114,14 +116,14 @@ pub fn refocus(frame: &Frame, m: usize, shift: i64, model: Model) -> Result<Fram
             let div: Vec<u8> = (0..=255 * d).map(|s| rdiv(s, d) as u8).collect();
             let n = frame.width * frame.channels;
             let mut out = vec![0u8; n * frame.height];
-            exact_rows(frame, m, shift, |y, row| {
+            exact_rows(frame, m, shift, anchor, |y, row| {
                 for (o, &s) in out[y * n..(y + 1) * n].iter_mut().zip(row) {
                     *o = div[s as usize];
                 }
             });
             out
         }
-        Model::Lut { frac_bits } => refocus_lut(frame, m, shift, frac_bits),
+        Model::Lut { frac_bits } => refocus_lut(frame, m, shift, anchor, frac_bits),
     };
     Ok(Frame {
         width: frame.width,
@@ -145,8 +147,8 @@ struct HPlan {
 }
 
 impl HPlan {
-    fn new(m: usize, shift: i64, lenses: usize, c: usize) -> Self {
-        let t = src_table(m, shift, lenses);
+    fn new(m: usize, shift: i64, lenses: usize, c: usize, anchor: Anchor) -> Self {
+        let t = src_table(m, shift, lenses, anchor);
         let w = m * lenses;
         let first = t[..m].iter().map(|&s| (s * c) as u32).collect();
         let mut ends = Vec::with_capacity(w);
@@ -246,11 +248,17 @@ fn hrow<T: Copy, A: Acc + From<T>>(row: &[T], plan: &HPlan, c: usize, out: &mut 
 
 /// Exact sums `S` (≤ 255·16² = 65 280, so `u16` holds them), one output row at a
 /// time: `sink(y, row)` is called for `y = 0..h` in order.
-fn exact_rows(frame: &Frame, m: usize, shift: i64, mut sink: impl FnMut(usize, &[u16])) {
+fn exact_rows(
+    frame: &Frame,
+    m: usize,
+    shift: i64,
+    anchor: Anchor,
+    mut sink: impl FnMut(usize, &[u16]),
+) {
     let (w, h, c) = (frame.width, frame.height, frame.channels);
     let n = w * c;
-    let plan = HPlan::new(m, shift, w / m, c);
-    let vsrc = src_table(m, shift, h / m);
+    let plan = HPlan::new(m, shift, w / m, c, anchor);
+    let vsrc = src_table(m, shift, h / m, anchor);
     // Horizontal pass: exact sums of m samples (≤ 16·255, fits u16).
     let mut hs = vec![0u16; n * h];
     for (row, out) in frame.data.chunks_exact(n).zip(hs.chunks_exact_mut(n)) {
@@ -278,11 +286,11 @@ fn lut_as<A: Acc>(m: usize, frac_bits: u32) -> [A; 256] {
 }
 
 /// The horizontal LUT stage alone (what the hardware's first FIR outputs).
-pub fn hstage_lut(frame: &Frame, m: usize, shift: i64, frac_bits: u32) -> Frame {
+pub fn hstage_lut(frame: &Frame, m: usize, shift: i64, anchor: Anchor, frac_bits: u32) -> Frame {
     let data = if lut_fits_u16(m, frac_bits) {
-        hstage_lut_in::<u16>(frame, m, shift, frac_bits)
+        hstage_lut_in::<u16>(frame, m, shift, anchor, frac_bits)
     } else {
-        hstage_lut_in::<u32>(frame, m, shift, frac_bits)
+        hstage_lut_in::<u32>(frame, m, shift, anchor, frac_bits)
     };
     Frame {
         width: frame.width,
@@ -292,10 +300,16 @@ pub fn hstage_lut(frame: &Frame, m: usize, shift: i64, frac_bits: u32) -> Frame 
     }
 }
 
-fn hstage_lut_in<A: Acc + From<A>>(frame: &Frame, m: usize, shift: i64, frac_bits: u32) -> Vec<u8> {
+fn hstage_lut_in<A: Acc + From<A>>(
+    frame: &Frame,
+    m: usize,
+    shift: i64,
+    anchor: Anchor,
+    frac_bits: u32,
+) -> Vec<u8> {
     let n = frame.width * frame.channels;
     let mut hs = vec![0u8; n * frame.height];
-    hstage_rows::<A>(frame, m, shift, frac_bits, |y, acc| {
+    hstage_rows::<A>(frame, m, shift, anchor, frac_bits, |y, acc| {
         for (o, &a) in hs[y * n..(y + 1) * n].iter_mut().zip(acc) {
             *o = lut_stage(a.into(), frac_bits);
         }
@@ -308,13 +322,14 @@ fn hstage_rows<A: Acc + From<A>>(
     frame: &Frame,
     m: usize,
     shift: i64,
+    anchor: Anchor,
     frac_bits: u32,
     mut sink: impl FnMut(usize, &[A]),
 ) {
     let (w, c) = (frame.width, frame.channels);
     let n = w * c;
     let lut = lut_as::<A>(m, frac_bits);
-    let plan = HPlan::new(m, shift, w / m, c);
+    let plan = HPlan::new(m, shift, w / m, c, anchor);
     let mut mapped = vec![A::default(); n];
     let mut acc = vec![A::default(); n];
     for (y, row) in frame.data.chunks_exact(n).enumerate() {
@@ -326,11 +341,11 @@ fn hstage_rows<A: Acc + From<A>>(
     }
 }
 
-fn refocus_lut(frame: &Frame, m: usize, shift: i64, frac_bits: u32) -> Vec<u8> {
+fn refocus_lut(frame: &Frame, m: usize, shift: i64, anchor: Anchor, frac_bits: u32) -> Vec<u8> {
     if lut_fits_u16(m, frac_bits) {
-        refocus_lut_in::<u16>(frame, m, shift, frac_bits)
+        refocus_lut_in::<u16>(frame, m, shift, anchor, frac_bits)
     } else {
-        refocus_lut_in::<u32>(frame, m, shift, frac_bits)
+        refocus_lut_in::<u32>(frame, m, shift, anchor, frac_bits)
     }
 }
 
@@ -338,16 +353,17 @@ fn refocus_lut_in<A: Acc + From<A>>(
     frame: &Frame,
     m: usize,
     shift: i64,
+    anchor: Anchor,
     frac_bits: u32,
 ) -> Vec<u8> {
     let (w, h, c) = (frame.width, frame.height, frame.channels);
     let n = w * c;
     let lut = lut_as::<A>(m, frac_bits);
-    let vsrc = src_table(m, shift, h / m);
+    let vsrc = src_table(m, shift, h / m, anchor);
     // Each horizontal output is read by m vertical outputs: keep it as L[stage(·)],
     // the vertical stage's table entry, computed once.
     let mut mapped = vec![A::default(); n * h];
-    hstage_rows::<A>(frame, m, shift, frac_bits, |y, acc| {
+    hstage_rows::<A>(frame, m, shift, anchor, frac_bits, |y, acc| {
         for (o, &a) in mapped[y * n..(y + 1) * n].iter_mut().zip(acc) {
             *o = lut[lut_stage(a.into(), frac_bits) as usize];
         }

@@ -80,7 +80,8 @@ impl StackConfig {
 
 /// One slice: the reference refocus under the stack's model and interpolation.
 pub fn slice(frame: &Frame, m: usize, shift: i64, model: Model, interp: Interp) -> Result<Frame> {
-    super::refocus_interp(frame, m, shift, model, interp)
+    // `first` until the fused paths below follow the anchor.
+    super::refocus_interp(frame, m, shift, model, interp, super::Anchor::First)
 }
 
 /// The shared view split of the fused path (nearest or linear).

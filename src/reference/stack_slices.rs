@@ -370,7 +370,8 @@ mod tests {
                 let mut out = Frame::filled(1, 1, 1, 0);
                 for &a in &shifts {
                     slice_frame(&mut s, a, &mut out);
-                    let want = super::super::refocus(&f, m, a, model).unwrap();
+                    let want = super::super::refocus(&f, m, a, model, super::super::Anchor::First)
+                        .unwrap();
                     assert_eq!(out, want, "m = {m}, c = {c}, a' = {a}, {model}");
                 }
             }

@@ -18,6 +18,7 @@ pub fn expected_frame(cfg: &BoardConfig, sel: usize) -> crate::Result<Frame> {
         shift,
         cfg.core.model,
         cfg.core.interp,
+        cfg.core.anchor,
     )
 }
 

@@ -31,7 +31,7 @@ pub use render::{render, RenderReport, Rendered};
 pub use texture::Texture;
 pub use truth::Truth;
 
-use crate::reference::{Interp, Model, ModelKind};
+use crate::reference::{Anchor, Interp, Model, ModelKind};
 
 /// The camera of SPEC §1.
 #[derive(Clone, Debug, PartialEq)]
@@ -155,6 +155,8 @@ pub struct Simulate {
     pub frac_bits: u32,
     /// Default nearest (SPEC §2); linear is SPEC §9.
     pub interp: Interp,
+    /// Default `centre` (SPEC §2 "Anchor"); also what the ground truth follows.
+    pub anchor: Anchor,
     /// Default `["refocus"]`: the HDMI stage only runs when named.
     pub stages: Vec<Stage>,
     /// Default `["reference", "rusthdl"]` (both in-process; the Verilog simulators
@@ -176,6 +178,7 @@ pub struct SimulateAt {
     pub shifts: Option<String>,
     pub model: Option<String>,
     pub interp: Option<String>,
+    pub anchor: Option<String>,
     pub all_in_focus: Option<String>,
     pub focus_radius: Option<String>,
 }

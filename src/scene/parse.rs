@@ -19,7 +19,7 @@
 //! - `[simulate]` (optional): `shifts` (non-empty, default: each layer's integer
 //!   shift, or the two integers around a fractional one), `model` (default `lut`),
 //!   `frac_bits` 0..=12 (default 4), `interp` nearest | linear (default nearest,
-//!   SPEC §9), `stages` ⊆ {hdmi_in, refocus, hdmi} (default
+//!   SPEC §9), `anchor` centre | first (default centre, SPEC §2), `stages` ⊆ {hdmi_in, refocus, hdmi} (default
 //!   `["refocus"]`; `hdmi_in` only as `["hdmi_in", "refocus"]` or
 //!   `["hdmi_in", "refocus", "hdmi"]`: it feeds the refocus stage), `engines` ⊆ {reference, rusthdl, verilator, iverilog}
 //!   (default `["reference", "rusthdl"]`), `all_in_focus` (default false: the
@@ -36,7 +36,7 @@ use super::texture::{Direction, Texture};
 use super::{Camera, Effects, Engine, Layer, Noise, Region, Scene, Simulate, Stage, Vignetting};
 use crate::error::{Error, Result};
 use crate::reference::focus::{DEFAULT_RADIUS, MAX_RADIUS};
-use crate::reference::{Interp, Model, ModelKind};
+use crate::reference::{Anchor, Interp, Model, ModelKind};
 use std::ops::Range;
 use std::path::Path;
 use toml::Spanned;
@@ -169,6 +169,7 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         model: ModelKind::Lut,
         frac_bits: 4,
         interp: Interp::Nearest,
+        anchor: Anchor::Centre,
         stages: vec![Stage::Refocus],
         engines: vec![Engine::Reference, Engine::Rusthdl],
         all_in_focus: false,
@@ -213,6 +214,10 @@ pub fn parse_scene(text: &str, name: &str, base: &Path) -> Result<Scene> {
         if let Some(i) = &s.interp {
             simulate.interp = *i.get_ref();
             simulate.at.interp = Some(cx.at(i.span()));
+        }
+        if let Some(a) = &s.anchor {
+            simulate.anchor = *a.get_ref();
+            simulate.at.anchor = Some(cx.at(a.span()));
         }
         if let Some(st) = &s.stages {
             simulate.stages = nonempty_unique(&cx, st, "stages")?;

@@ -3,7 +3,7 @@
 
 use super::texture::Direction;
 use super::{Engine, Stage};
-use crate::reference::{Interp, ModelKind};
+use crate::reference::{Anchor, Interp, ModelKind};
 use serde::Deserialize;
 use toml::Spanned;
 
@@ -97,6 +97,8 @@ pub(super) struct RawSimulate {
     pub(super) frac_bits: Option<Spanned<i64>>,
     #[serde(default)]
     pub(super) interp: Option<Spanned<Interp>>,
+    #[serde(default)]
+    pub(super) anchor: Option<Spanned<Anchor>>,
     #[serde(default)]
     pub(super) stages: Option<Spanned<Vec<Stage>>>,
     #[serde(default)]

@@ -26,6 +26,14 @@
 //! Rows are the same with `r`, `g`, `t`; the two are independent, so the truth is
 //! the mean of the texture over the `(m/d)²` grid points `(X_j, Y_j')`.
 //!
+//! # Anchor
+//!
+//! The above is `first` (eq. 13). With `centre` (SPEC §2) output `k` reads what
+//! `first` reads at `k − e`, `e = ⌊(m − 1)·a/2⌋` (before the clamp), so the truth
+//! is the same filtering of the texture evaluated at `k − e` (and `r − e`): the
+//! layer shows `e` pixels further right and down than under `first` — which puts
+//! it where the central view sees it. The scene's `[simulate] anchor` chooses.
+//!
 //! # Where it holds
 //!
 //! The truth is computed from the texture alone (the layer without occluders,
@@ -75,15 +83,21 @@ fn gcd(a: u64, b: u64) -> u64 {
 /// The texture positions (each of equal weight) gathered by output `k` at the
 /// layer's own shift `a`: `d·⌊k/d⌋ − j·d`, `j < m/d`, `d = gcd(|a|, m)`.
 pub fn taps(k: usize, m: usize, a: i64) -> Vec<i64> {
+    taps_at(k as i64, m, a)
+}
+
+/// [`taps`] at any (possibly negative) `first` position `k`.
+fn taps_at(k: i64, m: usize, a: i64) -> Vec<i64> {
     let d = gcd(a.unsigned_abs(), m as u64) as i64;
-    let base = d * (k as i64 / d);
+    let base = d * floor_div(k, d);
     (0..m as i64 / d).map(|j| base - j * d).collect()
 }
 
-/// Whether no view of output `k` is clamped: `0 ≤ ⌊(k + i·a)/m⌋ < n` for all `i`.
-fn unclamped(k: usize, m: usize, a: i64, n: usize) -> bool {
-    let lo = floor_div(k as i64, m as i64).min(floor_div(k as i64 + (m as i64 - 1) * a, m as i64));
-    let hi = floor_div(k as i64, m as i64).max(floor_div(k as i64 + (m as i64 - 1) * a, m as i64));
+/// Whether no view of `first` position `k` is clamped: `0 ≤ ⌊(k + i·a)/m⌋ < n`
+/// for all `i`.
+fn unclamped(k: i64, m: usize, a: i64, n: usize) -> bool {
+    let lo = floor_div(k, m as i64).min(floor_div(k + (m as i64 - 1) * a, m as i64));
+    let hi = floor_div(k, m as i64).max(floor_div(k + (m as i64 - 1) * a, m as i64));
     lo >= 0 && hi < n as i64
 }
 
@@ -93,13 +107,17 @@ pub fn ground_truth(scene: &Scene, owner: &[Option<u16>]) -> Vec<Truth> {
     let cam = &scene.camera;
     let (w, h, c, m) = (cam.width(), cam.height(), cam.channels, cam.m);
     let (ns, nt) = cam.lenses;
+    let anchor = scene.simulate.anchor;
     let mut out = vec![];
     for (li, layer) in scene.layers.iter().enumerate() {
         let Some(a) = layer.integer_shift() else {
             continue;
         };
-        let xt: Vec<Vec<i64>> = (0..w).map(|k| taps(k, m, a)).collect();
-        let yt: Vec<Vec<i64>> = (0..h).map(|r| taps(r, m, a)).collect();
+        // `first` position of output `k` (see "Anchor" above).
+        let e = anchor.offset(m, a);
+        let at = |k: usize| k as i64 - e;
+        let xt: Vec<Vec<i64>> = (0..w).map(|k| taps_at(at(k), m, a)).collect();
+        let yt: Vec<Vec<i64>> = (0..h).map(|r| taps_at(at(r), m, a)).collect();
         let mut values = vec![0.0; w * h * c];
         for r in 0..h {
             for k in 0..w {
@@ -116,13 +134,13 @@ pub fn ground_truth(scene: &Scene, owner: &[Option<u16>]) -> Vec<Truth> {
             }
         }
         let xs: Vec<Vec<usize>> = (0..w)
-            .map(|k| (0..m).map(|i| src_index(k, i, m, a, ns)).collect())
+            .map(|k| (0..m).map(|i| src_index(k, i, m, a, ns, anchor)).collect())
             .collect();
         let ys: Vec<Vec<usize>> = (0..h)
-            .map(|r| (0..m).map(|g| src_index(r, g, m, a, nt)).collect())
+            .map(|r| (0..m).map(|g| src_index(r, g, m, a, nt, anchor)).collect())
             .collect();
-        let xok: Vec<bool> = (0..w).map(|k| unclamped(k, m, a, ns)).collect();
-        let yok: Vec<bool> = (0..h).map(|r| unclamped(r, m, a, nt)).collect();
+        let xok: Vec<bool> = (0..w).map(|k| unclamped(at(k), m, a, ns)).collect();
+        let yok: Vec<bool> = (0..h).map(|r| unclamped(at(r), m, a, nt)).collect();
         let me = Some(li as u16);
         let mut mask = vec![false; w * h];
         for r in 0..h {

@@ -81,7 +81,10 @@ impl Job {
         let expected = frames
             .iter()
             .zip(sels)
-            .map(|(f, &s)| refocus_interp(f, cfg.m, cfg.shifts[s as usize], cfg.model, cfg.interp))
+            .map(|(f, &s)| {
+                let a = cfg.shifts[s as usize];
+                refocus_interp(f, cfg.m, a, cfg.model, cfg.interp, cfg.anchor)
+            })
             .collect::<Result<Vec<_>>>()?;
         Ok(Job {
             stim: build(frames, sels, timing),

@@ -4,12 +4,18 @@
 #![allow(dead_code)]
 
 use refocus_hdl::hdl::core::CoreConfig;
-use refocus_hdl::reference::{Frame, Interp, Model};
+use refocus_hdl::reference::{Anchor, Frame, Interp, Model};
 
-/// `[(index, weight); 2]` of output position `k`, view `i`: SPEC §9 verbatim.
-fn taps(k: usize, i: usize, m: usize, a: i64, n: usize) -> [(usize, u64); 2] {
+/// `[(index, weight); 2]` of output position `k`, view `i`: SPEC §9 verbatim
+/// (`centre`: `P = 2(k + i·a') − (m − 1)·a' − (m − 1)`).
+fn taps(k: usize, i: usize, m: usize, a: i64, n: usize, an: Anchor) -> [(usize, u64); 2] {
     let (m_, k_, i_) = (m as i64, k as i64, i as i64);
-    let p = 2 * (k_ + i_ * a) - (m_ - 1);
+    let centre = if an == Anchor::Centre {
+        (m_ - 1) * a
+    } else {
+        0
+    };
+    let p = 2 * (k_ + i_ * a) - (m_ - 1) - centre;
     let j = p.div_euclid(2 * m_);
     let w = p - 2 * m_ * j;
     let src = |l: i64| ((m_ - 1 - i_) + m_ * l.clamp(0, n as i64 - 1)) as usize;
@@ -31,21 +37,21 @@ fn lut_stage(vals: &[(u64, u64)], m: usize, f: u32) -> u8 {
 }
 
 /// SPEC §9 under `exact` or `lut` (float is `exact` rounded, not needed here).
-pub fn brute_linear(e: &Frame, m: usize, a: i64, model: Model) -> Frame {
+pub fn brute_linear(e: &Frame, m: usize, a: i64, model: Model, an: Anchor) -> Frame {
     let (w, h, c) = (e.width, e.height, e.channels);
     let (ns, nt) = (w / m, h / m);
     match model {
         Model::Lut { frac_bits } => {
             let hs = Frame::from_fn(w, h, c, |k, y, ch| {
                 let v: Vec<(u64, u64)> = (0..m)
-                    .flat_map(|i| taps(k, i, m, a, ns))
+                    .flat_map(|i| taps(k, i, m, a, ns, an))
                     .map(|(x, wt)| (e.get(x, y, ch) as u64, wt))
                     .collect();
                 lut_stage(&v, m, frac_bits)
             });
             Frame::from_fn(w, h, c, |k, r, ch| {
                 let v: Vec<(u64, u64)> = (0..m)
-                    .flat_map(|g| taps(r, g, m, a, nt))
+                    .flat_map(|g| taps(r, g, m, a, nt, an))
                     .map(|(y, wt)| (hs.get(k, y, ch) as u64, wt))
                     .collect();
                 lut_stage(&v, m, frac_bits)
@@ -54,9 +60,9 @@ pub fn brute_linear(e: &Frame, m: usize, a: i64, model: Model) -> Frame {
         _ => Frame::from_fn(w, h, c, |k, r, ch| {
             let mut t = 0u64;
             for g in 0..m {
-                for (y, wv) in taps(r, g, m, a, nt) {
+                for (y, wv) in taps(r, g, m, a, nt, an) {
                     for i in 0..m {
-                        for (x, wh) in taps(k, i, m, a, ns) {
+                        for (x, wh) in taps(k, i, m, a, ns, an) {
                             t += wv * wh * e.get(x, y, ch) as u64;
                         }
                     }
@@ -99,8 +105,9 @@ pub fn checked_linear_job(
     for (i, f) in frames.iter().enumerate() {
         let a = cfg.shifts[sels[i] as usize];
         assert!(
-            job.expected[i] == brute_linear(f, cfg.m, a, cfg.model),
-            "reference differs from the SPEC §9 brute force: m={} a={a} {:?}",
+            job.expected[i] == brute_linear(f, cfg.m, a, cfg.model, cfg.anchor),
+            "reference differs from the SPEC §9 brute force: {} m={} a={a} {:?}",
+            cfg.anchor,
             cfg.m,
             cfg.model
         );
@@ -108,7 +115,9 @@ pub fn checked_linear_job(
     job
 }
 
-/// A linear core configuration.
+/// A linear core configuration: anchor `centre` where the core takes it
+/// (odd `m`, or shifts of one parity: one weight-table parity), else `first`,
+/// so the linear tests run both anchors.
 pub fn linear(
     m: usize,
     lenses: (usize, usize),
@@ -120,6 +129,11 @@ pub fn linear(
         m,
         lenses,
         channels,
+        anchor: if m % 2 == 1 || shifts.iter().all(|a| (a - shifts[0]) % 2 == 0) {
+            Anchor::Centre
+        } else {
+            Anchor::First
+        },
         shifts,
         model,
         interp: Interp::Linear,

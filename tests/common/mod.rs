@@ -186,6 +186,7 @@ pub fn special_configs() -> Vec<(&'static str, CoreConfig)> {
         shifts,
         model,
         interp: Default::default(),
+        anchor: Default::default(),
     };
     vec![
         (

@@ -349,6 +349,7 @@ pub fn regenerate_command(cfg: &BoardConfig) -> String {
         shifts: vec![4],
         model: c.model,
         interp: c.interp,
+        anchor: c.anchor,
         board: Some(cfg.board.name.to_string()),
         board_shifts: c.shifts.clone(),
         video: cfg.video.name.to_string(),

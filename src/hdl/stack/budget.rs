@@ -21,7 +21,7 @@ pub struct StackBram {
 /// RAMB8 halves of one `HLin`'s product ROMs (256 words of `np` products),
 /// as Yosys maps them (256 × 36 a half); measured 2 at m = 6.
 pub fn hlin_rom_halves(m: usize, model: Model) -> usize {
-    let e = crate::hdl::plan::weight_parity(m);
+    let e = crate::hdl::plan::weight_parity(m, 0, crate::reference::Anchor::First);
     let np = m + 1 - e;
     let max = (0..np)
         .flat_map(|r| crate::hdl::hlin::weight_table(m, 2 * r + e, model))

@@ -268,6 +268,7 @@ mod tests {
     use crate::hdl::hfir::{HCtl, H_PIPE};
     use crate::reference::lut::{lut_stage, lut_table};
     use crate::reference::shift::src_index;
+    use crate::reference::Anchor;
 
     /// The horizontal control driving the shared stage, as the stack core wires it.
     #[derive(LogicBlock)]
@@ -305,7 +306,7 @@ mod tests {
         let n = row.len() / m;
         (0..row.len())
             .map(|k| {
-                let src = (0..m).map(|i| row[src_index(k, i, m, a, n)] as u32);
+                let src = (0..m).map(|i| row[src_index(k, i, m, a, n, Anchor::First)] as u32);
                 match model {
                     Model::Lut { frac_bits } => {
                         let t = lut_table(m, frac_bits);
@@ -336,7 +337,7 @@ mod tests {
             (seed >> 24) as u8
         };
         for (m, n, c, shifts, model) in cases {
-            let hp = HPlan::new(m, n, &shifts).unwrap();
+            let hp = HPlan::new(m, n, &shifts, Anchor::First).unwrap();
             let w = m * n;
             let mut h = Harness {
                 clock: Default::default(),
@@ -414,7 +415,7 @@ mod tests {
         for m in [2usize, 3, 5, 6, 8] {
             for n in [1usize, 3, 24] {
                 let shifts: Vec<i64> = (-6..=6).collect();
-                let hp = HPlan::new(m, n, &shifts).unwrap();
+                let hp = HPlan::new(m, n, &shifts, Anchor::First).unwrap();
                 assert!(tap0_shared(&hp));
                 let key = |j: usize, i: usize| {
                     let t = &hp.taps[j][i];

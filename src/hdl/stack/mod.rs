@@ -39,7 +39,7 @@ use super::core::{bram_estimate, CoreConfig, XC6SLX45_RAMB16};
 use super::plan::{sub_src, HPlan, VPlan};
 use crate::error::{Error, Result};
 use crate::reference::focus::MAX_RADIUS;
-use crate::reference::{Interp, Model};
+use crate::reference::{Anchor, Interp, Model};
 
 /// `n` default signals (or blocks): the blocks' flat vectors.
 fn sigs<T: Default>(n: usize) -> Vec<T> {
@@ -81,6 +81,8 @@ impl StackHwConfig {
             shifts: self.shifts.clone(),
             model: self.model,
             interp: self.interp,
+            // The stack is still eq. 13's (its fused reference paths are).
+            anchor: Anchor::First,
         }
     }
 }
@@ -130,7 +132,7 @@ pub fn slice_vplan(shared: &VPlan, j: usize) -> VPlan {
     let mut last_use = vec![None::<usize>; h];
     for r in 0..h {
         for t in 0..nt {
-            let s = sub_src(r, t, m, a, n, shared.interp);
+            let s = sub_src(r, t, m, a, n, shared.interp, shared.anchor);
             last_use[s] = Some(last_use[s].map_or(r, |x: usize| x.max(r)));
         }
     }
@@ -210,8 +212,9 @@ pub fn plan(cfg: &StackHwConfig) -> Result<StackPlan> {
     }
     // Leads and the 12-bit counters, as the core checks them (no BRAM check:
     // the stack's banks are per slice, counted below).
-    let hp = HPlan::with_interp(cfg.m, cfg.lenses.0, &cfg.shifts, cfg.interp)?;
-    let vp = VPlan::with_interp(cfg.m, cfg.lenses.1, cfg.width(), &cfg.shifts, cfg.interp)?;
+    let (m, i, a) = (cfg.m, cfg.interp, core.anchor);
+    let hp = HPlan::with_interp(m, cfg.lenses.0, &cfg.shifts, i, a)?;
+    let vp = VPlan::with_interp(m, cfg.lenses.1, cfg.width(), &cfg.shifts, i, a)?;
     let (w, h) = (cfg.width(), cfg.height());
     let r = cfg.radius;
     if w + hp.dh > 4095 || h + vp.dv + r + 1 > 4095 || w + r > 4095 {
@@ -305,14 +308,18 @@ mod tests {
         for m in [2usize, 3, 5, 6] {
             for n in [1usize, 2, 4] {
                 let shifts: Vec<i64> = vec![-2 * m as i64, -1, 0, 3, m as i64 + 1];
-                let vp = VPlan::new(m, n, 4, &shifts).unwrap();
+                let vp = VPlan::new(m, n, 4, &shifts, Anchor::First).unwrap();
                 for (j, &a) in shifts.iter().enumerate() {
                     let sp = slice_vplan(&vp, j);
                     assert!(sp.slots.iter().zip(&vp.slots).all(|(a, b)| a <= b));
                     let got = sp.simulate_sources(0).unwrap();
                     for (r, taps) in got.iter().enumerate() {
                         for (g, &row) in taps.iter().enumerate() {
-                            assert_eq!(row, src_index(r, g, m, a, n), "m={m} n={n} a={a}");
+                            assert_eq!(
+                                row,
+                                src_index(r, g, m, a, n, Anchor::First),
+                                "m={m} n={n} a={a}"
+                            );
                         }
                     }
                 }
@@ -339,7 +346,8 @@ mod tests {
         for m in [2usize, 3, 5, 6] {
             for n in [1usize, 2, 4] {
                 let shifts: Vec<i64> = vec![-2 * m as i64, -3, -1, 0, 2, m as i64 + 1];
-                let vp = VPlan::with_interp(m, n, 4, &shifts, Interp::Linear).unwrap();
+                let vp =
+                    VPlan::with_interp(m, n, 4, &shifts, Interp::Linear, Anchor::First).unwrap();
                 for (j, &a) in shifts.iter().enumerate() {
                     let sp = slice_vplan(&vp, j);
                     assert!(sp.slots.iter().zip(&vp.slots).all(|(a, b)| a <= b));

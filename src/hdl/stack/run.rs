@@ -13,7 +13,14 @@ use rust_hdl::prelude::*;
 pub fn expected_view(cfg: &StackHwConfig, frame: &Frame, view: usize) -> Result<Frame> {
     let k = cfg.shifts.len();
     if (2..2 + k).contains(&view) {
-        return refocus_interp(frame, cfg.m, cfg.shifts[view - 2], cfg.model, cfg.interp);
+        return refocus_interp(
+            frame,
+            cfg.m,
+            cfg.shifts[view - 2],
+            cfg.model,
+            cfg.interp,
+            cfg.core().anchor,
+        );
     }
     let aif = reference_stack(cfg, frame)?;
     if view == 1 {
