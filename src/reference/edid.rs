@@ -1,11 +1,13 @@
 //! EDID 1.3 (VESA E-EDID, 128-byte base block) for the board's HDMI input (SPEC §10):
-//! the sink a PC reads over DDC before it sends video. Digital input, preferred
-//! timing = the first detailed timing (the first mode given: 1280 × 720 @ 60),
-//! the second mode (e.g. 1080p30, when generated) as the second detailed timing,
-//! then range limits, the monitor name, checksum 0 mod 256. No extension block:
-//! the PC sees a DVI sink and sends DVI (no HDMI data islands).
+//! the sink a PC reads over DDC before it sends video. Digital input, sRGB
+//! signalled (its chromaticities are sRGB's: `edid-decode --check` fails an EDID
+//! that lists them without the flag), preferred timing = the first detailed
+//! timing (the first mode given: the mode the top is built for), any further mode
+//! as the next detailed timing, then range limits covering exactly the listed
+//! modes, the monitor name, checksum 0 mod 256. No extension block: the PC sees a
+//! DVI sink and sends DVI (no HDMI data islands).
 
-use super::video_timing::VideoMode;
+use super::video_timing::{default_format, VideoFormat, VideoMode};
 use crate::error::{Error, Result};
 
 /// A mode as EDID lists it: the raster and its pixel clock.
@@ -169,8 +171,10 @@ pub fn edid_bytes(modes: &[EdidMode]) -> Result<[u8; 128]> {
     e[21] = 48; // cm
     e[22] = 27;
     e[23] = 120; // gamma 2.2
-    e[24] = 0x0a; // RGB colour display, preferred timing = first detailed timing
-                  // sRGB chromaticity (red, green, blue, white D65), 10-bit fractions
+                 // RGB colour display (bits 4:3 = 01), sRGB default colour space (bit 2; the
+                 // chromaticities below are sRGB's), preferred timing = first detailed timing
+    e[24] = 0x0e;
+    // sRGB chromaticity (red, green, blue, white D65), 10-bit fractions
     e[25..35].copy_from_slice(&[0xee, 0x91, 0xa3, 0x54, 0x4c, 0x99, 0x26, 0x0f, 0x50, 0x54]);
     // no established timings (35..38), standard timings unused
     for i in 0..8 {
@@ -206,6 +210,22 @@ pub fn edid_hex(bytes: &[u8; 128], header: &[String]) -> String {
         s.push_str(&format!("{b:02x}\n"));
     }
     s
+}
+
+/// The modes the EDID lists: exactly the mode the top is built for (`--video`),
+/// the only one it takes (`InputRaster::mode_ok` checks the generated raster), so
+/// a source sends that mode. The tiny simulation raster is never served (a board
+/// refuses `--input hdmi --video tiny`); its EDID only feeds the simulations.
+pub fn edid_modes_for(video: &VideoFormat) -> Vec<EdidMode> {
+    vec![EdidMode {
+        mode: video.mode,
+        pixel_10khz: (video.pixel_mhz * 100.0).round() as u16,
+    }]
+}
+
+/// The modes of the default generation (720p60).
+pub fn edid_modes() -> Vec<EdidMode> {
+    edid_modes_for(&default_format())
 }
 
 #[cfg(test)]
