@@ -5,7 +5,7 @@
 
 #[path = "common/cli.rs"]
 mod cli;
-use refocus_hdl::reference::{self, Model};
+use refocus_hdl::reference::{self, Anchor, Model};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -89,7 +89,7 @@ fn sixteen_bit_png_keeps_the_float_fraction() {
     assert_eq!(depth, 16);
     provenance_ok(&text, &raw, "3", "float");
     let frame = refocus_hdl::imageio::load(&raw).unwrap();
-    let want: Vec<u16> = reference::refocus_float(&frame, 6, 3)
+    let want: Vec<u16> = reference::refocus_float(&frame, 6, 3, Anchor::Centre)
         .unwrap()
         .iter()
         .map(|&v| (v * 257.0).round() as u16)
@@ -114,7 +114,7 @@ fn sixteen_bit_png_keeps_the_float_fraction() {
     ])
     .status
     .success());
-    let o = reference::refocus(&frame, 6, 3, Model::Lut { frac_bits: 4 }).unwrap();
+    let o = reference::refocus(&frame, 6, 3, Model::Lut { frac_bits: 4 }, Anchor::Centre).unwrap();
     let (text, _, frames, _) = read_png(&lut);
     assert_eq!(text["frac_bits"], "4");
     assert_eq!(
@@ -155,7 +155,7 @@ fn float_tiff_with_description() {
     provenance_ok(&kv, &raw, "-4", "float");
     assert_eq!(kv["bits"], "32");
     let frame = refocus_hdl::imageio::load(&raw).unwrap();
-    let want: Vec<f32> = reference::refocus_float(&frame, 6, -4)
+    let want: Vec<f32> = reference::refocus_float(&frame, 6, -4, Anchor::Centre)
         .unwrap()
         .iter()
         .map(|&v| v as f32)

@@ -105,7 +105,7 @@ fn the_tests_anchor_taps_are_spec2() {
     let f = random_frame(14 * 6, 12 * 6, 3, 3);
     for interp in [Interp::Nearest, Interp::Linear] {
         for a in -7..=7 {
-            let want = refocus_interp(&f, 6, a, Model::Exact, interp).unwrap();
+            let want = refocus_interp(&f, 6, a, Model::Exact, interp, Anchor::First).unwrap();
             let got = anchor_taps::slice(&f, 6, a, Model::Exact, interp, Anchor::First);
             assert_eq!(got, want, "first, {interp}, a' = {a}");
         }
@@ -245,11 +245,11 @@ fn ties_go_to_the_lower_index() {
     assert!(got.depth.data.iter().all(|&d| d < 2));
     assert!(got.depth.data.contains(&0) && got.depth.data.contains(&1));
     let f0 = brute_measure(
-        &refocus_interp(&frame, 6, 2, Model::Exact, Interp::Nearest).unwrap(),
+        &refocus_interp(&frame, 6, 2, Model::Exact, Interp::Nearest, Anchor::First).unwrap(),
         1,
     );
     let f1 = brute_measure(
-        &refocus_interp(&frame, 6, -3, Model::Exact, Interp::Nearest).unwrap(),
+        &refocus_interp(&frame, 6, -3, Model::Exact, Interp::Nearest, Anchor::First).unwrap(),
         1,
     );
     for p in 0..f0.len() {

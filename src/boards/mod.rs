@@ -260,6 +260,7 @@ impl BoardConfig {
             shift,
             self.core.model,
             self.core.interp,
+            self.core.anchor,
         )
     }
 

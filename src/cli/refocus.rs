@@ -1,10 +1,11 @@
-//! `refocus-hdl refocus IN -o OUT --m M --shift A [--model M] [--frac-bits F] [--interp I]`.
+//! `refocus-hdl refocus IN -o OUT --m M --shift A [--model M] [--frac-bits F] [--interp I]
+//! [--anchor centre|first]`.
 
 use super::stack_list::{slice_names, stack_toml, STACK_TOML};
 use crate::error::{Error, Result};
 use crate::imageio;
 use crate::output::check_png_path;
-use crate::reference::{self, Frame, Interp, Model, ModelKind};
+use crate::reference::{self, Anchor, Frame, Interp, Model, ModelKind};
 use std::path::PathBuf;
 
 /// Refocus a raw micro-image frame (PNG or TIFF, 8 or 16 bit, gray or RGB) with
@@ -37,6 +38,10 @@ pub struct Args {
     /// Upsampling between lenses: nearest (the paper's, SPEC §2) or linear (SPEC §9).
     #[arg(long, default_value = "nearest")]
     pub interp: Interp,
+    /// Which view stays in place (SPEC §2): centre (registered slices) or
+    /// first (eq. 13 exactly, the paper's worked cases).
+    #[arg(long, default_value = "centre")]
+    pub anchor: Anchor,
     /// With a shift range: also write `all_in_focus.png`, `depth.png` (grey =
     /// slice index, 0 = A0) and `depth_colour.png` (SPEC §11).
     #[arg(long)]
@@ -79,11 +84,10 @@ fn encode_slice(
     tiff: bool,
 ) -> Result<Vec<u8>> {
     use super::image_out::{encode_png, encode_tiff, Samples};
-    let anchor = "first"; // eq. 13 as written: what this reference computes
     let p = super::image_out::Provenance::new(&args.input)
         .with("m", m)
         .with("shift", a)
-        .with("anchor", anchor)
+        .with("anchor", args.anchor)
         .with("model", args.model)
         .with("interp", args.interp)
         .with(
@@ -105,8 +109,8 @@ fn encode_slice(
     let wide = |v: &[u8]| v.iter().map(|&x| x as u16 * 257).collect::<Vec<u16>>();
     if model.kind() == ModelKind::Float && (tiff || args.bits == 16) {
         let v = match args.interp {
-            Interp::Nearest => reference::refocus_float(frame, m, a)?,
-            Interp::Linear => reference::refocus_linear_float(frame, m, a)?,
+            Interp::Nearest => reference::refocus_float(frame, m, a, args.anchor)?,
+            Interp::Linear => reference::refocus_linear_float(frame, m, a, args.anchor)?,
         };
         if tiff {
             let f: Vec<f32> = v.iter().map(|&x| x as f32).collect();
@@ -115,7 +119,7 @@ fn encode_slice(
         let q: Vec<u16> = v.iter().map(|&x| (x * 257.0).round() as u16).collect();
         return encode_png(w, h, c, Samples::U16(&q), &p);
     }
-    let o = reference::refocus_interp(frame, m, a, model, args.interp)?;
+    let o = reference::refocus_interp(frame, m, a, model, args.interp, args.anchor)?;
     match (tiff, args.bits) {
         (false, 8) => encode_png(w, h, c, Samples::U8(&o.data), &p),
         (false, _) => encode_png(w, h, c, Samples::U16(&wide(&o.data)), &p),
@@ -147,6 +151,11 @@ pub fn run(args: Args) -> Result<()> {
         return Err(Error::usage(format!("--bits {}: 8 or 16", args.bits)));
     }
     let tiff = super::image_out::is_tiff(&args.output);
+    if args.all_in_focus && args.anchor == Anchor::First {
+        return Err(Error::usage(
+            "--all-in-focus needs registered slices (SPEC §11): --anchor first is refused; drop it (centre is the default)",
+        ));
+    }
     if args.all_in_focus && args.bits != 8 {
         return Err(Error::usage(
             "--bits 16 is not available with --all-in-focus (its slices are 8-bit)",
@@ -224,10 +233,11 @@ pub fn run(args: Args) -> Result<()> {
         let bytes = encode_slice(&frame, args.m, shifts[0], &args, model, tiff)?;
         imageio::write_atomic(&args.output, &bytes)?;
         eprintln!(
-            "refocused {} at a' = {} ({model}, {}) -> {}",
+            "refocused {} at a' = {} ({model}, {}, anchor {}) -> {}",
             args.input.display(),
             shifts[0],
             args.interp,
+            args.anchor,
             args.output.display()
         );
         return Ok(());
@@ -238,7 +248,7 @@ pub fn run(args: Args) -> Result<()> {
             model,
             interp: args.interp,
             radius: args.focus_radius,
-            anchor: crate::reference::Anchor::Centre,
+            anchor: args.anchor,
         };
         return super::focal_stack::run(&frame, args.m, &cfg, &args.output, optics.as_ref());
     }
@@ -254,17 +264,12 @@ pub fn run(args: Args) -> Result<()> {
                 a,
                 model,
                 args.interp,
+                args.anchor,
             )?);
         }
     }
     // The index → shift list beside the slices (SPEC §11).
-    let list = stack_toml(
-        args.m,
-        &shifts,
-        model,
-        args.interp,
-        reference::Anchor::First,
-    );
+    let list = stack_toml(args.m, &shifts, model, args.interp, args.anchor);
     stack.put(&names[shifts.len()], list.as_bytes())?;
     if let Some(p) = &args.animate {
         let prov = super::image_out::Provenance::new(&args.input)
@@ -274,7 +279,8 @@ pub fn run(args: Args) -> Result<()> {
                 format!("{}..={}", shifts[0], shifts[shifts.len() - 1]),
             )
             .with("model", args.model)
-            .with("interp", args.interp);
+            .with("interp", args.interp)
+            .with("anchor", args.anchor);
         // Staged with the slices' bytes ready, written just before they move in.
         let bytes = super::image_out::encode_apng(&frames, 250, &prov)?;
         stack.commit()?;
@@ -284,11 +290,12 @@ pub fn run(args: Args) -> Result<()> {
         stack.commit()?;
     }
     eprintln!(
-        "focal stack of {} shifts ({}..={}, {model}, {}) -> {}",
+        "focal stack of {} shifts ({}..={}, {model}, {}, anchor {}) -> {}",
         shifts.len(),
         shifts[0],
         shifts[shifts.len() - 1],
         args.interp,
+        args.anchor,
         args.output.display()
     );
     Ok(())

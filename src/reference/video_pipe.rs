@@ -7,7 +7,7 @@ use crate::reference::model::Model;
 use crate::reference::test_source::TestSourceConfig;
 use crate::reference::tmds::TmdsEncoder;
 use crate::reference::video_timing::VideoMode;
-use crate::reference::{Frame, Interp};
+use crate::reference::{Anchor, Frame, Interp};
 
 /// The refocused frame the top shows at shift `shift`: the reference refocus
 /// of the test source's frame, with `channels` channels (mono: the green byte).
@@ -17,6 +17,7 @@ pub fn expected_frame(
     shift: i64,
     model: Model,
     interp: Interp,
+    anchor: Anchor,
 ) -> crate::Result<Frame> {
     crate::reference::refocus_interp(
         &source.frame_channels(channels),
@@ -24,6 +25,7 @@ pub fn expected_frame(
         shift,
         model,
         interp,
+        anchor,
     )
 }
 

@@ -11,7 +11,8 @@ use crate::reference::{refocus_interp, Frame};
 pub fn expected_view(cfg: &StackHwConfig, frame: &Frame, view: usize) -> Result<Frame> {
     let k = cfg.shifts.len();
     if (2..2 + k).contains(&view) {
-        return refocus_interp(frame, cfg.m, cfg.shifts[view - 2], cfg.model, cfg.interp);
+        let a = cfg.shifts[view - 2];
+        return refocus_interp(frame, cfg.m, a, cfg.model, cfg.interp, cfg.core().anchor);
     }
     let aif = reference_stack(cfg, frame)?;
     if view == 1 {

@@ -1,14 +1,13 @@
 //! One slice of the plain (slice-by-slice) stack path under an anchor
-//! (SPEC §2, §9). `first` is the reference refocus itself; `centre` is the same
-//! rule with every view read relative to the central view, written as the tap
-//! tables of [`crate::reference::linear::refocus_taps`] (the engine the linear reference
-//! and its nearest-as-taps check share), so no second refocus is written here.
+//! (SPEC §2, §9): the reference refocus itself (`refocus_interp`, which takes
+//! the anchor). [`centre_taps`] writes SPEC's centre rule once more as the tap
+//! tables of [`crate::reference::linear::refocus_taps`], a second model for the tests.
 
 use crate::error::Result;
 use crate::reference::anchor::Anchor;
 use crate::reference::frame::Frame;
 use crate::reference::interp::Interp;
-use crate::reference::linear::{refocus_interp, refocus_taps};
+use crate::reference::linear::refocus_interp;
 use crate::reference::model::Model;
 
 /// One tap table `[k][i]` (columns, or rows with `lenses = n_t`): nearest
@@ -48,15 +47,7 @@ pub fn slice(
     interp: Interp,
     anchor: Anchor,
 ) -> Result<Frame> {
-    match anchor {
-        Anchor::First => refocus_interp(frame, m, shift, model, interp),
-        Anchor::Centre => {
-            crate::reference::refocus::check_geometry(frame.width, frame.height, m)?;
-            let h = centre_taps(m, shift, frame.width / m, interp);
-            let v = centre_taps(m, shift, frame.height / m, interp);
-            refocus_taps(frame, m, &h, &v, model)
-        }
-    }
+    refocus_interp(frame, m, shift, model, interp, anchor)
 }
 
 #[cfg(test)]
@@ -72,6 +63,18 @@ mod tests {
         assert_eq!(src(0), [2, 1, 3]);
         // Linear, a' = 0: the same taps as `first` (no offset).
         let l = centre_taps(4, 0, 3, Interp::Linear);
-        assert_eq!(l, crate::reference::linear::linear_tap_table(4, 0, 3));
+        let first = crate::reference::linear::linear_tap_table(4, 0, 3, Anchor::First);
+        assert_eq!(l, first);
+        // The second model equals the reference's own centre tables.
+        use crate::reference::linear::{linear_tap_table, nearest_tap_table};
+        for m in 2..=9 {
+            for a in -2 * m as i64..=2 * m as i64 {
+                let c = Anchor::Centre;
+                let near = centre_taps(m, a, 3, Interp::Nearest);
+                assert_eq!(near, nearest_tap_table(m, a, 3, c), "m={m} a={a}");
+                let lin = centre_taps(m, a, 3, Interp::Linear);
+                assert_eq!(lin, linear_tap_table(m, a, 3, c), "m={m} a={a}");
+            }
+        }
     }
 }
