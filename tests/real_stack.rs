@@ -9,8 +9,8 @@
 
 use refocus_hdl::calib::{self, AlignOptions, Calibration, Resample};
 use refocus_hdl::imageio;
-use refocus_hdl::reference::stack::{all_in_focus, StackConfig};
 use refocus_hdl::reference::stack::plain::slice;
+use refocus_hdl::reference::stack::{all_in_focus, StackConfig};
 use refocus_hdl::reference::{Anchor, Frame, Interp, Model};
 use std::path::{Path, PathBuf};
 use std::process::Command;

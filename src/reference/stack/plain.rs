@@ -4,12 +4,12 @@
 //! tables of [`crate::reference::linear::refocus_taps`] (the engine the linear reference
 //! and its nearest-as-taps check share), so no second refocus is written here.
 
+use crate::error::Result;
 use crate::reference::anchor::Anchor;
 use crate::reference::frame::Frame;
 use crate::reference::interp::Interp;
 use crate::reference::linear::{refocus_interp, refocus_taps};
 use crate::reference::model::Model;
-use crate::error::Result;
 
 /// One tap table `[k][i]` (columns, or rows with `lenses = n_t`): nearest
 /// `src_c(k, i)` with weight `2m` (SPEC §2), or linear's two lenses around
