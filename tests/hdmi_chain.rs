@@ -19,7 +19,6 @@ use refocus_hdl::boards::atlys::hdmi_in::RefocusAtlysHdmi;
 use refocus_hdl::boards::BoardConfig;
 use refocus_hdl::hdl::hdmi_pipe::HdmiPipe;
 use refocus_hdl::reference::tmds::TmdsEncoder;
-use refocus_hdl::reference::video_pipe::expected_symbols;
 use refocus_hdl::reference::Frame;
 use refocus_hdl::sim::tools::{self, require, scratch};
 use rust_hdl::prelude::*;
@@ -84,7 +83,7 @@ fn frame_symbols(cfg: &BoardConfig, f: &Frame) -> Vec<[u16; 3]> {
     let two: Vec<[u16; 3]> = (0..2 * fc)
         .map(|n| {
             let (x, y) = mode.advance(n);
-            expected_symbols(cfg, f, &mut enc, x, y)
+            cfg.expected_symbols(f, &mut enc, x, y)
         })
         .collect();
     assert_eq!(two[..fc as usize], two[fc as usize..], "frames repeat");
@@ -336,7 +335,7 @@ fn hdmi_input_top_whole_chain_verilator_tiny() {
     assert_eq!(parts.len(), 3, "three recorded windows");
     let want = frame_symbols(&cfg, &out);
     let black = frame_symbols(&cfg, &Frame::from_fn(out.width, out.height, 3, |_, _, _| 0));
-    let uut = HdmiPipe::<24>::new(&cfg).unwrap();
+    let uut = HdmiPipe::<24>::new(&cfg.pipe().unwrap()).unwrap();
     let mut lat = vec![];
     for (s, part) in [(0usize, &parts[0]), (1, &parts[2])] {
         let (i0, n) = frames_matching(part, &want)
