@@ -1,6 +1,7 @@
 //! The `refocus-hdl` command line: one file per subcommand.
 
 pub mod args;
+pub mod build;
 pub mod calibrate;
 pub mod clocks;
 pub mod distance;
@@ -47,6 +48,8 @@ pub enum Command {
     Distance(distance::Args),
     /// Write the m × m sub-aperture views, their mosaic and epipolar images (SPEC §1).
     Views(views::Args),
+    /// Place, route, time and pack a design on the open ECP5 flow.
+    Build(build::Args),
 }
 
 pub fn run(cli: Cli) -> crate::Result<()> {
@@ -61,5 +64,6 @@ pub fn run(cli: Cli) -> crate::Result<()> {
         Command::Prepare(a) => prepare::run(a),
         Command::Distance(a) => distance::run(a),
         Command::Views(a) => views::run(a),
+        Command::Build(a) => build::run(a),
     }
 }

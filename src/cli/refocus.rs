@@ -137,8 +137,10 @@ pub fn run(args: Args) -> Result<()> {
     let model = super::args::model(args.model, args.frac_bits)?;
     if !(reference::refocus::M_MIN..=reference::refocus::M_MAX).contains(&args.m) {
         return Err(Error::usage(format!(
-            "--m {} is out of range 2..=16",
-            args.m
+            "--m {} is out of range {}..={}",
+            args.m,
+            reference::refocus::M_MIN,
+            reference::refocus::M_MAX
         )));
     }
     if args.bits != 8 && args.bits != 16 {
@@ -256,7 +258,13 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     // The index → shift list beside the slices (SPEC §11).
-    let list = stack_toml(args.m, &shifts, model, args.interp, reference::Anchor::First);
+    let list = stack_toml(
+        args.m,
+        &shifts,
+        model,
+        args.interp,
+        reference::Anchor::First,
+    );
     stack.put(&names[shifts.len()], list.as_bytes())?;
     if let Some(p) = &args.animate {
         let prov = super::image_out::Provenance::new(&args.input)

@@ -1,15 +1,15 @@
 //! One slice of the plain (slice-by-slice) stack path under an anchor
 //! (SPEC §2, §9). `first` is the reference refocus itself; `centre` is the same
 //! rule with every view read relative to the central view, written as the tap
-//! tables of [`super::linear::refocus_taps`] (the engine the linear reference
+//! tables of [`crate::reference::linear::refocus_taps`] (the engine the linear reference
 //! and its nearest-as-taps check share), so no second refocus is written here.
 
-use super::anchor::Anchor;
-use super::frame::Frame;
-use super::interp::Interp;
-use super::linear::{refocus_interp, refocus_taps};
-use super::model::Model;
 use crate::error::Result;
+use crate::reference::anchor::Anchor;
+use crate::reference::frame::Frame;
+use crate::reference::interp::Interp;
+use crate::reference::linear::{refocus_interp, refocus_taps};
+use crate::reference::model::Model;
 
 /// One tap table `[k][i]` (columns, or rows with `lenses = n_t`): nearest
 /// `src_c(k, i)` with weight `2m` (SPEC §2), or linear's two lenses around
@@ -51,7 +51,7 @@ pub fn slice(
     match anchor {
         Anchor::First => refocus_interp(frame, m, shift, model, interp),
         Anchor::Centre => {
-            super::refocus::check_geometry(frame.width, frame.height, m)?;
+            crate::reference::refocus::check_geometry(frame.width, frame.height, m)?;
             let h = centre_taps(m, shift, frame.width / m, interp);
             let v = centre_taps(m, shift, frame.height / m, interp);
             refocus_taps(frame, m, &h, &v, model)
@@ -72,6 +72,6 @@ mod tests {
         assert_eq!(src(0), [2, 1, 3]);
         // Linear, a' = 0: the same taps as `first` (no offset).
         let l = centre_taps(4, 0, 3, Interp::Linear);
-        assert_eq!(l, super::super::linear::linear_tap_table(4, 0, 3));
+        assert_eq!(l, crate::reference::linear::linear_tap_table(4, 0, 3));
     }
 }
