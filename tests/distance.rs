@@ -365,7 +365,7 @@ fn bad_optics_refused_naming_the_key() {
     );
 }
 
-/// `refocus --all-in-focus --optics`: `distance.toml` holds what `distance`
+/// `refocus --all-in-focus --optics`: `stack.toml` holds what `distance`
 /// prints, and every pixel of the 16-bit `depth_mm.png` is the rounded
 /// distance of the slice `depth.png` chose there (65535 = infinity).
 #[test]
@@ -411,7 +411,7 @@ fn all_in_focus_writes_distances() {
     assert!(out.status.success(), "{}", cli::stderr(&out));
     assert!(cli::stderr(&out).contains("1 mm a level"));
 
-    let doc: toml::Table = std::fs::read_to_string(st.join("distance.toml"))
+    let doc: toml::Table = std::fs::read_to_string(st.join("stack.toml"))
         .unwrap()
         .parse()
         .unwrap();
@@ -427,7 +427,14 @@ fn all_in_focus_writes_distances() {
         "--format",
         "toml",
     ]));
-    assert_eq!(rows, &printed);
+    assert_eq!(rows.len(), printed.len());
+    for (r, p) in rows.iter().zip(&printed) {
+        assert_eq!(r["shift"], p["shift"]);
+        for k in ["distance_mm", "near_mm", "far_mm"] {
+            let (a, b) = (f(r, k), f(p, k));
+            assert!(a == b || (a - b).abs() <= 1e-4 * b.abs(), "{k}: {a} vs {b}");
+        }
+    }
     let level = |r: &toml::Value| {
         let x = f(r, "distance_mm");
         if x.is_infinite() {

@@ -6,24 +6,24 @@
 //! existing `DIR` is replaced only when it holds nothing but a previous focal
 //! stack's files (so `-o .` cannot wipe a directory of other things).
 
-use super::stack_list::{is_slice_file, slice_names, stack_toml, STACK_TOML};
+use super::stack_list::{is_slice_file, slice_names, stack_toml_with, STACK_TOML};
 use crate::error::{Error, Result};
 use crate::imageio;
 use crate::reference::depth_legend::depth_colour_legend;
+use crate::reference::distance::{depth_mm, Slice};
 use crate::reference::stack::{all_in_focus_with, StackConfig};
 use crate::reference::Frame;
 use std::path::{Path, PathBuf};
 
 /// Files a focal-stack directory holds besides its slices and `stack.toml`.
-const STACK_FILES: [&str; 5] = [
+const STACK_FILES: [&str; 4] = [
     "all_in_focus.png",
     "depth.png",
     "depth_colour.png",
     "depth_mm.png",
-    "distance.toml",
 ];
 
-/// With `--optics`: the distance of every slice (SPEC §13), as `distance.toml`
+/// With `--optics`: the distance of every slice (SPEC §13) in `stack.toml`,
 /// and a 16-bit `depth_mm.png` (1 mm a level, 65535 = infinity, 0 = outside
 /// the model's range).
 pub fn run(
@@ -49,11 +49,19 @@ pub fn run(
         imageio::save_png(&aif.depth, &tmp.join(STACK_FILES[1]))?;
         let colour = depth_colour_legend(&aif.depth, &cfg.shifts);
         imageio::save_png(&colour, &tmp.join(STACK_FILES[2]))?;
-        let list = stack_toml(m, &cfg.shifts, cfg.model, cfg.interp, cfg.anchor);
+        let distances = optics.map(|o| distances(o, cfg));
+        let list = stack_toml_with(
+            m,
+            &cfg.shifts,
+            cfg.model,
+            cfg.interp,
+            cfg.anchor,
+            distances.as_deref(),
+        );
         let p = tmp.join(STACK_TOML);
         std::fs::write(&p, list).map_err(|e| Error::io(&p, e))?;
-        if let Some(o) = optics {
-            write_distances(o, cfg, &aif.depth, &tmp)?;
+        if let Some(d) = &distances {
+            write_depth_mm(d, &aif.depth, &tmp)?;
         }
         replace_dir(&tmp, dir)
     })();
@@ -80,34 +88,23 @@ pub fn run(
     Ok(())
 }
 
-/// `distance.toml` and `depth_mm.png` of a stack (see [`run`]).
-fn write_distances(
-    o: &super::distance::Setup,
-    cfg: &StackConfig,
-    depth: &Frame,
-    tmp: &Path,
-) -> Result<()> {
-    use crate::reference::distance::{depth_mm, slices_toml};
-    let rows = o.rows(&cfg.shifts);
-    let command: Vec<String> = std::env::args().collect();
-    let text = format!(
-        "# Refocus distance of every slice (SPEC §13), mm from the micro-lens plane; index = row. Regenerate: {}\n# {}\n{}",
-        command.join(" "),
-        o.note,
-        slices_toml(&rows)
-    );
-    imageio::write_atomic(&tmp.join(STACK_FILES[4]), text.as_bytes())?;
-    let slices: Vec<_> = rows.into_iter().map(|r| r.2).collect();
+/// The refocus distance of every slice (SPEC §13).
+fn distances(o: &super::distance::Setup, cfg: &StackConfig) -> Vec<Slice> {
+    o.rows(&cfg.shifts).into_iter().map(|r| r.2).collect()
+}
+
+/// `depth_mm.png` of a stack (see [`run`]).
+fn write_depth_mm(slices: &[Slice], depth: &Frame, tmp: &Path) -> Result<()> {
     let raw = imageio::RawImage {
         width: depth.width,
         height: depth.height,
         channels: 1,
         bits: 16,
-        data: depth_mm(&depth.data, &slices),
+        data: depth_mm(&depth.data, slices),
     };
     imageio::write_atomic(&tmp.join(STACK_FILES[3]), &imageio::encode_raw_png(&raw)?)?;
     eprintln!(
-        "depth_mm.png: 16-bit, 1 mm a level, 65535 = infinity, 0 = outside the model's range"
+        "depth_mm.png: 16-bit, 1 mm a level, 65535 = infinity, 0 = outside the model's range; distances in {STACK_TOML}"
     );
     Ok(())
 }

@@ -256,7 +256,13 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     // The index → shift list beside the slices (SPEC §11).
-    let list = stack_toml(args.m, &shifts, model, args.interp, reference::Anchor::First);
+    let list = stack_toml(
+        args.m,
+        &shifts,
+        model,
+        args.interp,
+        reference::Anchor::First,
+    );
     stack.put(&names[shifts.len()], list.as_bytes())?;
     if let Some(p) = &args.animate {
         let prov = super::image_out::Provenance::new(&args.input)

@@ -3,6 +3,7 @@
 //! index zero-padded to the width of the count) and `stack.toml`, the index →
 //! shift list, so the depth map can be read without the terminal.
 
+use crate::reference::distance::Slice;
 use crate::reference::{Anchor, Interp, Model};
 
 /// The list's file name in the stack directory.
@@ -44,6 +45,19 @@ pub struct SliceEntry {
     /// `a = a'/m`: lenses per view.
     pub a: f64,
     pub file: String,
+    /// With `--optics` (SPEC §13): mm from the micro-lens plane, `inf` for
+    /// infinity; a slice outside the model's range has `range = "out"` and a
+    /// `note` instead.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub distance_mm: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub near_mm: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub far_mm: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub range: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub note: Option<String>,
 }
 
 /// `stack.toml` for `shifts` (index order), with the command's settings.
@@ -54,7 +68,19 @@ pub fn stack_toml(
     interp: Interp,
     anchor: Anchor,
 ) -> String {
-    let list = StackList {
+    stack_toml_with(m, shifts, model, interp, anchor, None)
+}
+
+/// [`stack_toml`] with the refocus distance of every slice (`--optics`).
+pub fn stack_toml_with(
+    m: usize,
+    shifts: &[i64],
+    model: Model,
+    interp: Interp,
+    anchor: Anchor,
+    distances: Option<&[Slice]>,
+) -> String {
+    let mut list = StackList {
         m,
         model: model.to_string(),
         interp: interp.to_string(),
@@ -68,9 +94,31 @@ pub fn stack_toml(
                 shift,
                 a: shift as f64 / m as f64,
                 file,
+                distance_mm: None,
+                near_mm: None,
+                far_mm: None,
+                range: None,
+                note: None,
             })
             .collect(),
     };
+    for (e, d) in list.slice.iter_mut().zip(distances.unwrap_or(&[])) {
+        match d {
+            Slice::InRange {
+                distance_mm,
+                near_mm,
+                far_mm,
+            } => {
+                e.distance_mm = Some(*distance_mm);
+                e.near_mm = Some(*near_mm);
+                e.far_mm = Some(*far_mm);
+            }
+            Slice::OutOfRange(why) => {
+                e.range = Some("out".into());
+                e.note = Some(why.clone());
+            }
+        }
+    }
     let body = toml::to_string(&list).expect("a stack list serialises");
     format!("# refocus-hdl refocus: the focal stack's slices (SPEC §11); index = depth.png value, shift = a', a = a'/m\n{body}")
 }

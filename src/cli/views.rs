@@ -53,7 +53,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     crate::output::validate(&args.output, "-o", &names)?;
     let frame = match &args.calibration {
-        Some(cal) => super::prepare::aligned_default(&args.input, cal, m)?,
+        Some(cal) => super::prepare::aligned_default(&args.input, cal, m, None, None)?,
         None => imageio::load(&args.input)?,
     };
     crate::reference::check_geometry(frame.width, frame.height, m)?;
