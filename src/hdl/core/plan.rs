@@ -427,7 +427,7 @@ pub fn design_weight_parity(
     match shifts.iter().find(|&&a| weight_parity(m, a, anchor) != e) {
         None => Ok(e),
         Some(&a) => Err(Error::usage(format!(
-            "{design}: linear with anchor {anchor} and even m = {m} needs shifts of one parity              ({} and {a} differ; its weight tables hold one)",
+            "{design}: linear with anchor {anchor} and even m = {m} needs shifts of one parity ({} and {a} differ; its weight tables hold one)",
             shifts[0]
         ))),
     }
