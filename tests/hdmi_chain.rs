@@ -17,7 +17,7 @@ mod common;
 use common::test_frame;
 use refocus_hdl::boards::atlys::hdmi_in::RefocusAtlysHdmi;
 use refocus_hdl::boards::BoardConfig;
-use refocus_hdl::hdl::hdmi_pipe::HdmiPipe;
+use refocus_hdl::hdl::video::hdmi_pipe::HdmiPipe;
 use refocus_hdl::reference::tmds::TmdsEncoder;
 use refocus_hdl::reference::Frame;
 use refocus_hdl::sim::tools::{self, require, scratch};
