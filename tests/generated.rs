@@ -66,6 +66,57 @@ fn checked_in_files_equal_a_fresh_generation() {
     }
 }
 
+/// The ULX3S's checked-in project (`generate --board ulx3s`: its top, LPF and
+/// Makefile; the files it shares with the default generation are the default's).
+#[test]
+fn checked_in_ulx3s_files_equal_a_fresh_generation() {
+    let args = match Cli::parse_from(["refocus-hdl", "generate", "--no-synth", "--board", "ulx3s"])
+        .command
+    {
+        Sub::Generate(a) => a,
+        _ => unreachable!(),
+    };
+    let files = generate_files(&args).unwrap();
+    let own = [
+        "hdl_out/refocus_ulx3s.v",
+        "constraints/ulx3s.lpf",
+        "hdl_out/ulx3s/Makefile",
+    ];
+    for name in own {
+        let f = files
+            .iter()
+            .find(|f| f.path == Path::new(name))
+            .unwrap_or_else(|| panic!("generate --board ulx3s writes no {name}"));
+        let on_disk = std::fs::read_to_string(root().join(name)).unwrap_or_else(|e| {
+            panic!("{name} is not checked in ({e}): run `cargo run --release -- generate --board ulx3s`")
+        });
+        assert!(
+            on_disk == f.text,
+            "{name} differs from a fresh generation: run `cargo run --release -- generate --board ulx3s` \
+             (then `cargo run --release -- generate` for the shared files)"
+        );
+        assert!(
+            f.text.lines().take(8).any(|l| l.contains("egenerate")),
+            "{name}: no header"
+        );
+    }
+    // the Makefile names only files that exist, relative to its directory
+    let mk = std::fs::read_to_string(root().join("hdl_out/ulx3s/Makefile")).unwrap();
+    for l in mk.lines() {
+        if let Some(v) = l
+            .strip_prefix("SOURCES = ")
+            .or_else(|| l.strip_prefix("LPF = "))
+        {
+            for f in v.split_whitespace() {
+                assert!(
+                    root().join("hdl_out/ulx3s").join(f).exists(),
+                    "Makefile names {f}"
+                );
+            }
+        }
+    }
+}
+
 #[test]
 fn generate_refuses_bad_configurations_with_exit_code_2() {
     let exe = env!("CARGO_BIN_EXE_refocus-hdl");
@@ -82,6 +133,17 @@ fn generate_refuses_bad_configurations_with_exit_code_2() {
         vec!["--video", "4k"],
         vec!["--lenses", "320,180"],
         vec!["--board-shifts=0,-40"],
+        vec!["--board", "ulx3s", "--device", "95k"],
+        vec!["--board", "ulx3s", "--input", "hdmi"],
+        vec!["--board", "atlys", "--device", "lfe5u-85f"],
+        vec!["--board", "none", "--device", "xc7a35t"],
+        vec![
+            "--board",
+            "ulx3s",
+            "--device",
+            "12k",
+            "--stack=0,2,4,6,8,10,12,14",
+        ],
     ] {
         let o = Command::new(exe)
             .args(["generate", "--no-synth", "--out"])

@@ -1,77 +1,25 @@
-//! Boards as data (after rust-hdl's `OpalKellyBSP` trait with its per-board
-//! `pins.rs`, and litex-boards' platform files): a [`Board`] says which part it
-//! carries, its pins, its input clock, the UCF lines the pins cannot express and
-//! which inputs are asynchronous; a [`BoardConfig`] is one top level to build on
-//! it — video mode, the core's geometry, channels, model and switch-selectable
-//! shifts, the test source and the clock plan. The top levels themselves live
-//! under each board (`atlys`).
+//! Boards as plug-ins (after rust-hdl's `OpalKellyBSP` trait with its per-board
+//! `pins.rs`, and litex-boards' platform files): a [`Board`] (`board.rs`) says
+//! which part it carries, its pins, its oscillator, clocking primitives,
+//! serialiser and constraint format, and which functions build its files; a
+//! [`BoardConfig`] is one top level to build on it — video mode, the core's
+//! geometry, channels, model and switch-selectable shifts, the test source and
+//! the clock plan. A new board is one folder here (`atlys`, `ulx3s`) and one
+//! line in [`BOARDS`]; nothing generic names a board or a part.
 
 pub mod atlys;
+pub mod board;
+pub mod clock;
+pub mod ulx3s;
 
-use crate::device::Device;
+pub use board::{Board, ConstraintFormat, Pin, ProjectFile};
+pub use clock::BoardClock;
+
 use crate::error::{Error, Result};
 use crate::hdl::core::{self, CoreConfig};
 use crate::hdl::stack::{self, StackHwConfig};
-use crate::reference::clock_plan::{self, ClockPlan};
 use crate::reference::test_source::TestSourceConfig;
 use crate::reference::video_timing::{default_format, VideoFormat};
-
-/// One bit of a top-level port on a package pin.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Pin {
-    /// Port of the top level.
-    pub port: &'static str,
-    /// Bit of that port.
-    pub bit: usize,
-    /// Package pin (UCF `LOC`).
-    pub loc: &'static str,
-    /// UCF `IOSTANDARD`.
-    pub iostandard: &'static str,
-}
-
-/// A board: everything about it that is not the design.
-#[derive(Clone, Copy, Debug)]
-pub struct Board {
-    pub name: &'static str,
-    /// Human-readable, for headers.
-    pub title: &'static str,
-    pub device: &'static Device,
-    /// The oscillator's port and frequency (MHz).
-    pub clock_port: &'static str,
-    pub clock_mhz: f64,
-    pub pins: &'static [Pin],
-    /// Ports driven asynchronously to every clock (buttons, switches): UCF `TIG`.
-    pub async_inputs: &'static [&'static str],
-    /// UCF lines the pin table cannot express (`CONFIG VCCAUX`, ...).
-    pub config_lines: &'static [&'static str],
-}
-
-impl Board {
-    /// Every pin of `port`, by bit.
-    pub fn port_pins(&self, port: &str) -> Vec<&'static Pin> {
-        let mut v: Vec<&Pin> = self.pins.iter().filter(|p| p.port == port).collect();
-        v.sort_by_key(|p| p.bit);
-        v
-    }
-    /// The UCF net names (`sw<0>` for a bus bit, `reset_n` for a single bit) of
-    /// the asynchronous inputs.
-    pub fn async_nets(&self) -> Vec<String> {
-        let mut nets = vec![];
-        for port in self.async_inputs {
-            let pins = self.port_pins(port);
-            if pins.len() == 1 && pins[0].bit == 0 && !self.is_bus(port) {
-                nets.push(port.to_string());
-            } else {
-                nets.extend(pins.iter().map(|p| format!("{}<{}>", p.port, p.bit)));
-            }
-        }
-        nets
-    }
-    /// Whether `port` is a bus (more than one bit or declared as one) on this board.
-    fn is_bus(&self, port: &str) -> bool {
-        self.pins.iter().any(|p| p.port == port && p.bit > 0)
-    }
-}
 
 /// The board top's video source (`generate --input`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -116,7 +64,7 @@ pub struct BoardConfig {
     pub core: CoreConfig,
     /// The built-in source's picture (its geometry is the core's).
     pub source: TestSourceConfig,
-    pub clock: ClockPlan,
+    pub clock: BoardClock,
     /// `--input`: the test pattern or HDMI in.
     pub input: Input,
     /// `--stack`: the focal-stack core in place of the refocusing core.
@@ -127,7 +75,7 @@ impl BoardConfig {
     /// A top for `board` at `video` with `core`; the test source renders its two
     /// planes for the core's `m` and window, clocks from the board's oscillator.
     pub fn new(board: &'static Board, video: VideoFormat, core: CoreConfig) -> Result<Self> {
-        let clock = clock_plan::plan(board.clock_mhz, video.pixel_mhz, &board.device.clock)?;
+        let clock = BoardClock::plan(board.clock_mhz, video.pixel_mhz, &board.device.pll)?;
         Ok(BoardConfig {
             board,
             video,
@@ -234,6 +182,14 @@ impl BoardConfig {
         self
     }
 
+    /// This config on another board (pins, part and clock plan are the new
+    /// board's; the core, video mode and source are kept).
+    pub fn on_board(mut self, board: &'static Board) -> Result<Self> {
+        self.clock = BoardClock::plan(board.clock_mhz, self.video.pixel_mhz, &board.device.pll)?;
+        self.board = board;
+        Ok(self)
+    }
+
     /// Top-left corner of the input window, centred in the active area.
     pub fn window(&self) -> (usize, usize) {
         let m = &self.video.mode;
@@ -281,7 +237,7 @@ impl BoardConfig {
             )));
         }
         let design = format!("{d}'s multi-shift core (a' in {:?})", self.core.shifts);
-        let (_, _, t) = core::plan_for(&self.core, &design, "--board-shifts")?;
+        let (_, _, t) = core::plan_on(&self.core, self.board.device, &design, "--board-shifts")?;
         let line_idle = mode.h_total() as usize - w;
         let blank = mode.v_total() as usize - h;
         if t.min_line_idle > line_idle {
@@ -323,21 +279,23 @@ impl BoardConfig {
         let d = self.design();
         let mode = &self.video.mode;
         let (w, h) = (self.core.width(), self.core.height());
-        let p = stack::plan(sc).map_err(|e| match e {
+        let p = stack::plan_on(sc, self.board.device).map_err(|e| match e {
             Error::DoesNotFit(m) => Error::DoesNotFit(format!("{d}: {m}")),
             Error::Usage(m) => Error::Usage(format!("{d}: {m}")),
             other => other,
         })?;
-        let cap = self.board.device.capacity.ramb16 as f64;
+        let dev = self.board.device;
+        let cap = dev.capacity.ramb16 as f64;
         let total = p.bram.total + BOARD_OWN_RAMB16;
         if total > cap {
             return Err(Error::DoesNotFit(format!(
-                "{d}: its {} slices need about {:.1} RAMB16 and the board's own logic {BOARD_OWN_RAMB16:.1}: \
+                "{d}: its {} slices need about {:.1} {bram} and the board's own logic {BOARD_OWN_RAMB16:.1}: \
                  {total:.1} of the {}'s {cap}; change --stack (fewer or smaller shifts), --channels, \
                  --focus-radius or --lenses",
                 sc.shifts.len(),
                 p.bram.total,
-                self.board.device.name
+                dev.name,
+                bram = dev.bram_name()
             )));
         }
         let t = &p.timing;
@@ -375,9 +333,15 @@ impl BoardConfig {
                 shifts: vec![a],
                 ..self.core.clone()
             };
-            core::plan(&c).is_ok_and(|(_, _, t)| t.min_frame_idle_lines <= blank)
+            core::plan_on(&c, self.board.device, "the core", "--board-shifts")
+                .is_ok_and(|(_, _, t)| t.min_frame_idle_lines <= blank)
         })
     }
+}
+
+/// Every board `--board` names (besides `none`).
+pub fn boards() -> [&'static Board; 2] {
+    [&atlys::ATLYS, ulx3s::default_board()]
 }
 
 /// `0,2,4,6`.

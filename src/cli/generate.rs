@@ -7,7 +7,7 @@ use crate::error::{Error, Result};
 use crate::gen::core::{core_verilog, regenerate_command, CORE_TOP};
 use crate::gen::header::{regenerate_line, GenerateOptions};
 use crate::gen::testbench::{core_testbench, write_tb_data};
-use crate::hdl::core::{plan, CoreConfig};
+use crate::hdl::core::{plan_on, CoreConfig};
 use crate::hdl::stack::{StackHwConfig, STACK_TOP};
 use crate::hdl::tmds::{tmds_header, TmdsEncoder};
 use crate::outln;
@@ -23,6 +23,8 @@ use std::path::{Path, PathBuf};
 pub enum Board {
     /// Digilent Atlys (XC6SLX45-3CSG324), HDMI out on J2.
     Atlys,
+    /// Radiona ULX3S (LFE5U-85F/45F/25F/12F, speed 6), TMDS out on GPDI.
+    Ulx3s,
     /// The core and its testbench only.
     None,
 }
@@ -64,6 +66,11 @@ pub struct Args {
     /// Board top level to generate as well.
     #[arg(long, value_enum, default_value = "atlys")]
     pub board: Board,
+    /// The part: for --board ulx3s 85k (default), 45k, 25k or 12k; for --board
+    /// none the part the core's plan is checked against (xc6slx45, lfe5u-85f, ...;
+    /// default xc6slx45); the Atlys carries only the xc6slx45.
+    #[arg(long)]
+    pub device: Option<String>,
     /// Shifts the board's slide switches choose among (index = switch value;
     /// default 0,2,4,6; not with --stack, whose views the switches choose).
     #[arg(long, allow_hyphen_values = true)]
@@ -167,10 +174,15 @@ impl Args {
             shifts,
             ..self.core_config()?
         };
-        let b = match self.board {
-            Board::Atlys => &crate::boards::atlys::ATLYS,
-            Board::None => return Err(Error::usage("--board none has no top level")),
-        };
+        let b = self
+            .board_data()?
+            .ok_or_else(|| Error::usage("--board none has no top level"))?;
+        if self.input == InputKind::Hdmi && !b.hdmi_input {
+            return Err(Error::usage(format!(
+                "--input hdmi: the {} has no HDMI input; use --input pattern",
+                b.title
+            )));
+        }
         let mut cfg = BoardConfig::new(b, video_format(&self.video)?, core)?;
         if let Some(s) = &stack {
             cfg = cfg.with_stack(&s.shifts, s.radius);
@@ -189,6 +201,36 @@ impl Args {
         Ok(cfg)
     }
 
+    /// The board `--board` and `--device` name (`None` for `--board none`).
+    pub fn board_data(&self) -> Result<Option<&'static crate::boards::Board>> {
+        Ok(match self.board {
+            Board::Atlys => {
+                let b = &crate::boards::atlys::ATLYS;
+                if let Some(d) = &self.device {
+                    if !crate::device::by_id(d)?.id.eq(b.device.id) {
+                        return Err(Error::usage(format!(
+                            "--device {d}: the {} carries only the {}",
+                            b.title, b.device.id
+                        )));
+                    }
+                }
+                Some(b)
+            }
+            Board::Ulx3s => Some(crate::boards::ulx3s::board_for(self.device.as_deref())?),
+            Board::None => None,
+        })
+    }
+
+    /// The part plans and refusals are checked against: the board's, or
+    /// `--device` with `--board none` (default: the Atlys's part).
+    pub fn device(&self) -> Result<&'static crate::device::Device> {
+        match (self.board_data()?, &self.device) {
+            (Some(b), _) => Ok(b.device),
+            (None, Some(d)) => crate::device::by_id(d),
+            (None, None) => Ok(crate::device::DEFAULT),
+        }
+    }
+
     /// Every option, as the regenerate line of every file's header.
     pub fn options(&self) -> Result<GenerateOptions> {
         let cfg = self.core_config()?;
@@ -199,7 +241,8 @@ impl Args {
             shifts: cfg.shifts,
             model: cfg.model,
             interp: cfg.interp,
-            board: (self.board == Board::Atlys).then(|| "atlys".to_string()),
+            board: self.board_data()?.map(|b| b.name.to_string()),
+            device: self.device.as_ref().map(|d| d.to_ascii_lowercase()),
             board_shifts: parse_shift_list(self.board_shifts())?,
             video: self.video.clone(),
             input: format!("{:?}", self.input).to_lowercase(),
@@ -220,13 +263,16 @@ pub fn generate_files(args: &Args) -> Result<Vec<Generated>> {
     let regen = args.options()?.command();
     // the board top is checked before anything is built
     let board = match args.board {
-        Board::Atlys => Some(args.board_config()?),
+        Board::Atlys | Board::Ulx3s => Some(args.board_config()?),
         Board::None if args.input == InputKind::Hdmi => {
             return Err(Error::usage(
                 "--input hdmi is a board top's source: it needs --board atlys",
             ))
         }
-        Board::None => None,
+        Board::None => {
+            args.device()?;
+            None
+        }
     };
     let (core, t) = core_verilog(&cfg)?;
     // the core's own header names its own options; every file gets all of them
@@ -270,7 +316,7 @@ pub fn generate_files(args: &Args) -> Result<Vec<Generated>> {
         &regen,
     )?);
     if let Some(b) = &board {
-        for f in crate::boards::atlys::project_files(b, &regen)? {
+        for f in (b.board.project_files)(b, &regen)? {
             files.push(Generated {
                 path: f.path,
                 text: f.text,
@@ -297,7 +343,8 @@ pub fn run(args: Args) -> Result<()> {
         "--board-shifts",
         super::args::MAX_CORE_SHIFTS,
     )?;
-    let (_, vp, t) = plan(&cfg)?;
+    let dev = args.device()?;
+    let (_, vp, t) = plan_on(&cfg, dev, "the core refocus_core", "--shifts")?;
     // Everything is built in memory first: a bad configuration writes nothing.
     let files = generate_files(&args)?;
     // Every output path is checked before the (slow) synthesis.
@@ -329,19 +376,25 @@ pub fn run(args: Args) -> Result<()> {
         vp.width,
         vp.bank_words().iter().sum::<usize>()
     )?;
-    if !args.no_synth {
+    if !args.no_synth && dev.kind != crate::device::Family::Spartan6 {
+        outln!(
+            "(no Yosys report for the {}: its resources and timing come from the open flow, \
+             make -C hdl_out/ulx3s)",
+            dev.name
+        )?;
+    } else if !args.no_synth {
         if available("yosys") {
+            let board_top = args.board_data()?.map(|b| b.top);
             // Removed on every path out, errors included.
             let scratch = crate::output::TempDir::new("refocus-hdl-synth")?;
             let dir = scratch.path();
             for f in &files {
                 let top = match f.path.file_stem().and_then(|s| s.to_str()) {
-                    Some(t) if t == CORE_TOP || t == "refocus_atlys" || t == STACK_TOP => t,
+                    Some(t) if t == CORE_TOP || Some(t) == board_top || t == STACK_TOP => t,
                     _ => continue,
                 };
                 outln!("synthesising {top} with yosys synth_xilinx -flatten -family xc6s ...")?;
                 let r = synth_xc6s(&f.text, top, &dir.join(top), &[])?;
-                let dev = &crate::device::XC6SLX45;
                 outln!("  {}", r.summary(&dev.capacity))?;
                 if r.latches > 0 || r.undriven > 0 {
                     return Err(Error::Tool(format!(
@@ -355,9 +408,9 @@ pub fn run(args: Args) -> Result<()> {
                     } else if top == CORE_TOP {
                         "the core refocus_core (change --shifts, --lenses or --model)"
                     } else if args.stack.is_some() {
-                        "the board top refocus_atlys with the stack (change --stack, --channels or --focus-radius)"
+                        &format!("the board top {top} with the stack (change --stack, --channels or --focus-radius)")
                     } else {
-                        "the board top refocus_atlys (change --board-shifts, --lenses or --model)"
+                        &format!("the board top {top} (change --board-shifts, --lenses or --model)")
                     };
                     return Err(Error::DoesNotFit(format!(
                         "{what} does not fit the {}: {over}",

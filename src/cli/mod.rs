@@ -29,7 +29,7 @@ pub enum Command {
     Render(render::Args),
     /// Generate Verilog, testbenches, constraints and ISE scripts.
     Generate(generate::Args),
-    /// Print the Spartan-6 clock plan for a pixel clock.
+    /// Print a board's clock plan (Atlys: Spartan-6, ULX3S: ECP5) for a pixel clock.
     Clocks(clocks::Args),
     /// Measure what accuracy costs in time and logic.
     Tradeoff(tradeoff::Args),

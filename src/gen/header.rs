@@ -20,6 +20,8 @@ pub struct GenerateOptions {
     pub interp: Interp,
     /// `None`: `--board none`.
     pub board: Option<String>,
+    /// `--device`, when not the board's default (or given with `--board none`).
+    pub device: Option<String>,
     pub board_shifts: Vec<i64>,
     pub video: String,
     /// The board top's source: `pattern` or `hdmi` (`--input`).
@@ -72,6 +74,9 @@ impl GenerateOptions {
             )),
             None => s.push_str(" --board none"),
         }
+        if let Some(d) = &self.device {
+            s.push_str(&format!(" --device {d}"));
+        }
         s
     }
 }
@@ -90,6 +95,7 @@ mod tests {
             model: Model::Exact,
             interp: Interp::Nearest,
             board: Some("atlys".into()),
+            device: None,
             board_shifts: vec![-2, 2],
             video: "1080p30".into(),
             input: "hdmi".into(),

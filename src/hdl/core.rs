@@ -9,6 +9,7 @@ use super::plan::{HPlan, VPlan};
 use super::resize::Resize;
 use super::vfir::{VCtl, V_PIPE};
 use super::vlin::{lin_word_bits, V_PIPE_LIN};
+use crate::device::Device;
 use crate::error::{Error, Result};
 use crate::reference::refocus::{M_MAX, M_MIN};
 use crate::reference::{Interp, Model};
@@ -136,6 +137,17 @@ pub fn plan(cfg: &CoreConfig) -> Result<(HPlan, VPlan, CoreTiming)> {
 /// [`plan`], its refusals naming `design` (the core, or a board top's core) and
 /// the parameter `param` that sets its shifts.
 pub fn plan_for(cfg: &CoreConfig, design: &str, param: &str) -> Result<(HPlan, VPlan, CoreTiming)> {
+    plan_on(cfg, crate::device::DEFAULT, design, param)
+}
+
+/// [`plan_for`] on the part `dev` (its block RAM is the budget the row banks
+/// are refused against).
+pub fn plan_on(
+    cfg: &CoreConfig,
+    dev: &Device,
+    design: &str,
+    param: &str,
+) -> Result<(HPlan, VPlan, CoreTiming)> {
     cfg.validate()?;
     let hp = HPlan::with_interp(cfg.m, cfg.lenses.0, &cfg.shifts, cfg.interp)?;
     let vp = VPlan::with_interp(cfg.m, cfg.lenses.1, cfg.width(), &cfg.shifts, cfg.interp)?;
@@ -149,13 +161,16 @@ pub fn plan_for(cfg: &CoreConfig, design: &str, param: &str) -> Result<(HPlan, V
         )));
     }
     let bram = bram_estimate(&vp, cfg);
-    if bram > XC6SLX45_RAMB16 as f64 {
-        let fits = largest_fitting_shift(cfg);
+    let cap = dev.capacity.ramb16;
+    if bram > cap as f64 {
+        let fits = largest_fitting_shift(cfg, cap);
         return Err(Error::DoesNotFit(format!(
-            "{design} does not fit: its row banks need about {bram:.1} RAMB16 ({} channel(s), banks of {:?} rows of {} words); the XC6SLX45 has {XC6SLX45_RAMB16}. {}",
+            "{design} does not fit: its row banks need about {bram:.1} {} ({} channel(s), banks of {:?} rows of {} words); the {} has {cap}. {}",
+            dev.bram_name(),
             cfg.channels,
             vp.slots,
             vp.width,
+            dev.name,
             match fits {
                 Some(a) => format!("The largest shift of this sign that fits is {a}: change {param}."),
                 None => format!("No shift of this sign fits: change {param} or --lenses."),
@@ -180,8 +195,9 @@ pub fn pipes(cfg: &CoreConfig) -> (usize, usize) {
     }
 }
 
-/// RAMB16 blocks of the XC6SLX45 (SPEC §6), from [`crate::device::XC6SLX45`].
-pub const XC6SLX45_RAMB16: usize = crate::device::XC6SLX45.capacity.ramb16;
+/// 18 Kb block RAMs of the default part ([`crate::device::DEFAULT`]), for the
+/// callers that plan without a board.
+pub const DEFAULT_RAMB16: usize = crate::device::DEFAULT.capacity.ramb16;
 
 /// Block RAM the row banks take, in RAMB16 equivalents: each bank is packed in
 /// RAMB8BWER halves (1024 × 9 or 512 × 18), as Yosys and XST map them.
@@ -203,14 +219,14 @@ pub fn bram_estimate(vp: &VPlan, cfg: &CoreConfig) -> f64 {
 }
 
 /// The largest `|a'|` of the sign of the config's extreme shift whose banks fit.
-fn largest_fitting_shift(cfg: &CoreConfig) -> Option<i64> {
+fn largest_fitting_shift(cfg: &CoreConfig, cap: usize) -> Option<i64> {
     let worst = *cfg.shifts.iter().max_by_key(|a| a.abs())?;
     let sign = if worst < 0 { -1 } else { 1 };
     let mut best = None;
     for mag in 0..=worst.abs() {
         let a = sign * mag;
         let vp = VPlan::with_interp(cfg.m, cfg.lenses.1, cfg.width(), &[a], cfg.interp).ok()?;
-        if bram_estimate(&vp, cfg) <= XC6SLX45_RAMB16 as f64 {
+        if bram_estimate(&vp, cfg) <= cap as f64 {
             best = Some(a);
         }
     }

@@ -11,6 +11,7 @@ pub mod dvi_phy;
 pub mod dvi_rx;
 pub mod dvi_rx_phy;
 pub mod dvi_tx;
+pub mod ecp5;
 pub mod edid_rom;
 pub mod hdmi_pipe;
 pub mod hfir;

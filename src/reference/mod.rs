@@ -5,6 +5,7 @@ pub mod bound;
 pub mod clock_plan;
 pub mod depth_colour;
 pub mod dvi_rx;
+pub mod ecp5_pll;
 pub mod edid;
 pub mod focus;
 pub mod frame;

@@ -82,7 +82,7 @@ impl<const DW: usize> RefocusAtlysHdmi<DW> {
             hdmi_in_scl: Default::default(),
             hdmi_in_sda: Default::default(),
             rx: DviRxPhy::new(cfg.video.pixel_mhz)?,
-            clocks: HdmiClocking::new(&cfg.clock)?,
+            clocks: HdmiClocking::new(cfg.clock.spartan6(super::TOP)?)?,
             video: HdmiPipe::new(cfg)?,
             phy: Default::default(),
             edid: EdidRom::new(&bytes),
@@ -125,7 +125,11 @@ impl<const DW: usize> RefocusAtlysHdmi<DW> {
                 hdmi_in_sda
             ]
         );
-        periodic(&mut self.clk100, cfg.board.clock_port, cfg.clock.input_mhz);
+        periodic(
+            &mut self.clk100,
+            cfg.board.clock_port,
+            cfg.clock.input_mhz(),
+        );
         // the TMDS clock: a 720p60 or 1080p30 pixel clock
         periodic(
             &mut self.hdmi_in_clk_p,

@@ -31,6 +31,14 @@ pub const ATLYS: Board = Board {
     pins: pins::PINS,
     async_inputs: pins::ASYNC_INPUTS,
     config_lines: pins::CONFIG_LINES,
+    hdmi_input: true,
+    top: TOP,
+    constraints: crate::boards::ConstraintFormat::Ucf,
+    constraints_path: UCF_PATH,
+    clocking: "DCM_CLKGEN -> PLL_BASE -> BUFG (pixel, 2x) and BUFPLL (10x serial)",
+    serialiser: "cascaded OSERDES2 pairs at 5:1 SDR, OBUFDS (TMDS_33)",
+    top_verilog: top_verilog_with,
+    project_files,
 };
 
 /// The Atlys as the HDMI-input top sees it: the same board with J3, its DDC and
@@ -83,7 +91,7 @@ impl<const DW: usize> RefocusAtlys<DW> {
             hdmi_d1_n: Default::default(),
             hdmi_d2_p: Default::default(),
             hdmi_d2_n: Default::default(),
-            clocking: Clocking::new(&cfg.clock),
+            clocking: Clocking::new(cfg.clock.spartan6(TOP)?),
             video: VideoPipe::new(cfg)?,
             phy: Default::default(),
         };
@@ -113,7 +121,11 @@ impl<const DW: usize> RefocusAtlys<DW> {
                 hdmi_d2_n
             ]
         );
-        periodic(&mut self.clk100, cfg.board.clock_port, cfg.clock.input_mhz);
+        periodic(
+            &mut self.clk100,
+            cfg.board.clock_port,
+            cfg.clock.input_mhz(),
+        );
         Ok(())
     }
 }
@@ -350,6 +362,7 @@ pub fn regenerate_command(cfg: &BoardConfig) -> String {
         model: c.model,
         interp: c.interp,
         board: Some(cfg.board.name.to_string()),
+        device: None,
         board_shifts: c.shifts.clone(),
         video: cfg.video.name.to_string(),
         input: cfg.input.name().to_string(),
@@ -358,11 +371,7 @@ pub fn regenerate_command(cfg: &BoardConfig) -> String {
     .command()
 }
 
-/// One file of the board's project: path relative to the output root, and text.
-pub struct ProjectFile {
-    pub path: std::path::PathBuf,
-    pub text: String,
-}
+pub use crate::boards::ProjectFile;
 
 /// Where the UCF goes, relative to the output root.
 pub const UCF_PATH: &str = "constraints/atlys.ucf";

@@ -11,6 +11,7 @@ const fn pin(port: &'static str, bit: usize, loc: &'static str, iostandard: &'st
         bit,
         loc,
         iostandard,
+        attrs: "",
     }
 }
 

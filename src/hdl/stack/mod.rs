@@ -35,8 +35,9 @@ pub mod top;
 
 pub use budget::*;
 
-use super::core::{bram_estimate, CoreConfig, XC6SLX45_RAMB16};
+use super::core::{bram_estimate, CoreConfig};
 use super::plan::{sub_src, HPlan, VPlan};
+use crate::device::{Device, Family};
 use crate::error::{Error, Result};
 use crate::reference::focus::MAX_RADIUS;
 use crate::reference::{Interp, Model};
@@ -187,6 +188,13 @@ pub struct StackPlan {
 
 /// Plans a stack core; refusals name the stack core and the parameter to change.
 pub fn plan(cfg: &StackHwConfig) -> Result<StackPlan> {
+    plan_on(cfg, crate::device::DEFAULT)
+}
+
+/// [`plan`] against the capacities of `dev` (block RAM, LUTs, multipliers).
+/// The LUT estimate counts LUT6; on a LUT4 part it is compared with half the
+/// LUT4s (a conservative LUT6 equivalent until nextpnr's counts replace it).
+pub fn plan_on(cfg: &StackHwConfig, dev: &Device) -> Result<StackPlan> {
     let name = "the stack core refocus_stack";
     if cfg.shifts.is_empty() || cfg.shifts.len() > MAX_STACK_SLICES {
         return Err(Error::usage(format!(
@@ -245,33 +253,43 @@ pub fn plan(cfg: &StackHwConfig) -> Result<StackPlan> {
         hrom,
         total,
     };
-    if total > XC6SLX45_RAMB16 as f64 {
+    let bcap = dev.capacity.ramb16;
+    if total > bcap as f64 {
         let roms = if hrom > 0.0 {
             format!(", product ROMs {hrom:.1} per slice")
         } else {
             String::new()
         };
         return Err(Error::DoesNotFit(format!(
-            "{name} does not fit: {k} slices need about {total:.1} RAMB16 (row banks {:.1}, focus rows and pixel delay {:.1} per slice{roms}); the XC6SLX45 has {XC6SLX45_RAMB16}. Change --stack (fewer or smaller shifts), --channels, --focus-radius or --lenses",
+            "{name} does not fit: {k} slices need about {total:.1} {} (row banks {:.1}, focus rows and pixel delay {:.1} per slice{roms}); the {} has {bcap}. Change --stack (fewer or smaller shifts), --channels, --focus-radius or --lenses",
+            dev.bram_name(),
             bram.banks.iter().sum::<f64>(),
-            focus
+            focus,
+            dev.name
         )));
     }
     let luts = lut_estimate(cfg);
-    let cap = crate::device::XC6SLX45.capacity.lut;
+    let cap = match dev.kind {
+        Family::Spartan6 => dev.capacity.lut,
+        Family::Ecp5 => dev.capacity.lut / 2,
+    };
     if luts > cap {
         return Err(Error::DoesNotFit(format!(
-            "{name} does not fit: {k} slices x {} channel(s) need about {luts} LUT6 (estimate); the XC6SLX45 has {cap}. Change --stack or --channels",
-            cfg.channels
+            "{name} does not fit: {k} slices x {} channel(s) need about {luts} LUT6 (estimate); the {} has {cap}{}. Change --stack or --channels",
+            cfg.channels,
+            dev.name,
+            if dev.kind == Family::Ecp5 { " LUT6 equivalents (half its LUT4)" } else { "" }
         )));
     }
     let dsp = dsp_estimate(cfg);
-    let dcap = crate::device::XC6SLX45.capacity.dsp;
+    let dcap = dev.capacity.dsp;
     if dsp > dcap {
         return Err(Error::DoesNotFit(format!(
-            "{name} does not fit: {k} linear exact slices x {} channel(s) need {dsp} DSP48A1 ({} each); the XC6SLX45 has {dcap}. Change --stack, --channels or --model",
+            "{name} does not fit: {k} linear exact slices x {} channel(s) need {dsp} {} ({} each); the {} has {dcap}. Change --stack, --channels or --model",
             cfg.channels,
-            2 * cfg.m + 4
+            dev.dsp_name(),
+            2 * cfg.m + 4,
+            dev.name
         )));
     }
     let focus_rows = r + 1;
