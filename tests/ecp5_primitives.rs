@@ -139,7 +139,7 @@ fn wrappers_connect_every_port_and_the_top_elaborates() {
         .unwrap();
     std::fs::write(
         dir.join("top.v"),
-        ulx3s::top_verilog_with(&cfg, "test").unwrap(),
+        refocus_hdl::gen::ulx3s::top_verilog_with(&cfg, "test").unwrap(),
     )
     .unwrap();
     yosys(

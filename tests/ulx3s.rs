@@ -9,15 +9,15 @@
 //! period must be the plan's pixel period), each data lane is sampled in the middle
 //! of each tenth, words are assembled LSB first, decoded with
 //! `reference::tmds::decode` and compared, every pixel and sync, with the software
-//! reference refocus of the test source (`reference::video_pipe::expected_frame`),
+//! reference refocus of the test source (`BoardConfig::expected_frame`),
 //! for two consecutive whole frames; the raw words must also equal the software
 //! encoder's (`expected_symbols`). Also: the LPF names only the top's ports and the
 //! board LPF's pins, and the clock plan's frequencies.
 
 use refocus_hdl::boards::{ulx3s, BoardConfig};
-use refocus_hdl::hdl::serializer::CLOCK_LANE_WORD;
+use refocus_hdl::hdl::video::serializer::CLOCK_LANE_WORD;
 use refocus_hdl::reference::tmds::{self as swtmds, Decoded};
-use refocus_hdl::reference::video_pipe::{expected_frame, expected_symbols};
+
 use refocus_hdl::sim::tools;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -35,7 +35,7 @@ fn tiny() -> BoardConfig {
 }
 
 fn top(cfg: &BoardConfig) -> String {
-    ulx3s::top_verilog_with(cfg, "refocus-hdl generate (tests/ulx3s.rs)").unwrap()
+    refocus_hdl::gen::ulx3s::top_verilog_with(cfg, "refocus-hdl generate (tests/ulx3s.rs)").unwrap()
 }
 
 /// Simulated time after reset release (ps): lock (~2 µs) plus `frames` frames.
@@ -156,10 +156,10 @@ fn recover_words(ev: &[(f64, [u8; 4])], pixel_ps: f64) -> Vec<Option<[u16; 3]>> 
 fn check_frames(cfg: &BoardConfig, words: &[Option<[u16; 3]>], who: &str) -> usize {
     let mode = cfg.video.mode;
     let fc = mode.frame_cycles() as usize;
-    let frame = expected_frame(cfg, SW).unwrap();
+    let frame = cfg.expected_frame(SW).unwrap();
     assert_ne!(
         frame.data,
-        expected_frame(cfg, 0).unwrap().data,
+        cfg.expected_frame(0).unwrap().data,
         "shift must matter"
     );
     assert!(
@@ -194,7 +194,7 @@ fn check_frames(cfg: &BoardConfig, words: &[Option<[u16; 3]>], who: &str) -> usi
                     Decoded::Control(0),
                 ]
             };
-            (d, expected_symbols(cfg, &frame, &mut enc, x, y))
+            (d, cfg.expected_symbols(&frame, &mut enc, x, y))
         })
         .collect();
     let ok =
@@ -325,7 +325,8 @@ fn lpf_constrains_the_tops_ports_and_the_plans_clocks() {
         .unwrap()
         .on_board(ulx3s::default_board())
         .unwrap();
-    let files = ulx3s::project_files(&cfg, "refocus-hdl generate --board ulx3s").unwrap();
+    let files =
+        refocus_hdl::gen::ulx3s::project_files(&cfg, "refocus-hdl generate --board ulx3s").unwrap();
     let lpf = &files
         .iter()
         .find(|f| f.path.ends_with("ulx3s.lpf"))

@@ -1,11 +1,9 @@
 //! What a board is, as data: part, pins, oscillator, clocking and serialiser
-//! (named, for headers and `clocks`), constraint format, and the two functions
-//! that build its files. Generic code (the `generate` command, the tests) only
-//! goes through these.
+//! (named, for headers and `clocks`), constraint format and top. Its top level
+//! is built in its folder (`boards::atlys`, `boards::ulx3s`); its files are
+//! assembled in `gen` (`gen::board_files`), which the layers put above boards.
 
-use super::BoardConfig;
 use crate::device::Device;
-use crate::error::Result;
 
 /// One bit of a top-level port on a package pin.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -47,10 +45,6 @@ pub struct Board {
     /// The clocking chain and the serialiser, as headers and `clocks` name them.
     pub clocking: &'static str,
     pub serialiser: &'static str,
-    /// The top's Verilog for a config, with this regenerate command in its header.
-    pub top_verilog: fn(&BoardConfig, &str) -> Result<String>,
-    /// Every file of the board's project (top, constraints, build scripts).
-    pub project_files: fn(&BoardConfig, &str) -> Result<Vec<ProjectFile>>,
 }
 
 /// The constraint file format of a board's flow.
@@ -60,12 +54,6 @@ pub enum ConstraintFormat {
     Ucf,
     /// Lattice LPF (nextpnr-ecp5, Diamond).
     Lpf,
-}
-
-/// One file of a board's project: path relative to the output root, and text.
-pub struct ProjectFile {
-    pub path: std::path::PathBuf,
-    pub text: String,
 }
 
 impl Board {

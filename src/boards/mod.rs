@@ -12,14 +12,17 @@ pub mod board;
 pub mod clock;
 pub mod ulx3s;
 
-pub use board::{Board, ConstraintFormat, Pin, ProjectFile};
+pub use board::{Board, ConstraintFormat, Pin};
 pub use clock::BoardClock;
 
 use crate::error::{Error, Result};
 use crate::hdl::core::{self, CoreConfig};
 use crate::hdl::stack::{self, StackHwConfig};
+use crate::hdl::video::pipe_config::PipeConfig;
 use crate::reference::test_source::TestSourceConfig;
+use crate::reference::tmds::TmdsEncoder;
 use crate::reference::video_timing::{default_format, VideoFormat};
+use crate::reference::{video_pipe, Frame};
 
 /// The board top's video source (`generate --input`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -190,6 +193,44 @@ impl BoardConfig {
         Ok(self)
     }
 
+    /// The pixel domain's configuration, after every check of [`Self::validate`].
+    pub fn pipe(&self) -> Result<PipeConfig> {
+        self.validate()?;
+        Ok(PipeConfig {
+            design: self.design(),
+            video: self.video,
+            core: self.core.clone(),
+            source: self.source.clone(),
+            stack: self.stack_config(),
+            window: self.window(),
+        })
+    }
+
+    /// The refocused frame the top shows for shift index `sel` (clamped to the
+    /// list, as the switches are), by the reference.
+    pub fn expected_frame(&self, sel: usize) -> Result<Frame> {
+        let shift = self.core.shifts[sel.min(self.core.shifts.len() - 1)];
+        video_pipe::expected_frame(
+            &self.source,
+            self.core.channels,
+            shift,
+            self.core.model,
+            self.core.interp,
+        )
+    }
+
+    /// The TMDS symbols for display raster position (x, y) showing `frame`
+    /// ([`video_pipe::expected_symbols`] in this top's window).
+    pub fn expected_symbols(
+        &self,
+        frame: &Frame,
+        enc: &mut [TmdsEncoder; 3],
+        x: u32,
+        y: u32,
+    ) -> [u16; 3] {
+        video_pipe::expected_symbols(&self.video.mode, self.window(), frame, enc, x, y)
+    }
+
     /// Top-left corner of the input window, centred in the active area.
     pub fn window(&self) -> (usize, usize) {
         let m = &self.video.mode;
@@ -205,8 +246,8 @@ impl BoardConfig {
         let d = self.design();
         if self.input == Input::Hdmi && self.video.vic.is_none() {
             return Err(Error::usage(format!(
-                "{d}: a source sends only a standard mode (the EDID lists 720p60, and 1080p30 when \
-                 generated for it); --video {} is for simulation: choose --video 720p60 or 1080p30",
+                "{d}: a source sends only a standard mode (the EDID lists the mode the top is \
+                 built for); --video {} is for simulation: choose --video 720p60 or 1080p30",
                 self.video.name
             )));
         }

@@ -9,10 +9,10 @@
 use super::hdmi_clocking::HdmiClocking;
 use super::{bind_pins, periodic};
 use crate::boards::BoardConfig;
-use crate::hdl::dvi_phy::DviPhy;
 use crate::hdl::dvi_rx_phy::phy::DviRxPhy;
-use crate::hdl::edid_rom::EdidRom;
-use crate::hdl::hdmi_pipe::HdmiPipe;
+use crate::hdl::video::dvi_phy::DviPhy;
+use crate::hdl::video::edid_rom::EdidRom;
+use crate::hdl::video::hdmi_pipe::HdmiPipe;
 use crate::hdl::xilinx::IobufOd;
 use rust_hdl::prelude::*;
 
@@ -53,7 +53,7 @@ pub struct RefocusAtlysHdmi<const DW: usize> {
 
 impl<const DW: usize> RefocusAtlysHdmi<DW> {
     pub fn new(cfg: &BoardConfig) -> crate::Result<Self> {
-        let modes = crate::gen::dvi_rx::edid_modes_for(&cfg.video);
+        let modes = crate::reference::edid::edid_modes_for(&cfg.video);
         let bytes = crate::reference::edid::edid_bytes(&modes)?;
         let mut top = RefocusAtlysHdmi {
             clk100: Default::default(),
@@ -83,7 +83,7 @@ impl<const DW: usize> RefocusAtlysHdmi<DW> {
             hdmi_in_sda: Default::default(),
             rx: DviRxPhy::new(cfg.video.pixel_mhz)?,
             clocks: HdmiClocking::new(cfg.clock.spartan6(super::TOP)?)?,
-            video: HdmiPipe::new(cfg)?,
+            video: HdmiPipe::new(&cfg.pipe()?)?,
             phy: Default::default(),
             edid: EdidRom::new(&bytes),
             sda: Default::default(),

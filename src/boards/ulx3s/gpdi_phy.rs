@@ -22,7 +22,7 @@
 //! stays aligned with the data lanes.
 
 use crate::hdl::ecp5::Oddrx1f;
-use crate::hdl::serializer::CLOCK_LANE_WORD;
+use crate::hdl::video::serializer::CLOCK_LANE_WORD;
 use rust_hdl::prelude::*;
 
 /// Half-clock cycles between loads of a 20-bit pair (4 bits a cycle).

@@ -11,10 +11,10 @@ pub mod clocking;
 pub mod gpdi_phy;
 pub mod pins;
 
-use crate::boards::{join, Board, BoardConfig, ConstraintFormat, ProjectFile};
+use crate::boards::{Board, BoardConfig, ConstraintFormat};
 use crate::device::{Device, LFE5U_12F, LFE5U_25F, LFE5U_45F, LFE5U_85F};
 use crate::error::{Error, Result};
-use crate::hdl::video_pipe::VideoPipe;
+use crate::hdl::video::video_pipe::VideoPipe;
 use clocking::Ulx3sClocking;
 use gpdi_phy::GpdiPhy;
 use rust_hdl::prelude::*;
@@ -40,8 +40,6 @@ const fn ulx3s(device: &'static Device) -> Board {
         constraints_path: LPF_PATH,
         clocking: "EHXPLLL: CLKOP (ODDRX1F, bit rate / 2), CLKOS2 (gearbox, / 4), CLKOS (pixel)",
         serialiser: "10:4 gearbox, 4:2 last stage, ODDRX1F per lane (LVCMOS33D)",
-        top_verilog: top_verilog_with,
-        project_files,
     }
 }
 
@@ -98,7 +96,7 @@ impl<const DW: usize> RefocusUlx3s<DW> {
             led: Default::default(),
             gpdi_dp: Default::default(),
             clocking: Ulx3sClocking::new(cfg.clock.ecp5(TOP)?),
-            video: VideoPipe::new(cfg)?,
+            video: VideoPipe::new(&cfg.pipe()?)?,
             phy: Default::default(),
             zero8: Constant::new(0.into()),
         })
@@ -129,63 +127,9 @@ impl<const DW: usize> Logic for RefocusUlx3s<DW> {
     }
 }
 
-/// Header lines of the exported top (before the regenerate line).
-pub fn describe(cfg: &BoardConfig) -> Result<Vec<String>> {
-    let (x0, y0) = cfg.window();
-    let c = &cfg.core;
-    let p = cfg.clock.ecp5(TOP)?;
-    let core = match &cfg.stack {
-        None => format!(
-            "refocusing core (m = {}, {} x {} lenses, {} channel(s), {}, {}; shifts [{}] by DIP switches sw[3:0]),",
-            c.m,
-            c.lenses.0,
-            c.lenses.1,
-            c.channels,
-            c.model,
-            c.interp,
-            join(&c.shifts).replace(',', ", ")
-        ),
-        Some(s) => format!(
-            "focal-stack core (m = {}, {} x {} lenses, {} channel(s), {}, {}; slices a' = [{}], focus radius {}; \
-             views by DIP switches sw[3:0], shown on led[5:2]: 0 = all-in-focus, 1 = depth, 2 + j = slice j),",
-            c.m,
-            c.lenses.0,
-            c.lenses.1,
-            c.channels,
-            c.model,
-            c.interp,
-            join(&s.shifts).replace(',', ", "),
-            s.radius
-        ),
-    };
-    Ok(vec![
-        format!(
-            "{TOP}: {} ({}) top level: built-in plenoptic test source,",
-            cfg.board.title,
-            cfg.board.device.part_name().to_uppercase()
-        ),
-        core,
-        format!(
-            "{} x {} input at ({x0}, {y0}) in {} ({}), TMDS out on GPDI (gpdi_dp[3:0], LVCMOS33D).",
-            c.width(),
-            c.height(),
-            cfg.video.name,
-            cfg.video.raster()
-        ),
-        format!(
-            "Pixel clock {:.6} MHz ({:+.1} ppm), gearbox {:.6} MHz, ODDRX1F {:.6} MHz, serial {:.3} Mb/s per lane.",
-            p.pixel_mhz(),
-            p.ppm(),
-            p.half_mhz(),
-            p.fast_mhz(),
-            p.serial_mhz()
-        ),
-        "led[0] PLL lock, led[1] sync error, led[5:2] selection; btn[0] (active low) resets.".into(),
-    ])
-}
-
-/// Builds the top for `cfg` (bus width from the channel count) and exports it.
-fn export(cfg: &BoardConfig, header: &[String]) -> Result<String> {
+/// Builds the top for `cfg` (bus width from the channel count) and hands it to
+/// `f` (the Verilog export is `gen::ulx3s`'s).
+pub fn with_top<R>(cfg: &BoardConfig, f: impl FnOnce(&dyn Block) -> Result<R>) -> Result<R> {
     cfg.validate()?;
     if cfg.input != crate::boards::Input::Pattern {
         return Err(Error::usage(format!(
@@ -197,51 +141,16 @@ fn export(cfg: &BoardConfig, header: &[String]) -> Result<String> {
         3 => {
             let mut top = RefocusUlx3s::<24>::new(cfg)?;
             top.connect_all();
-            crate::gen::verilog::export_verilog(&top, TOP, header)
+            f(&top)
         }
         1 => {
             let mut top = RefocusUlx3s::<8>::new(cfg)?;
             top.connect_all();
-            crate::gen::verilog::export_verilog(&top, TOP, header)
+            f(&top)
         }
         c => Err(Error::usage(format!(
             "{}: channels = {c} (must be 1 or 3)",
             cfg.design()
         ))),
     }
-}
-
-/// The exported top's Verilog for `cfg`, with `regenerate` in its header.
-pub fn top_verilog_with(cfg: &BoardConfig, regenerate: &str) -> Result<String> {
-    let mut h = describe(cfg)?;
-    h.push(crate::gen::header::regenerate_line(regenerate));
-    export(cfg, &h)
-}
-
-/// The top's Verilog, its LPF and the open-flow Makefile (`hdl_out/refocus_ulx3s.v`,
-/// `constraints/ulx3s.lpf`, `hdl_out/ulx3s/Makefile`).
-pub fn project_files(cfg: &BoardConfig, regenerate: &str) -> Result<Vec<ProjectFile>> {
-    let header = crate::gen::header::regenerate_line(regenerate);
-    let v = top_verilog_with(cfg, regenerate)?;
-    let p = cfg.clock.ecp5(TOP)?;
-    Ok(vec![
-        ProjectFile {
-            path: format!("hdl_out/{TOP}.v").into(),
-            text: v,
-        },
-        ProjectFile {
-            path: LPF_PATH.into(),
-            text: crate::gen::lpf::board_lpf(cfg.board, p, &header),
-        },
-        ProjectFile {
-            path: "hdl_out/ulx3s/Makefile".into(),
-            text: crate::gen::ecp5_make::makefile(
-                cfg.board.device,
-                TOP,
-                &[format!("../{TOP}.v")],
-                &format!("../../{LPF_PATH}"),
-                &header,
-            ),
-        },
-    ])
 }
