@@ -96,6 +96,7 @@ pub fn regenerate_command(cfg: &BoardConfig) -> String {
         interp: c.interp,
         anchor: c.anchor,
         board: Some(cfg.board.name.to_string()),
+        device: None,
         board_shifts: c.shifts.clone(),
         video: cfg.video.name.to_string(),
         input: cfg.input.name().to_string(),

@@ -4,6 +4,7 @@
 pub mod core;
 pub mod dvi_rx;
 pub mod dvi_rx_phy;
+pub mod ecp5;
 pub mod stack;
 pub mod video;
 pub mod xilinx;

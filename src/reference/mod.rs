@@ -7,6 +7,7 @@ pub mod depth_colour;
 pub mod depth_legend;
 pub mod distance;
 pub mod dvi_rx;
+pub mod ecp5_pll;
 pub mod edid;
 pub mod focus;
 pub mod frame;

@@ -31,6 +31,12 @@ pub const ATLYS: Board = Board {
     pins: pins::PINS,
     async_inputs: pins::ASYNC_INPUTS,
     config_lines: pins::CONFIG_LINES,
+    hdmi_input: true,
+    top: TOP,
+    constraints: crate::boards::ConstraintFormat::Ucf,
+    constraints_path: "constraints/atlys.ucf",
+    clocking: "DCM_CLKGEN -> PLL_BASE -> BUFG (pixel, 2x) and BUFPLL (10x serial)",
+    serialiser: "cascaded OSERDES2 pairs at 5:1 SDR, OBUFDS (TMDS_33)",
 };
 
 /// The Atlys as the HDMI-input top sees it: the same board with J3, its DDC and
@@ -83,7 +89,7 @@ impl<const DW: usize> RefocusAtlys<DW> {
             hdmi_d1_n: Default::default(),
             hdmi_d2_p: Default::default(),
             hdmi_d2_n: Default::default(),
-            clocking: Clocking::new(&cfg.clock),
+            clocking: Clocking::new(cfg.clock.spartan6(TOP)?),
             video: VideoPipe::new(&cfg.pipe()?)?,
             phy: Default::default(),
         };
@@ -113,7 +119,11 @@ impl<const DW: usize> RefocusAtlys<DW> {
                 hdmi_d2_n
             ]
         );
-        periodic(&mut self.clk100, cfg.board.clock_port, cfg.clock.input_mhz);
+        periodic(
+            &mut self.clk100,
+            cfg.board.clock_port,
+            cfg.clock.input_mhz(),
+        );
         Ok(())
     }
 }
