@@ -17,7 +17,7 @@ mod common;
 use common::test_frame;
 use refocus_hdl::boards::atlys::hdmi_in::RefocusAtlysHdmi;
 use refocus_hdl::boards::BoardConfig;
-use refocus_hdl::hdl::hdmi_pipe::HdmiPipe;
+use refocus_hdl::hdl::video::hdmi_pipe::HdmiPipe;
 use refocus_hdl::reference::tmds::TmdsEncoder;
 use refocus_hdl::reference::Frame;
 use refocus_hdl::sim::tools::{self, require, scratch};
@@ -288,8 +288,15 @@ fn hdmi_input_top_whole_chain_verilator_tiny() {
     let cfg = tiny_hdmi();
     let c = &cfg.core;
     let input = test_frame(c.width(), c.height(), 3, 0, 21);
-    let out = refocus_hdl::reference::refocus_interp(&input, c.m, c.shifts[0], c.model, c.interp)
-        .unwrap();
+    let out = refocus_hdl::reference::refocus_interp(
+        &input,
+        c.m,
+        c.shifts[0],
+        c.model,
+        c.interp,
+        c.anchor,
+    )
+    .unwrap();
     let mode = cfg.video.mode;
     let fc = mode.frame_cycles();
     let dir = scratch(PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("hdmi_chain")).unwrap();
