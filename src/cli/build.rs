@@ -72,7 +72,7 @@ pub fn run(a: Args) -> Result<()> {
     let need = (fmt.pixel_mhz * PIXEL_MARGIN).ceil();
     let src = files
         .iter()
-        .find(|f| f.path == PathBuf::from(&want))
+        .find(|f| f.path.as_os_str() == want.as_str())
         .ok_or_else(|| Error::Tool(format!("build: generate made no {want}")))?;
     let regen = a.gen.options()?.command();
     let lpf = core_lpf(
