@@ -4151,6 +4151,24 @@ module refocus_atlys__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nl
     reg  byp__5__d;
     wire  byp__5__q;
     reg  byp__5__clock;
+    reg  [23:0] wq__0__d;
+    wire  [23:0] wq__0__q;
+    reg  wq__0__clock;
+    reg  [23:0] wq__1__d;
+    wire  [23:0] wq__1__q;
+    reg  wq__1__clock;
+    reg  [23:0] wq__2__d;
+    wire  [23:0] wq__2__q;
+    reg  wq__2__clock;
+    reg  [23:0] wq__3__d;
+    wire  [23:0] wq__3__q;
+    reg  wq__3__clock;
+    reg  [23:0] wq__4__d;
+    wire  [23:0] wq__4__q;
+    reg  wq__4__clock;
+    reg  [23:0] wq__5__d;
+    wire  [23:0] wq__5__q;
+    reg  wq__5__clock;
     reg  [23:0] prod__0__d;
     wire  [23:0] prod__0__q;
     reg  prod__0__clock;
@@ -4452,6 +4470,36 @@ module refocus_atlys__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nl
         .q(byp__5__q),
         .clock(byp__5__clock)
     );
+    refocus_atlys__l1 wq__0(
+        .d(wq__0__d),
+        .q(wq__0__q),
+        .clock(wq__0__clock)
+    );
+    refocus_atlys__l1 wq__1(
+        .d(wq__1__d),
+        .q(wq__1__q),
+        .clock(wq__1__clock)
+    );
+    refocus_atlys__l1 wq__2(
+        .d(wq__2__d),
+        .q(wq__2__q),
+        .clock(wq__2__clock)
+    );
+    refocus_atlys__l1 wq__3(
+        .d(wq__3__d),
+        .q(wq__3__q),
+        .clock(wq__3__clock)
+    );
+    refocus_atlys__l1 wq__4(
+        .d(wq__4__d),
+        .q(wq__4__q),
+        .clock(wq__4__clock)
+    );
+    refocus_atlys__l1 wq__5(
+        .d(wq__5__d),
+        .q(wq__5__q),
+        .clock(wq__5__clock)
+    );
     refocus_atlys__l1 prod__0(
         .d(prod__0__d),
         .q(prod__0__q),
@@ -4602,7 +4650,9 @@ module refocus_atlys__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nl
         if (byp__0__q) begin
             word__0 = wreg__q;
         end
-        roms__0__address = word__0[(c_zero5)+:(8)];
+        wq__0__clock = clock;
+        wq__0__d = word__0;
+        roms__0__address = wq__0__q[(c_zero5)+:(8)];
         taps__1__clock = clock;
         taps__1__step = step;
         taps__1__we = we;
@@ -4627,7 +4677,9 @@ module refocus_atlys__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nl
         if (byp__1__q) begin
             word__1 = wreg__q;
         end
-        roms__1__address = word__1[(c_zero5)+:(8)];
+        wq__1__clock = clock;
+        wq__1__d = word__1;
+        roms__1__address = wq__1__q[(c_zero5)+:(8)];
         taps__2__clock = clock;
         taps__2__step = step;
         taps__2__we = we;
@@ -4652,7 +4704,9 @@ module refocus_atlys__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nl
         if (byp__2__q) begin
             word__2 = wreg__q;
         end
-        roms__2__address = word__2[(c_zero5)+:(8)];
+        wq__2__clock = clock;
+        wq__2__d = word__2;
+        roms__2__address = wq__2__q[(c_zero5)+:(8)];
         taps__3__clock = clock;
         taps__3__step = step;
         taps__3__we = we;
@@ -4677,7 +4731,9 @@ module refocus_atlys__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nl
         if (byp__3__q) begin
             word__3 = wreg__q;
         end
-        roms__3__address = word__3[(c_zero5)+:(8)];
+        wq__3__clock = clock;
+        wq__3__d = word__3;
+        roms__3__address = wq__3__q[(c_zero5)+:(8)];
         taps__4__clock = clock;
         taps__4__step = step;
         taps__4__we = we;
@@ -4702,7 +4758,9 @@ module refocus_atlys__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nl
         if (byp__4__q) begin
             word__4 = wreg__q;
         end
-        roms__4__address = word__4[(c_zero5)+:(8)];
+        wq__4__clock = clock;
+        wq__4__d = word__4;
+        roms__4__address = wq__4__q[(c_zero5)+:(8)];
         taps__5__clock = clock;
         taps__5__step = step;
         taps__5__we = we;
@@ -4727,7 +4785,9 @@ module refocus_atlys__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nl
         if (byp__5__q) begin
             word__5 = wreg__q;
         end
-        roms__5__address = word__5[(c_zero5)+:(8)];
+        wq__5__clock = clock;
+        wq__5__d = word__5;
+        roms__5__address = wq__5__q[(c_zero5)+:(8)];
         prod__0__clock = clock;
         prod__0__d = prod__0__q;
         prod__1__clock = clock;
@@ -4761,37 +4821,37 @@ module refocus_atlys__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nl
         prod__15__clock = clock;
         prod__15__d = prod__15__q;
         if (c_exact) begin
-            prod__0__d = word__0;
+            prod__0__d = wq__0__q;
         end
         else begin
             prod__0__d = roms__0__data;
         end
         if (c_exact) begin
-            prod__1__d = word__1;
+            prod__1__d = wq__1__q;
         end
         else begin
             prod__1__d = roms__1__data;
         end
         if (c_exact) begin
-            prod__2__d = word__2;
+            prod__2__d = wq__2__q;
         end
         else begin
             prod__2__d = roms__2__data;
         end
         if (c_exact) begin
-            prod__3__d = word__3;
+            prod__3__d = wq__3__q;
         end
         else begin
             prod__3__d = roms__3__data;
         end
         if (c_exact) begin
-            prod__4__d = word__4;
+            prod__4__d = wq__4__q;
         end
         else begin
             prod__4__d = roms__4__data;
         end
         if (c_exact) begin
-            prod__5__d = word__5;
+            prod__5__d = wq__5__q;
         end
         else begin
             prod__5__d = roms__5__data;
@@ -6800,6 +6860,9 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,wkcol,vrow,row_
     reg  vpipe__7__d;
     wire  vpipe__7__q;
     reg  vpipe__7__clock;
+    reg  vpipe__8__d;
+    wire  vpipe__8__q;
+    reg  vpipe__8__clock;
     reg  spipe__0__d;
     wire  spipe__0__q;
     reg  spipe__0__clock;
@@ -6824,6 +6887,9 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,wkcol,vrow,row_
     reg  spipe__7__d;
     wire  spipe__7__q;
     reg  spipe__7__clock;
+    reg  spipe__8__d;
+    wire  spipe__8__q;
+    reg  spipe__8__clock;
 
     // Local signals
     reg  start_a;
@@ -6959,6 +7025,11 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,wkcol,vrow,row_
         .q(vpipe__7__q),
         .clock(vpipe__7__clock)
     );
+    refocus_atlys__ge vpipe__8(
+        .d(vpipe__8__d),
+        .q(vpipe__8__q),
+        .clock(vpipe__8__clock)
+    );
     refocus_atlys__ge spipe__0(
         .d(spipe__0__d),
         .q(spipe__0__q),
@@ -6998,6 +7069,11 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,wkcol,vrow,row_
         .d(spipe__7__d),
         .q(spipe__7__q),
         .clock(spipe__7__clock)
+    );
+    refocus_atlys__ge spipe__8(
+        .d(spipe__8__d),
+        .q(spipe__8__q),
+        .clock(spipe__8__clock)
     );
 
     // Update code
@@ -7050,6 +7126,8 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,wkcol,vrow,row_
         spipe__6__clock = clock;
         vpipe__7__clock = clock;
         spipe__7__clock = clock;
+        vpipe__8__clock = clock;
+        spipe__8__clock = clock;
         vpipe__1__d = vpipe__0__q;
         spipe__1__d = spipe__0__q;
         vpipe__2__d = vpipe__1__q;
@@ -7064,6 +7142,8 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,wkcol,vrow,row_
         spipe__6__d = spipe__5__q;
         vpipe__7__d = vpipe__6__q;
         spipe__7__d = spipe__6__q;
+        vpipe__8__d = vpipe__7__q;
+        spipe__8__d = spipe__7__q;
         vpipe__0__d = 1'b0;
         spipe__0__d = 1'b0;
         frame_reset = 1'b0;
@@ -7209,6 +7289,8 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,wkcol,vrow,row_
             spipe__6__d = 1'b0;
             vpipe__7__d = 1'b0;
             spipe__7__d = 1'b0;
+            vpipe__8__d = 1'b0;
+            spipe__8__d = 1'b0;
         end
         if (frame_reset) begin
             armed__d = 1'b0;
@@ -7239,6 +7321,8 @@ module refocus_atlys__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,wkcol,vrow,row_
         out_sof = spipe__6__q;
         out_valid = vpipe__7__q;
         out_sof = spipe__7__q;
+        out_valid = vpipe__8__q;
+        out_sof = spipe__8__q;
     end
 
 endmodule // refocus_atlys__vctl
@@ -8560,7 +8644,7 @@ module refocus_atlys__src_timing(clock,reset,hsync,vsync,de,x,y);
     localparam  hs_end = 12'h596;
     localparam  vs_start = 12'h2d5;
     localparam  vs_end = 12'h2da;
-    localparam  h_init = 12'h1f;
+    localparam  h_init = 12'h20;
     localparam  v_init = 12'hf;
     localparam  one = 12'h1;
     localparam  zero = 12'h0;

@@ -4,7 +4,7 @@
 //
 // m = 6, lenses = 190 x 120, input = output = 1140 x 720 pixels, channels = 3, model = lut(F=4), interp = nearest, anchor = centre
 // shifts a' = [4]
-// latency: 10 line periods + 25 cycles from input pixel (x, y) to output pixel (x, y)
+// latency: 10 line periods + 26 cycles from input pixel (x, y) to output pixel (x, y)
 // least idle: 11 cycles after each line; no idle lines between frames (the next frame may start one line period after the last line)
 // ports: clock, reset (sync, active high), in_valid, in_sof, in_data[8C-1:0] (R in the top byte),
 //        out_valid, out_sof, out_data[8C-1:0]
@@ -2504,6 +2504,24 @@ module refocus_core__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nle
     reg  byp__5__d;
     wire  byp__5__q;
     reg  byp__5__clock;
+    reg  [23:0] wq__0__d;
+    wire  [23:0] wq__0__q;
+    reg  wq__0__clock;
+    reg  [23:0] wq__1__d;
+    wire  [23:0] wq__1__q;
+    reg  wq__1__clock;
+    reg  [23:0] wq__2__d;
+    wire  [23:0] wq__2__q;
+    reg  wq__2__clock;
+    reg  [23:0] wq__3__d;
+    wire  [23:0] wq__3__q;
+    reg  wq__3__clock;
+    reg  [23:0] wq__4__d;
+    wire  [23:0] wq__4__q;
+    reg  wq__4__clock;
+    reg  [23:0] wq__5__d;
+    wire  [23:0] wq__5__q;
+    reg  wq__5__clock;
     reg  [23:0] prod__0__d;
     wire  [23:0] prod__0__q;
     reg  prod__0__clock;
@@ -2805,6 +2823,36 @@ module refocus_core__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nle
         .q(byp__5__q),
         .clock(byp__5__clock)
     );
+    refocus_core__l1 wq__0(
+        .d(wq__0__d),
+        .q(wq__0__q),
+        .clock(wq__0__clock)
+    );
+    refocus_core__l1 wq__1(
+        .d(wq__1__d),
+        .q(wq__1__q),
+        .clock(wq__1__clock)
+    );
+    refocus_core__l1 wq__2(
+        .d(wq__2__d),
+        .q(wq__2__q),
+        .clock(wq__2__clock)
+    );
+    refocus_core__l1 wq__3(
+        .d(wq__3__d),
+        .q(wq__3__q),
+        .clock(wq__3__clock)
+    );
+    refocus_core__l1 wq__4(
+        .d(wq__4__d),
+        .q(wq__4__q),
+        .clock(wq__4__clock)
+    );
+    refocus_core__l1 wq__5(
+        .d(wq__5__d),
+        .q(wq__5__q),
+        .clock(wq__5__clock)
+    );
     refocus_core__l1 prod__0(
         .d(prod__0__d),
         .q(prod__0__q),
@@ -2955,7 +3003,9 @@ module refocus_core__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nle
         if (byp__0__q) begin
             word__0 = wreg__q;
         end
-        roms__0__address = word__0[(c_zero5)+:(8)];
+        wq__0__clock = clock;
+        wq__0__d = word__0;
+        roms__0__address = wq__0__q[(c_zero5)+:(8)];
         taps__1__clock = clock;
         taps__1__step = step;
         taps__1__we = we;
@@ -2980,7 +3030,9 @@ module refocus_core__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nle
         if (byp__1__q) begin
             word__1 = wreg__q;
         end
-        roms__1__address = word__1[(c_zero5)+:(8)];
+        wq__1__clock = clock;
+        wq__1__d = word__1;
+        roms__1__address = wq__1__q[(c_zero5)+:(8)];
         taps__2__clock = clock;
         taps__2__step = step;
         taps__2__we = we;
@@ -3005,7 +3057,9 @@ module refocus_core__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nle
         if (byp__2__q) begin
             word__2 = wreg__q;
         end
-        roms__2__address = word__2[(c_zero5)+:(8)];
+        wq__2__clock = clock;
+        wq__2__d = word__2;
+        roms__2__address = wq__2__q[(c_zero5)+:(8)];
         taps__3__clock = clock;
         taps__3__step = step;
         taps__3__we = we;
@@ -3030,7 +3084,9 @@ module refocus_core__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nle
         if (byp__3__q) begin
             word__3 = wreg__q;
         end
-        roms__3__address = word__3[(c_zero5)+:(8)];
+        wq__3__clock = clock;
+        wq__3__d = word__3;
+        roms__3__address = wq__3__q[(c_zero5)+:(8)];
         taps__4__clock = clock;
         taps__4__step = step;
         taps__4__we = we;
@@ -3055,7 +3111,9 @@ module refocus_core__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nle
         if (byp__4__q) begin
             word__4 = wreg__q;
         end
-        roms__4__address = word__4[(c_zero5)+:(8)];
+        wq__4__clock = clock;
+        wq__4__d = word__4;
+        roms__4__address = wq__4__q[(c_zero5)+:(8)];
         taps__5__clock = clock;
         taps__5__step = step;
         taps__5__we = we;
@@ -3080,7 +3138,9 @@ module refocus_core__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nle
         if (byp__5__q) begin
             word__5 = wreg__q;
         end
-        roms__5__address = word__5[(c_zero5)+:(8)];
+        wq__5__clock = clock;
+        wq__5__d = word__5;
+        roms__5__address = wq__5__q[(c_zero5)+:(8)];
         prod__0__clock = clock;
         prod__0__d = prod__0__q;
         prod__1__clock = clock;
@@ -3114,37 +3174,37 @@ module refocus_core__v(clock,step,we,kcol,wkcol,vrow,row_done,advance,nphase,nle
         prod__15__clock = clock;
         prod__15__d = prod__15__q;
         if (c_exact) begin
-            prod__0__d = word__0;
+            prod__0__d = wq__0__q;
         end
         else begin
             prod__0__d = roms__0__data;
         end
         if (c_exact) begin
-            prod__1__d = word__1;
+            prod__1__d = wq__1__q;
         end
         else begin
             prod__1__d = roms__1__data;
         end
         if (c_exact) begin
-            prod__2__d = word__2;
+            prod__2__d = wq__2__q;
         end
         else begin
             prod__2__d = roms__2__data;
         end
         if (c_exact) begin
-            prod__3__d = word__3;
+            prod__3__d = wq__3__q;
         end
         else begin
             prod__3__d = roms__3__data;
         end
         if (c_exact) begin
-            prod__4__d = word__4;
+            prod__4__d = wq__4__q;
         end
         else begin
             prod__4__d = roms__4__data;
         end
         if (c_exact) begin
-            prod__5__d = word__5;
+            prod__5__d = wq__5__q;
         end
         else begin
             prod__5__d = roms__5__data;
@@ -4844,6 +4904,9 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,wkcol,vrow,row_d
     reg  vpipe__7__d;
     wire  vpipe__7__q;
     reg  vpipe__7__clock;
+    reg  vpipe__8__d;
+    wire  vpipe__8__q;
+    reg  vpipe__8__clock;
     reg  spipe__0__d;
     wire  spipe__0__q;
     reg  spipe__0__clock;
@@ -4868,6 +4931,9 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,wkcol,vrow,row_d
     reg  spipe__7__d;
     wire  spipe__7__q;
     reg  spipe__7__clock;
+    reg  spipe__8__d;
+    wire  spipe__8__q;
+    reg  spipe__8__clock;
 
     // Local signals
     reg  start_a;
@@ -5003,6 +5069,11 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,wkcol,vrow,row_d
         .q(vpipe__7__q),
         .clock(vpipe__7__clock)
     );
+    refocus_core__ge vpipe__8(
+        .d(vpipe__8__d),
+        .q(vpipe__8__q),
+        .clock(vpipe__8__clock)
+    );
     refocus_core__ge spipe__0(
         .d(spipe__0__d),
         .q(spipe__0__q),
@@ -5042,6 +5113,11 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,wkcol,vrow,row_d
         .d(spipe__7__d),
         .q(spipe__7__q),
         .clock(spipe__7__clock)
+    );
+    refocus_core__ge spipe__8(
+        .d(spipe__8__d),
+        .q(spipe__8__q),
+        .clock(spipe__8__clock)
     );
 
     // Update code
@@ -5094,6 +5170,8 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,wkcol,vrow,row_d
         spipe__6__clock = clock;
         vpipe__7__clock = clock;
         spipe__7__clock = clock;
+        vpipe__8__clock = clock;
+        spipe__8__clock = clock;
         vpipe__1__d = vpipe__0__q;
         spipe__1__d = spipe__0__q;
         vpipe__2__d = vpipe__1__q;
@@ -5108,6 +5186,8 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,wkcol,vrow,row_d
         spipe__6__d = spipe__5__q;
         vpipe__7__d = vpipe__6__q;
         spipe__7__d = spipe__6__q;
+        vpipe__8__d = vpipe__7__q;
+        spipe__8__d = spipe__7__q;
         vpipe__0__d = 1'b0;
         spipe__0__d = 1'b0;
         frame_reset = 1'b0;
@@ -5253,6 +5333,8 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,wkcol,vrow,row_d
             spipe__6__d = 1'b0;
             vpipe__7__d = 1'b0;
             spipe__7__d = 1'b0;
+            vpipe__8__d = 1'b0;
+            spipe__8__d = 1'b0;
         end
         if (frame_reset) begin
             armed__d = 1'b0;
@@ -5283,6 +5365,8 @@ module refocus_core__vctl(clock,reset,hv,hsof,hsel,step,we,kcol,wkcol,vrow,row_d
         out_sof = spipe__6__q;
         out_valid = vpipe__7__q;
         out_sof = spipe__7__q;
+        out_valid = vpipe__8__q;
+        out_sof = spipe__8__q;
     end
 
 endmodule // refocus_core__vctl

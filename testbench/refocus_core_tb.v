@@ -25,7 +25,7 @@ module refocus_core_tb;
   localparam FRAMES = 2;
   localparam N = W * H;
   // Cycles after the last input before giving up on outputs.
-  localparam DRAIN = 19825;
+  localparam DRAIN = 19826;
 
   reg clock = 1'b0;
   reg reset = 1'b1;
