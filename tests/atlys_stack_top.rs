@@ -27,7 +27,7 @@ fn tiny_stack(shifts: &[i64], radius: usize) -> BoardConfig {
     cfg
 }
 
-const SHIFTS: [i64; 3] = [-1, 1, 2];
+const SHIFTS: [i64; 3] = [-1, 1, 3];
 
 /// The largest RGB stack the README reports at 720p (lut F = 4, a' ∈ {0, 2},
 /// r = 3) in the whole Atlys top: fits the XC6SLX45, no latches or undriven

@@ -36,13 +36,13 @@ fn rusthdl_linear_stacks_match_reference() {
     let mut r = Lfsr::new(s);
     let cases = [
         (3, (4, 3), 3, vec![-2, 0, 3], Model::Lut { frac_bits: 4 }, 1),
-        (6, (3, 2), 1, vec![-4, -1, 2], Model::Exact, 2),
+        (6, (3, 2), 1, vec![-4, -2, 2], Model::Exact, 2),
         (3, (3, 3), 1, vec![-3, 1], Model::Exact, 0),
         (
             6,
             (3, 2),
             1,
-            vec![-2, 0, 2, 5],
+            vec![-2, 0, 2, 4],
             Model::Lut { frac_bits: 4 },
             3,
         ),
@@ -77,7 +77,7 @@ fn verilog_linear_stacks_match_reference() {
         .unwrap();
     }
     if refocus_hdl::sim::tools::require("verilator").unwrap() {
-        let cf = lin(6, (5, 3), 1, &[-4, 0, 3], Model::Exact, 3);
+        let cf = lin(6, (5, 3), 1, &[-4, 0, 2], Model::Exact, 3);
         let views = all_views(&cf);
         let frames = frames_for(&cf, views.len(), r.next() % 1000);
         case(

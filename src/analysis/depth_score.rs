@@ -42,7 +42,7 @@ pub fn score(
         model,
         interp,
         radius: sc.simulate.focus_radius,
-        anchor: crate::reference::Anchor::First,
+        anchor: sc.simulate.anchor,
     };
     let a = all_in_focus(raw, sc.camera.m, &cfg, 1)?;
     let depth = truth::depth_layers(sc);

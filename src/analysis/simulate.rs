@@ -109,6 +109,12 @@ fn check_scene(sc: &Scene, hw: &[Engine], cfg: &CoreConfig, opt: &Options) -> Re
         plan(cfg)?;
     }
     let aif = sc.simulate.all_in_focus;
+    if aif && sc.simulate.anchor == crate::reference::Anchor::First {
+        return Err(Error::usage(format!(
+            "{}: all_in_focus = true with anchor = \"first\": a focal stack's slices are registered to the central view (anchor centre); drop anchor = \"first\"",
+            sc.simulate.at.anchor.as_deref().unwrap_or(&sc.name)
+        )));
+    }
     if aif && !has_refocus {
         return Err(Error::usage(format!(
             "{}: all_in_focus = true needs the refocus stage: list \"refocus\" in stages",

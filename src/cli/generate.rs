@@ -160,6 +160,11 @@ impl Args {
             return Ok(None);
         };
         let core = self.core_config()?;
+        if core.anchor == crate::reference::Anchor::First {
+            return Err(Error::usage(
+                "--stack with --anchor first: a focal stack's slices are registered to the central view (anchor centre), or its all-in-focus image and depth drift; drop --anchor first",
+            ));
+        }
         Ok(Some(StackHwConfig {
             m: core.m,
             lenses: core.lenses,

@@ -34,8 +34,7 @@ pub fn reference_stack(
         model: cfg.model,
         interp: cfg.interp,
         radius: cfg.radius,
-        // The hardware stack is still eq. 13's (first) until its plan follows the anchor.
-        anchor: crate::reference::Anchor::First,
+        anchor: cfg.core().anchor,
     };
     all_in_focus(frame, cfg.m, &sc, 1)
 }

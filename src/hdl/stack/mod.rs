@@ -82,8 +82,8 @@ impl StackHwConfig {
             shifts: self.shifts.clone(),
             model: self.model,
             interp: self.interp,
-            // The stack is still eq. 13's (its fused reference paths are).
-            anchor: Anchor::First,
+            // Slices are registered (SPEC §11): a stack is always `centre`.
+            anchor: Anchor::Centre,
         }
     }
 }
