@@ -288,17 +288,18 @@ fn pipe_full_frame_verilator(cfg: &BoardConfig, sws: &[usize], name: &str) {
     }
 }
 
-/// The paper's configuration (a' = 4) in display frame 1, then a' = 8 past the
-/// vertical blank in frame 2: its core's vertical lead (40 lines) exceeds
-/// 720p's 30 blank lines, so each frame's last rows leave the core while the
-/// source sends the next frame's first ones.
+/// The paper's configuration (a' = 4) in display frame 1, then a' = 16 past the
+/// vertical blank in frame 2: its core's vertical lead exceeds 720p's 30 blank
+/// lines (anchor centre halves the lead of a shift, so 16 stands where eq. 13's
+/// 8 stood), so each frame's last rows leave the core while the source sends
+/// the next frame's first ones.
 #[test]
 fn video_pipe_verilog_verilator_full_720p_frames_paper_and_past_blank() {
-    let cfg = BoardConfig::paper(&[0, 2, 4, 8]).unwrap();
+    let cfg = BoardConfig::paper(&[0, 2, 4, 16]).unwrap();
     let (_, _, t) = refocus_hdl::hdl::core::plan(&cfg.core).unwrap();
     assert!(
         t.dv > 30,
-        "a' = 8 must lead by more than the blank: {}",
+        "a' = 16 must lead by more than the blank: {}",
         t.dv
     );
     pipe_full_frame_verilator(&cfg, &[2, 3], "pipe_720p_paper");
@@ -327,10 +328,12 @@ fn video_pipe_verilog_verilator_full_720p_frame_m4_mono() {
 }
 
 /// `generate --interp linear` (SPEC §9): the paper's top with the linear core,
-/// one whole 720p frame at a' = 3 (odd: between the nearest core's pictures).
+/// one whole 720p frame at a' = 3 (odd: between the nearest core's pictures;
+/// the switches' shifts share one parity, as a centre linear core with even m
+/// needs).
 #[test]
 fn video_pipe_verilog_verilator_full_720p_frame_linear() {
-    let mut cfg = BoardConfig::paper(&[0, 3, 4, 6]).unwrap();
+    let mut cfg = BoardConfig::paper(&[1, 3, 5, 7]).unwrap();
     cfg.core.interp = refocus_hdl::reference::Interp::Linear;
     cfg.validate().unwrap();
     let mut near = cfg.clone();

@@ -83,10 +83,13 @@ fn yosys_xc6s_720p_stack_top_fits() {
 
 // ---------------------------------------------------------------- CLI
 
+/// `generate` with `args`; the stack core is anchor `first` only (it refuses
+/// `centre`, tests/stack_hw.rs), so every stack here asks for it.
 fn generate(args: &[&str], out: &Path) -> (Option<i32>, String) {
     let o = Command::new(env!("CARGO_BIN_EXE_refocus-hdl"))
         .arg("generate")
         .args(args)
+        .args(["--anchor", "first"])
         .args(["--no-synth", "--out"])
         .arg(out)
         .output()

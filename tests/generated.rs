@@ -145,6 +145,8 @@ fn generate_refuses_bad_configurations_with_exit_code_2() {
             "--device",
             "12k",
             "--stack=0,2,4,6,8,10,12,14",
+            "--anchor",
+            "first",
         ],
     ] {
         let o = Command::new(exe)

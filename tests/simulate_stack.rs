@@ -35,7 +35,7 @@ fn scene(channels: usize, front: bool, simulate: &str) -> String {
         "[camera]\nm = 3\nlenses = [10, 6]\nchannels = {channels}\n\n\
          [[layer]]\nshift = -1\ntexture = {{ kind = \"noise\", seed = 1, scale = 2 }}\n\n\
          [[layer]]\nshift = 2\ntexture = {{ kind = \"noise\", seed = 2, scale = 2 }}\nregion = [12, 3, 27, 15]\n\n\
-         {third}[simulate]\n{simulate}"
+         {third}[simulate]\nanchor = \"first\"\n{simulate}"
     )
 }
 

@@ -166,14 +166,22 @@ fn verilator_full_720p_frame() {
 fn generate_stack_refusals() {
     let bin = env!("CARGO_BIN_EXE_refocus-hdl");
     let out = workdir("stack_refusals");
-    let cases: [(&[&str], &[&str]); 4] = [
-        (&["--stack=-4..=4:2"], &["RAMB16", "116", "--stack"]),
-        (&["--stack=-4..=4:2", "--channels", "1"], &["RAMB16", "116"]),
+    let cases: [(&[&str], &[&str]); 5] = [
+        (
+            &["--stack=-4..=4:2", "--anchor", "first"],
+            &["RAMB16", "116", "--stack"],
+        ),
+        (
+            &["--stack=-4..=4:2", "--channels", "1", "--anchor", "first"],
+            &["RAMB16", "116"],
+        ),
         (&["--focus-radius", "2"], &["--stack"]),
         (
-            &["--stack=0,2", "--focus-radius", "16"],
+            &["--stack=0,2", "--focus-radius", "16", "--anchor", "first"],
             &["refocus_stack", "--focus-radius"],
         ),
+        // The hardware stack is not registered yet: the default anchor is refused.
+        (&["--stack=0,2"], &["refocus_stack", "--anchor first"]),
     ];
     for (args, needles) in cases {
         let o = std::process::Command::new(bin)

@@ -109,10 +109,18 @@ fn check_scene(sc: &Scene, hw: &[Engine], cfg: &CoreConfig, opt: &Options) -> Re
         plan(cfg)?;
     }
     let aif = sc.simulate.all_in_focus;
-    if aif && sc.simulate.anchor == crate::reference::Anchor::First {
+    let first = sc.simulate.anchor == crate::reference::Anchor::First;
+    if aif && first && hw.is_empty() {
         return Err(Error::usage(format!(
             "{}: all_in_focus = true with anchor = \"first\": a focal stack's slices are registered to the central view (anchor centre); drop anchor = \"first\"",
             sc.simulate.at.anchor.as_deref().unwrap_or(&sc.name)
+        )));
+    }
+    if aif && !first && !hw.is_empty() {
+        return Err(Error::usage(format!(
+            "{}: all_in_focus = true on hardware engines ({}): the stack core refocus_stack is not registered yet (anchor first only); set anchor = \"first\" or list only the reference",
+            sc.simulate.at.all_in_focus.as_deref().unwrap_or(&sc.name),
+            hw.iter().map(|e| e.name()).collect::<Vec<_>>().join(", ")
         )));
     }
     if aif && !has_refocus {

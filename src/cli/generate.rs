@@ -160,9 +160,9 @@ impl Args {
             return Ok(None);
         };
         let core = self.core_config()?;
-        if core.anchor == crate::reference::Anchor::First {
+        if core.anchor != crate::reference::Anchor::First {
             return Err(Error::usage(
-                "--stack with --anchor first: a focal stack's slices are registered to the central view (anchor centre), or its all-in-focus image and depth drift; drop --anchor first",
+                "--stack: the stack core refocus_stack is not registered yet (anchor first only: its slices share view 0's delay line, which anchor centre makes shift-dependent); pass --anchor first",
             ));
         }
         Ok(Some(StackHwConfig {

@@ -82,8 +82,10 @@ impl StackHwConfig {
             shifts: self.shifts.clone(),
             model: self.model,
             interp: self.interp,
-            // Slices are registered (SPEC §11): a stack is always `centre`.
-            anchor: Anchor::Centre,
+            // The hardware stack is eq. 13's (`first`) for now: its slices share
+            // view 0's hold and delay line (`hshare`), which only `first` makes
+            // independent of the shift. `generate` refuses `centre` for it.
+            anchor: Anchor::First,
         }
     }
 }
@@ -437,12 +439,10 @@ mod tests {
     }
 
     /// The linear budget counts what Yosys maps (m = 6 mono lut F = 4,
-    /// a' ∈ {−2, 0, 2}: Yosys gave 87.0 RAMB16 eq. at 720p and 27.0 at 144 × 96
-    /// for anchor `first`; the registered (`centre`) banks are shallower, and the
-    /// plan's figures for them are pinned here, not yet re-measured in Yosys).
+    /// a' ∈ {−2, 0, 2}: 87.0 RAMB16 eq. at 720p, 27.0 at 144 × 96).
     #[test]
     fn linear_bram_matches_yosys() {
-        for (lenses, yosys) in [((190, 120), 85.0), ((24, 16), 27.0)] {
+        for (lenses, yosys) in [((190, 120), 87.0), ((24, 16), 27.0)] {
             let cfg = StackHwConfig {
                 m: 6,
                 lenses,
