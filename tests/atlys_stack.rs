@@ -253,7 +253,7 @@ fn schedule(cfg: &BoardConfig) -> Vec<usize> {
     v
 }
 
-const SHIFTS: [i64; 3] = [-1, 1, 3];
+const SHIFTS: [i64; 3] = [-1, 1, 2];
 
 /// The test is meaningful: the views differ from each other and the depth
 /// uses more than one index.

@@ -22,12 +22,14 @@ use std::process::Command;
 /// The tiny board (24 × 12 raster, m = 2, 6 × 3 lenses, RGB, lut F = 4) with a
 /// stack (as in tests/atlys_stack.rs).
 fn tiny_stack(shifts: &[i64], radius: usize) -> BoardConfig {
-    let cfg = BoardConfig::tiny().unwrap().with_stack(shifts, radius);
+    let mut cfg = BoardConfig::tiny().unwrap().with_stack(shifts, radius);
+    // The stack core is anchor `first` only (as `generate` below asks for it).
+    cfg.core.anchor = refocus_hdl::reference::Anchor::First;
     cfg.validate().unwrap();
     cfg
 }
 
-const SHIFTS: [i64; 3] = [-1, 1, 3];
+const SHIFTS: [i64; 3] = [-1, 1, 2];
 
 /// The largest RGB stack the README reports at 720p (lut F = 4, a' ∈ {0, 2},
 /// r = 3) in the whole Atlys top: fits the XC6SLX45, no latches or undriven
@@ -178,7 +180,10 @@ fn cli_generate_board_linear_stack() {
     for f in ["hdl_out/refocus_atlys.v", "hdl_out/refocus_stack.v"] {
         let t = std::fs::read_to_string(out.join(f)).unwrap();
         let head: String = t.lines().take(8).collect::<Vec<_>>().join("\n");
-        assert!(head.contains("--interp linear --stack=0,2"), "{f}: {head}");
+        assert!(
+            head.contains("--interp linear --anchor first --stack=0,2"),
+            "{f}: {head}"
+        );
     }
     // linear slices: HLin's product delay line, no shared nearest ROM line
     let v = std::fs::read_to_string(out.join("hdl_out/refocus_atlys.v")).unwrap();
