@@ -24,7 +24,7 @@ fn build_refuses_before_any_work() {
             "--device xc6slx45",
         ),
         (vec!["--board", "none", "--no-synth"], "--no-synth"),
-        (vec!["--board", "none", "--m", "1"], "--m"),
+        (vec!["--board", "none", "--m", "1"], "m = 1 is out of range"),
     ] {
         let mut a = vec!["build", "--out", s(&d)];
         a.extend(args);
