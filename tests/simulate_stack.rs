@@ -248,7 +248,7 @@ fn refusals_point_at_the_scene() {
     let hw = "engines = [\"reference\", \"rusthdl\"]\n";
     let big = format!(
         "[camera]\nm = 6\nlenses = [190, 120]\nchannels = 1\n\n[[layer]]\nshift = 0\ntexture = {{ kind = \"noise\", seed = 1 }}\n\n\
-         [simulate]\nshifts = [-4, -2, 0, 2, 4]\nall_in_focus = true\n{hw}"
+         [simulate]\nanchor = \"first\"\nshifts = [-4, -2, 0, 2, 4]\nall_in_focus = true\n{hw}"
     );
     let cases: [(String, &str, &[&str]); 3] = [
         (

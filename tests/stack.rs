@@ -644,7 +644,8 @@ fn simulate_scores_the_depth() {
         model: Model::Lut { frac_bits: 4 },
         interp: Interp::Linear,
         radius: refocus_hdl::reference::focus::DEFAULT_RADIUS,
-        anchor: Anchor::First,
+        // The scene's anchor (the default, centre): simulate scores that stack.
+        anchor: sc.simulate.anchor,
     };
     let a = all_in_focus(&raw, 6, &cfg, 2).unwrap();
     let depth = truth::depth_layers(&sc);
