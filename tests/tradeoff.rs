@@ -74,11 +74,11 @@ fn quick_tradeoff_within_bounds() {
             "{}: {truth:?}",
             r.name()
         );
-        // The full-size exact linear core at a' = 4 needs ~126 RAMB16 (the
-        // XC6SLX45 has 116): no latency, and the row says so.
-        let too_big = r.model == Model::Exact && r.interp == Interp::Linear;
+        // A core the plan refuses has no latency, and the row says why (under
+        // anchor `first` the full-size exact linear core at a' = 4 needed ~126
+        // RAMB16 of 116; registered to the centre its banks are shallower).
+        let too_big = r.model != Model::Float && r.latency.is_none();
         if too_big {
-            assert!(r.latency.is_none());
             let note = r.hw_note.as_deref().unwrap();
             assert!(
                 note.contains("does not fit") && note.contains("116"),
