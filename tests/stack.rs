@@ -665,7 +665,8 @@ fn simulate_scores_the_depth() {
     }
     assert!(rep.text().contains("all-in-focus depth, layer 1 (a' = 3)"));
     // Nearest here, so that the refusal is the stack's and not linear's.
-    let sim_nearest = sim.replace("interp = \"linear\"\n", "");
+    // The hardware stack is anchor `first` only: ask for it, to reach the fit check.
+    let sim_nearest = sim.replace("interp = \"linear\"\n", "anchor = \"first\"\n");
     let sc = scene::parse_scene(
         &format!("{text}{sim_nearest}engines = [\"reference\", \"rusthdl\"]\n"),
         "s",
